@@ -1,0 +1,69 @@
+"""`tdcbim bench`: the numba kernel against the numpy reference on one childhood workload.
+
+Workload: a childhood (selector pick, expert act with exploration, reinforcer reward,
+camera, kinematics, the expert's and the selector's updates) of a 3-expert brain whose
+reinforcers are random genes, from the default config. Both run in this process, one
+after the other, on one core; the kernel is compiled (and warmed) before it is timed.
+Random numbers are drawn before the clock starts, so only the step loop is timed.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import time
+
+import numpy as np
+
+from . import kernel, reference
+from .brain import Brain, Carry, ChildParams, ChildRecord
+from .config import Config
+from .life import World, n_windows
+from .selector import SIGNALS
+
+
+def _setup(world: World, steps: int, seed: int):
+    cfg = world.cfg
+    rng = np.random.default_rng(seed)
+    brain = Brain.random(cfg.life.n_experts, cfg.learning.init_weight, rng)
+    brain.G[:] = rng.uniform(-1, 1, brain.G.shape)
+    carry = Carry.start((0.5, 0.3, 0.0), brain.n_experts)
+    rec = ChildRecord.empty(n_windows(steps, cfg.life.window), brain.n_experts)
+    L = cfg.learning
+    p = ChildParams(L.gamma, L.expert_critic_lr, L.expert_actor_lr, L.expert_noise_child,
+                    L.selector_critic_lr, L.selector_actor_lr_child, L.uniform_mix,
+                    SIGNALS.index("td"), cfg.life.window)
+    return brain, carry, rec, p, rng.random(steps), rng.standard_normal((steps, 2))
+
+
+def time_kernel(world: World, steps: int, seed: int = 0) -> float:
+    brain, carry, rec, p, u, z = _setup(world, steps, seed)
+    args = (world.geo, world.motion, brain.Wa, brain.Wc, brain.G, brain.Ws, brain.Vs, carry.pose,
+            carry.x_prev, carry.y_prev, carry.a_prev, carry.s_prev, carry.ints,
+            rec.picks, rec.td_sum, rec.r_sum, rec.rho_sum, p)
+    kernel.childhood(*args, u[:1000], z[:1000], 0)  # compile or load, and warm the caches
+    t = time.perf_counter()
+    kernel.childhood(*args, u, z, 0)
+    return steps / (time.perf_counter() - t)
+
+
+def time_reference(world: World, steps: int, seed: int = 0) -> float:
+    brain, carry, rec, p, u, z = _setup(world, steps, seed)
+    t = time.perf_counter()
+    reference.childhood(world.body, world.geo.floor, brain, carry, rec, p, u, z, 0)
+    return steps / (time.perf_counter() - t)
+
+
+def run(kernel_steps: int = 2_000_000, reference_steps: int = 5_000, repeats: int = 3) -> dict:
+    world = World.build(Config())
+    k = max(time_kernel(world, kernel_steps, seed=i) for i in range(repeats))
+    r = time_reference(world, reference_steps)
+    return {
+        "kernel_steps_per_s": round(k),
+        "reference_steps_per_s": round(r),
+        "ratio": round(k / r, 1),
+        "workload": (f"childhood, {world.cfg.life.n_experts} experts, TD-CB-IM selector, "
+                     f"random reinforcers; kernel best of {repeats} x {kernel_steps} steps, "
+                     f"reference {reference_steps} steps; one core"),
+        "machine": f"{platform.machine()} {platform.processor() or ''} ({os.cpu_count()} cpus)".strip(),
+    }

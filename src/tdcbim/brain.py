@@ -1,0 +1,146 @@
+"""What a life carries from step to step: weights, the one-step memory, and records.
+
+Both step implementations (the numpy reference and the numba kernel) read and write
+exactly these arrays, so a test can run one, then the other, from the same state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+
+from .body import N_INPUTS
+
+N_COLOURS = 4  # black, red, green, blue: the colour that dominates the view
+
+
+@dataclass
+class Brain:
+    """All weights: E experts (actor, critic, reinforcer) and the selector."""
+
+    Wa: np.ndarray  # (E, 2, 37) expert actors
+    Wc: np.ndarray  # (E, 37) expert critics
+    G: np.ndarray  # (E, 37) reinforcers (evolved, never learned)
+    Ws: np.ndarray  # (E, 37) selector actor
+    Vs: np.ndarray  # (37,) selector critic
+
+    @property
+    def n_experts(self) -> int:
+        return self.Wa.shape[0]
+
+    @classmethod
+    def random(cls, n_experts: int, w: float, rng: np.random.Generator) -> "Brain":
+        """Learners from U[-w, w]; reinforcers zero until a genome sets them."""
+        E, n = n_experts, N_INPUTS
+        return cls(
+            Wa=rng.uniform(-w, w, (E, 2, n)),
+            Wc=rng.uniform(-w, w, (E, n)),
+            G=np.zeros((E, n)),
+            Ws=rng.uniform(-w, w, (E, n)),
+            Vs=rng.uniform(-w, w, n),
+        )
+
+    def copy(self) -> "Brain":
+        return Brain(*(a.copy() for a in (self.Wa, self.Wc, self.G, self.Ws, self.Vs)))
+
+
+@dataclass
+class Carry:
+    """The one-step memory: what was seen, picked and done at t - 1."""
+
+    pose: np.ndarray  # (3,) x, y (m), heading (rad)
+    x_prev: np.ndarray  # (37,) inputs at t - 1
+    y_prev: np.ndarray  # (2,) actor outputs at t - 1
+    a_prev: np.ndarray  # (2,) executed command at t - 1
+    s_prev: np.ndarray  # (E,) selector sigmoid outputs at t - 1
+    ints: np.ndarray  # (3,) int64: picked expert at t - 1, has a t - 1 (0/1), steps in trial
+
+    @classmethod
+    def start(cls, pose, n_experts: int) -> "Carry":
+        return cls(
+            pose=np.asarray(pose, dtype=np.float64).copy(),
+            x_prev=np.zeros(N_INPUTS),
+            y_prev=np.zeros(2),
+            a_prev=np.zeros(2),
+            s_prev=np.zeros(n_experts),
+            ints=np.zeros(3, dtype=np.int64),
+        )
+
+    def copy(self) -> "Carry":
+        return Carry(*(a.copy() for a in (self.pose, self.x_prev, self.y_prev, self.a_prev, self.s_prev, self.ints)))
+
+
+@dataclass
+class ChildRecord:
+    """Per window of childhood: who was picked on which colour, TD errors, rewards."""
+
+    picks: np.ndarray  # (W, 4, E) picks of each expert by dominant colour in view
+    td_sum: np.ndarray  # (W, E) sum of each expert's TD error (eq. 1) when it acted
+    r_sum: np.ndarray  # (W, E) sum of each expert's reinforcer reward when it acted
+    rho_sum: np.ndarray  # (W,) sum of the selector's reward (eq. 3)
+
+    @classmethod
+    def empty(cls, n_windows: int, n_experts: int) -> "ChildRecord":
+        E = n_experts
+        return cls(np.zeros((n_windows, N_COLOURS, E)), np.zeros((n_windows, E)),
+                   np.zeros((n_windows, E)), np.zeros(n_windows))
+
+
+@dataclass
+class AdultRecord:
+    """Per window of one adult sub-task: rewards, ended trials and picks by colour."""
+
+    rewards: np.ndarray  # (W,) targets reached
+    trials: np.ndarray  # (W,) trials ended (reached or timed out)
+    picks: np.ndarray  # (W, 4, E)
+
+    @classmethod
+    def empty(cls, n_windows: int, n_experts: int) -> "AdultRecord":
+        return cls(np.zeros(n_windows), np.zeros(n_windows), np.zeros((n_windows, N_COLOURS, n_experts)))
+
+
+class Geometry(NamedTuple):
+    """Floor raster and camera samples, as plain arrays for the kernels."""
+
+    floor: np.ndarray  # (n, n) uint8 colour indices
+    scale: float  # raster pixels per metre
+    fwd: np.ndarray  # (S,) sample forward offsets (m)
+    left: np.ndarray  # (S,) sample left offsets (m)
+    cell: np.ndarray  # (S,) int64 camera cell of each sample
+    per_cell: int  # samples per cell
+
+
+class Motion(NamedTuple):
+    """Kinematic constants (see body.py)."""
+
+    max_translation: float  # m per step
+    speed_floor: float  # fraction of max translation at a0 = 0
+    max_rotation: float  # rad per step
+    lo: float  # lowest coordinate of the robot centre (m)
+    hi: float  # highest coordinate of the robot centre (m)
+
+
+class ChildParams(NamedTuple):
+    gamma: float
+    lr_ec: float  # expert critic
+    lr_ea: float  # expert actor
+    sd: float  # expert exploration noise
+    lr_sc: float  # selector critic
+    lr_sa: float  # selector actor
+    mix: float  # uniform share of the pick
+    signal: int  # index into selector.SIGNALS
+    window: int
+
+
+class AdultParams(NamedTuple):
+    gamma: float
+    lr_c: float  # critic (selector, or the flat learner's)
+    lr_a: float  # actor (selector, or the flat learner's)
+    sd: float  # exploration noise of the acting actor
+    tx: float  # target centre (m)
+    ty: float
+    radius: float  # target radius (m)
+    timeout: int  # steps per trial before it is cut
+    window: int

@@ -1,0 +1,208 @@
+"""Typed, frozen configuration of the model and of one life.
+
+Every field carries, in its metadata, a one-line meaning with its unit, whether the value
+is stated by the paper (FACT) or is our reconstruction (RECON), and the allowed range.
+`Config.from_dict` builds the whole tree from a (YAML-loaded) mapping, refusing unknown
+keys and out-of-range values with a message that names the key and the allowed range.
+`schema()` derives a JSON Schema from the same fields, so the docs, the validation and
+the workflow's schema never disagree.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any, get_type_hints
+
+
+class ConfigError(ValueError):
+    """A config value or key that is not allowed; the message names the key."""
+
+
+def _f(default, doc: str, tag: str, lo=None, hi=None, choices=None):
+    """A dataclass field with its documentation and allowed range in the metadata."""
+    meta = {"doc": doc, "tag": tag, "min": lo, "max": hi, "choices": choices}
+    return field(default=default, metadata=meta)
+
+
+@dataclass(frozen=True)
+class ArenaConfig:
+    side: float = _f(1.0, "side of the square arena (m)", "RECON", 0.2, 10.0)
+    wall_margin: float = _f(0.02, "closest the robot centre gets to a wall (m)", "RECON", 0.0, 0.2)
+    hex_side: float = _f(0.14, "side of each hexagon of the floor flower (m)", "RECON", 0.02, 0.3)
+    line_width: float = _f(0.035, "width of a coloured hexagon side (m)", "RECON", 0.005, 0.1)
+    raster: int = _f(1024, "floor raster resolution (pixels per side)", "RECON", 64, 4096)
+    target_radius: float = _f(0.04, "radius of an adult target disk (m)", "RECON", 0.005, 0.2)
+
+
+@dataclass(frozen=True)
+class RobotConfig:
+    max_translation: float = _f(0.01, "translation at a0 = 1 (m per step)", "RECON", 1e-4, 0.1)
+    speed_floor: float = _f(0.5, "translation at a0 = 0, as a fraction of the maximum", "RECON", 0.0, 1.0)
+    max_rotation_deg: float = _f(30.0, "rotation at a1 = 0 or 1 (degrees per step)", "RECON", 1.0, 180.0)
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    cell: float = _f(0.02, "side of one of the 2 x 6 camera cells (m)", "RECON", 0.002, 0.1)
+    offset: float = _f(0.02, "distance from robot centre to the near row (m)", "RECON", 0.0, 0.2)
+    samples: int = _f(3, "floor samples per cell side (samples x samples per cell)", "RECON", 1, 8)
+
+
+@dataclass(frozen=True)
+class LearningConfig:
+    gamma: float = _f(0.95, "discount factor of every critic", "RECON", 0.0, 0.999)
+    expert_critic_lr: float = _f(0.02, "expert critic learning rate", "RECON", 0.0, 10.0)
+    expert_actor_lr: float = _f(0.02, "expert actor learning rate", "RECON", 0.0, 10.0)
+    expert_noise_child: float = _f(0.2, "sd of the Gaussian exploration of experts in childhood", "RECON", 0.0, 2.0)
+    expert_noise_adult: float = _f(0.0, "sd of the Gaussian exploration of experts in adulthood", "RECON", 0.0, 2.0)
+    selector_critic_lr: float = _f(0.02, "selector critic learning rate", "RECON", 0.0, 10.0)
+    selector_actor_lr_child: float = _f(0.1, "selector actor learning rate in childhood", "RECON", 0.0, 10.0)
+    selector_actor_lr_adult: float = _f(1.0, "selector actor learning rate in adulthood", "RECON", 0.0, 10.0)
+    selector_critic_lr_adult: float = _f(0.02, "selector critic learning rate in adulthood", "RECON", 0.0, 10.0)
+    uniform_mix: float = _f(0.1, "share of a uniform pick mixed into the childhood selector", "RECON", 0.0, 1.0)
+    init_weight: float = _f(0.1, "learners start with weights drawn from U[-w, w]", "RECON", 0.0, 1.0)
+    flat_actor_lr: float = _f(0.02, "flat learner actor learning rate (0.02 = matched to experts)", "RECON", 0.0, 10.0)
+    flat_critic_lr: float = _f(0.02, "flat learner critic learning rate", "RECON", 0.0, 10.0)
+    flat_noise: float = _f(0.2, "sd of the flat learner's Gaussian exploration", "RECON", 0.0, 2.0)
+
+
+@dataclass(frozen=True)
+class LifeConfig:
+    n_experts: int = _f(3, "number of experts (the paper uses 3)", "FACT", 1, 32)
+    childhood_steps: int = _f(200_000, "length of childhood (steps)", "RECON", 0, 100_000_000)
+    adult_steps: int = _f(20_000, "steps of adult learning per sub-task", "RECON", 1, 100_000_000)
+    trial_timeout: int = _f(500, "steps before an adult trial is cut and restarted", "RECON", 1, 1_000_000)
+    window: int = _f(1_000, "steps per record window (childhood and adulthood)", "RECON", 1, 10_000_000)
+    childhood_signal: str = _f(
+        "td", "selector reward in childhood: td (TD-CB-IM, eq. 3), abs_td, reward, random",
+        "FACT", choices=("td", "abs_td", "reward", "random"))
+
+
+@dataclass(frozen=True)
+class Config:
+    arena: ArenaConfig = field(default_factory=ArenaConfig)
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    learning: LearningConfig = field(default_factory=LearningConfig)
+    life: LifeConfig = field(default_factory=LifeConfig)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any] | None) -> "Config":
+        return _build(cls, data or {}, "")
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> "Config":
+        import yaml
+
+        path = Path(path)
+        if not path.is_file():
+            raise ConfigError(f"config file not found: {path}")
+        try:
+            data = yaml.safe_load(path.read_text())
+        except yaml.YAMLError as exc:
+            raise ConfigError(f"config file {path} is not valid YAML: {exc}") from None
+        if data is not None and not isinstance(data, dict):
+            raise ConfigError(f"config file {path} must hold a mapping at its top level")
+        return cls.from_dict(data)
+
+    def replace(self, **sections) -> "Config":
+        """A copy with whole sections or `section__key=value` entries replaced."""
+        out = {s.name: dataclasses.asdict(getattr(self, s.name)) for s in fields(self)}
+        for key, value in sections.items():
+            sec, _, name = key.partition("__")
+            out[sec][name] = value
+        return Config.from_dict(out)
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+def _check_value(key: str, value, typ, meta) -> Any:
+    if typ is bool or typ == "bool":
+        if not isinstance(value, bool):
+            raise ConfigError(f"{key}: expected true or false, got {value!r}")
+        return value
+    if typ is int or typ == "int":
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"{key}: expected an integer in {_range(meta)}, got {value!r}")
+    elif typ is float or typ == "float":
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise ConfigError(f"{key}: expected a number in {_range(meta)}, got {value!r}")
+        value = float(value)
+    elif typ is str or typ == "str":
+        if meta.get("choices") and value not in meta["choices"]:
+            allowed = ", ".join(meta["choices"])
+            raise ConfigError(f"{key}: expected one of {allowed}, got {value!r}")
+        return value
+    lo, hi = meta.get("min"), meta.get("max")
+    if (lo is not None and value < lo) or (hi is not None and value > hi):
+        raise ConfigError(f"{key}: {value!r} is outside the allowed range {_range(meta)}")
+    return value
+
+
+def _range(meta) -> str:
+    return f"[{meta.get('min')}, {meta.get('max')}]"
+
+
+def _build(cls, data: dict, prefix: str):
+    if not isinstance(data, dict):
+        raise ConfigError(f"{prefix.rstrip('.') or 'config'}: expected a mapping, got {data!r}")
+    hints = get_type_hints(cls)
+    known = {f.name: f for f in fields(cls)}
+    for key in data:
+        if key not in known:
+            allowed = ", ".join(known)
+            raise ConfigError(f"{prefix}{key}: unknown key (allowed: {allowed})")
+    kwargs = {}
+    for name, f in known.items():
+        if name not in data:
+            continue
+        typ = hints[name]
+        if dataclasses.is_dataclass(typ):
+            kwargs[name] = _build(typ, data[name], f"{prefix}{name}.")
+        else:
+            kwargs[name] = _check_value(f"{prefix}{name}", data[name], typ, f.metadata)
+    return cls(**kwargs)
+
+
+def schema(cls=Config) -> dict[str, Any]:
+    """JSON Schema of a config class, built from the field metadata."""
+    hints = get_type_hints(cls)
+    props = {}
+    for f in fields(cls):
+        typ = hints[f.name]
+        if dataclasses.is_dataclass(typ):
+            sub = schema(typ)
+            sub["default"] = {}
+            props[f.name] = sub
+            continue
+        m = f.metadata
+        entry: dict[str, Any] = {
+            "type": {int: "integer", float: "number", str: "string", bool: "boolean"}[typ],
+            "description": f"{m['doc']} ({m['tag']})",
+            "default": f.default,
+        }
+        if m.get("min") is not None:
+            entry["minimum"] = m["min"]
+        if m.get("max") is not None:
+            entry["maximum"] = m["max"]
+        if m.get("choices"):
+            entry["enum"] = list(m["choices"])
+        props[f.name] = entry
+    return {"type": "object", "additionalProperties": False, "properties": props}
+
+
+def recon_table(cls=Config, prefix: str = "") -> list[tuple[str, Any, str, str]]:
+    """(key, default, tag, meaning) for every leaf field, for the docs."""
+    rows = []
+    hints = get_type_hints(cls)
+    for f in fields(cls):
+        typ = hints[f.name]
+        if dataclasses.is_dataclass(typ):
+            rows += recon_table(typ, f"{prefix}{f.name}.")
+        else:
+            rows.append((f"{prefix}{f.name}", f.default, f.metadata["tag"], f.metadata["doc"]))
+    return rows

@@ -1,0 +1,294 @@
+"""The numba step loops: the same steps as reference.py, compiled.
+
+Each function here mirrors its namesake in reference.py line for line (same order of
+operations, same random numbers), with the numpy calls written out as loops over the
+37 inputs so that nothing is allocated inside the step loop. Compiled with cache=True:
+the first call in a fresh environment compiles (a few seconds), later ones load.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+N_IN = 37
+N_PIX = 36
+
+# ---------------------------------------------------------------- body and camera
+
+
+@njit(cache=True, inline="always")
+def _clip01(v):
+    return 0.0 if v < 0.0 else (1.0 if v > 1.0 else v)
+
+
+@njit(cache=True, inline="always")
+def _sigmoid(v):
+    return 1.0 / (1.0 + math.exp(-v))
+
+
+@njit(cache=True)
+def see(geo, pose, x, counts):
+    """Camera inputs from `pose` into x (37,); returns the dominant colour in view."""
+    floor, scale, fwd, left, cell, per_cell = geo
+    n = floor.shape[0]
+    ct = math.cos(pose[2])
+    st = math.sin(pose[2])
+    px = pose[0]
+    py = pose[1]
+    for j in range(N_PIX):
+        counts[j] = 0.0
+    for j in range(fwd.shape[0]):
+        u = (px + fwd[j] * ct - left[j] * st) * scale
+        v = (py + fwd[j] * st + left[j] * ct) * scale
+        if u >= 0.0 and v >= 0.0 and u < n and v < n:
+            colour = floor[int(v), int(u)]
+            if colour != 0:
+                counts[3 * cell[j] + colour - 1] += 1.0
+    inv = 1.0 / per_cell
+    tr = 0.0
+    tg = 0.0
+    tb = 0.0
+    for j in range(N_PIX // 3):
+        tr += counts[3 * j]
+        tg += counts[3 * j + 1]
+        tb += counts[3 * j + 2]
+    for j in range(N_PIX):
+        x[j] = counts[j] * inv
+    x[N_PIX] = 1.0
+    best = tr
+    dom = 1
+    if tg > best:
+        best = tg
+        dom = 2
+    if tb > best:
+        best = tb
+        dom = 3
+    return dom if best > 0.0 else 0
+
+
+@njit(cache=True, inline="always")
+def move(mo, pose, a0, a1):
+    """Turn, then move along the new heading; clip to the walls (body.Body.move)."""
+    max_t, floor_, max_r, lo, hi = mo
+    a0 = _clip01(a0)
+    a1 = _clip01(a1)
+    th = pose[2] + (a1 - 0.5) * 2.0 * max_r
+    th = th - 2.0 * math.pi * math.floor((th + math.pi) / (2.0 * math.pi))
+    d = max_t * (floor_ + (1.0 - floor_) * a0)
+    x = pose[0] + d * math.cos(th)
+    y = pose[1] + d * math.sin(th)
+    pose[0] = min(hi, max(lo, x))
+    pose[1] = min(hi, max(lo, y))
+    pose[2] = th
+
+
+@njit(cache=True, inline="always")
+def _dot(w, x):
+    s = 0.0
+    for j in range(N_IN):
+        s += w[j] * x[j]
+    return s
+
+
+@njit(cache=True, inline="always")
+def _pick(s, mix, u):
+    """Normalise sigmoid outputs into probabilities, mix in uniform, roulette pick."""
+    E = s.shape[0]
+    tot = 0.0
+    for k in range(E):
+        tot += s[k]
+    c = 0.0
+    for k in range(E - 1):
+        c += (1.0 - mix) * (s[k] / tot) + mix / E
+        if u < c:
+            return k
+    return E - 1
+
+
+@njit(cache=True, inline="always")
+def _act(W, x, sd, z0, z1, y, a):
+    y[0] = _sigmoid(_dot(W[0], x))
+    y[1] = _sigmoid(_dot(W[1], x))
+    a[0] = _clip01(y[0] + sd * z0)
+    a[1] = _clip01(y[1] + sd * z1)
+
+
+@njit(cache=True, inline="always")
+def _actor_update(W, x_prev, y_prev, a_prev, td, lr):
+    for o in range(2):
+        g = lr * td * ((a_prev[o] - y_prev[o]) * y_prev[o] * (1.0 - y_prev[o]))
+        for j in range(N_IN):
+            W[o, j] += g * x_prev[j]
+
+
+@njit(cache=True, inline="always")
+def _critic_update(w, x_prev, td, lr):
+    g = lr * td
+    for j in range(N_IN):
+        w[j] += g * x_prev[j]
+
+
+@njit(cache=True, inline="always")
+def _selector_update(Ws, x_prev, s_prev, k_prev, td, lr):
+    for k in range(Ws.shape[0]):
+        target = 1.0 if k == k_prev else 0.0
+        g = lr * td * ((target - s_prev[k]) * s_prev[k] * (1.0 - s_prev[k]))
+        for j in range(N_IN):
+            Ws[k, j] += g * x_prev[j]
+
+
+@njit(cache=True, inline="always")
+def _selector_outputs(Ws, x, s):
+    for k in range(Ws.shape[0]):
+        s[k] = _sigmoid(_dot(Ws[k], x))
+
+
+# ---------------------------------------------------------------- childhood
+
+
+@njit(cache=True)
+def childhood(geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
+              picks, td_sum, r_sum, rho_sum, p, u, z, t0):
+    """len(u) childhood steps (reference.childhood)."""
+    gamma, lr_ec, lr_ea, sd, lr_sc, lr_sa, mix, signal, window = p
+    x = np.empty(N_IN)
+    counts = np.empty(N_PIX)
+    y = np.empty(2)
+    a = np.empty(2)
+    s = np.empty(Ws.shape[0])
+    if signal == 3:  # random selector: uniform picks, no learning
+        mix = 1.0
+    for i in range(u.shape[0]):
+        w = (t0 + i) // window
+        dom = see(geo, pose, x, counts)
+        if ints[1]:
+            e = ints[0]
+            r = math.tanh(_dot(G[e], x))
+            td_e = (r + gamma * _dot(Wc[e], x)) - _dot(Wc[e], x_prev)  # eq. 1
+            _critic_update(Wc[e], x_prev, td_e, lr_ec)
+            _actor_update(Wa[e], x_prev, y_prev, a_prev, td_e, lr_ea)
+            if signal == 0:
+                rho = td_e  # eq. 3: the selector is rewarded by the expert's TD error
+            elif signal == 1:
+                rho = abs(td_e)
+            elif signal == 2:
+                rho = r
+            else:
+                rho = 0.0
+            if signal != 3:
+                td = (rho + gamma * _dot(Vs, x)) - _dot(Vs, x_prev)  # eq. 3
+                _critic_update(Vs, x_prev, td, lr_sc)
+                _selector_update(Ws, x_prev, s_prev, e, td, lr_sa)
+            td_sum[w, e] += td_e
+            r_sum[w, e] += r
+            rho_sum[w] += rho
+        _selector_outputs(Ws, x, s)
+        k = _pick(s, mix, u[i])
+        picks[w, dom, k] += 1.0
+        _act(Wa[k], x, sd, z[i, 0], z[i, 1], y, a)
+        move(mo, pose, a[0], a[1])
+        for j in range(N_IN):
+            x_prev[j] = x[j]
+        y_prev[0] = y[0]
+        y_prev[1] = y[1]
+        a_prev[0] = a[0]
+        a_prev[1] = a[1]
+        for k2 in range(s.shape[0]):
+            s_prev[k2] = s[k2]
+        ints[0] = k
+        ints[1] = 1
+
+
+# ---------------------------------------------------------------- adulthood
+
+
+@njit(cache=True)
+def adulthood(geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
+              rewards, trials, picks, p, start, u, z, t0):
+    """len(u) steps of one adult sub-task (reference.adulthood)."""
+    gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window = p
+    x = np.empty(N_IN)
+    counts = np.empty(N_PIX)
+    y = np.empty(2)
+    a = np.empty(2)
+    s = np.empty(Ws.shape[0])
+    for i in range(u.shape[0]):
+        w = (t0 + i) // window
+        dom = see(geo, pose, x, counts)
+        if ints[1]:
+            e = ints[0]
+            reached = math.hypot(pose[0] - tx, pose[1] - ty) < radius
+            rho = 1.0 if reached else 0.0  # eq. 2
+            v_now = 0.0 if reached else _dot(Vs, x)
+            td = (rho + gamma * v_now) - _dot(Vs, x_prev)  # eq. 2
+            _critic_update(Vs, x_prev, td, lr_c)
+            _selector_update(Ws, x_prev, s_prev, e, td, lr_a)
+            if reached or ints[2] >= timeout:
+                rewards[w] += rho
+                trials[w] += 1.0
+                pose[0] = start[0]
+                pose[1] = start[1]
+                pose[2] = start[2]
+                ints[1] = 0
+                ints[2] = 0
+                dom = see(geo, pose, x, counts)
+        _selector_outputs(Ws, x, s)
+        k = _pick(s, 0.0, u[i])
+        picks[w, dom, k] += 1.0
+        _act(Wa[k], x, sd, z[i, 0], z[i, 1], y, a)
+        move(mo, pose, a[0], a[1])
+        for j in range(N_IN):
+            x_prev[j] = x[j]
+        y_prev[0] = y[0]
+        y_prev[1] = y[1]
+        a_prev[0] = a[0]
+        a_prev[1] = a[1]
+        for k2 in range(s.shape[0]):
+            s_prev[k2] = s[k2]
+        ints[0] = k
+        ints[1] = 1
+        ints[2] += 1
+
+
+@njit(cache=True)
+def flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, picks,
+         p, start, z, t0):
+    """len(z) steps of the flat learner on one sub-task (reference.flat)."""
+    gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window = p
+    x = np.empty(N_IN)
+    counts = np.empty(N_PIX)
+    y = np.empty(2)
+    a = np.empty(2)
+    for i in range(z.shape[0]):
+        w = (t0 + i) // window
+        dom = see(geo, pose, x, counts)
+        if ints[1]:
+            reached = math.hypot(pose[0] - tx, pose[1] - ty) < radius
+            r = 1.0 if reached else 0.0
+            v_now = 0.0 if reached else _dot(Wc, x)
+            td = (r + gamma * v_now) - _dot(Wc, x_prev)
+            _critic_update(Wc, x_prev, td, lr_c)
+            _actor_update(Wa, x_prev, y_prev, a_prev, td, lr_a)
+            if reached or ints[2] >= timeout:
+                rewards[w] += r
+                trials[w] += 1.0
+                pose[0] = start[0]
+                pose[1] = start[1]
+                pose[2] = start[2]
+                ints[1] = 0
+                ints[2] = 0
+                dom = see(geo, pose, x, counts)
+        picks[w, dom, 0] += 1.0
+        _act(Wa, x, sd, z[i, 0], z[i, 1], y, a)
+        move(mo, pose, a[0], a[1])
+        for j in range(N_IN):
+            x_prev[j] = x[j]
+        y_prev[0] = y[0]
+        y_prev[1] = y[1]
+        a_prev[0] = a[0]
+        a_prev[1] = a[1]
+        ints[1] = 1
+        ints[2] += 1

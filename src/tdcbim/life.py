@@ -1,0 +1,204 @@
+"""One life: a childhood (experts and selector learn, TD-CB-IM) and an adulthood of six
+sub-tasks (experts frozen, the selector re-learns each from random weights), and its
+fitness, for each genome kind, plus the flat-learner baseline.
+
+Conditions (what the genome holds; genes are plain weights):
+    reinforcers       the E reinforcers (E x 37): childhood, then adult learning
+    experts           the E expert actors (E x 2 x 37): no childhood; selector learns
+    experts_selector  the expert actors and one selector actor per sub-task
+                      (E x 2 x 37 + 6 x E x 37): nothing learns (RECON: one selector per
+                      sub-task, as one memoryless selector cannot serve six tasks)
+    flat              no genome: one expert-like actor-critic learns each sub-task
+                      from scratch with the extrinsic reward (Figure 3b's baseline)
+
+Fitness: the mean over the six sub-tasks of the normalised number of rewards received
+during the adult learning time: rewards / (oracle rewards per step * steps).
+
+Randomness: SeedSequence(seed) spawns one stream for the initial weights, one for the
+childhood and one per sub-task; each stream is drawn in blocks of BLOCK steps (a uniform
+for the pick, then two normals for exploration), so a life is the same for a seed
+whatever runs it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from . import kernel
+from .arena import Floor, SubTask, rasterise
+from .body import N_INPUTS, Body
+from .brain import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRecord, Geometry, Motion
+from .config import Config
+from .oracle import reward_rates
+from .selector import SIGNALS
+
+CONDITIONS = ("reinforcers", "experts", "experts_selector", "flat")
+BLOCK = 1 << 16  # steps of random numbers drawn at a time
+N_TASKS = 6
+
+
+@dataclass(frozen=True)
+class World:
+    """Everything a life needs that does not change: body, floor, sub-tasks, normaliser."""
+
+    cfg: Config
+    body: Body
+    geo: Geometry
+    motion: Motion
+    tasks: tuple[SubTask, ...]
+    rates: tuple[float, ...]  # oracle rewards per step, per sub-task
+
+    @staticmethod
+    @lru_cache(maxsize=8)
+    def build(cfg: Config) -> "World":
+        body = Body(cfg.arena, cfg.robot, cfg.camera)
+        fwd, left, cell = body.sample_points()
+        floor = rasterise(cfg.arena)
+        geo = Geometry(floor, cfg.arena.raster / cfg.arena.side, fwd, left, cell, cfg.camera.samples**2)
+        m = cfg.arena.wall_margin
+        motion = Motion(cfg.robot.max_translation, cfg.robot.speed_floor, body.max_rotation,
+                        m, cfg.arena.side - m)
+        tasks = Floor(cfg.arena).subtasks()
+        return World(cfg, body, geo, motion, tasks, reward_rates(cfg))
+
+
+def genome_size(condition: str, n_experts: int) -> int:
+    E, n = n_experts, N_INPUTS
+    return {"reinforcers": E * n, "experts": E * 2 * n,
+            "experts_selector": E * 2 * n + N_TASKS * E * n, "flat": 0}[condition]
+
+
+@dataclass
+class LifeResult:
+    condition: str
+    seed: int
+    fitness: float
+    performance: np.ndarray  # (6,) normalised rewards per sub-task
+    child: ChildRecord | None
+    adult: list[AdultRecord]
+    brain: Brain | None = field(default=None, repr=False)  # weights at the end of childhood
+
+    def to_json(self) -> dict:
+        return {"condition": self.condition, "seed": self.seed, "fitness": self.fitness,
+                "performance": [float(v) for v in self.performance]}
+
+
+def _blocks(rng: np.random.Generator, n: int):
+    """(t0, u, z) blocks of random numbers for n steps."""
+    for t0 in range(0, n, BLOCK):
+        m = min(BLOCK, n - t0)
+        yield t0, rng.random(m), rng.standard_normal((m, 2))
+
+
+def n_windows(steps: int, window: int) -> int:
+    return max(1, math.ceil(steps / window))
+
+
+def run_childhood(world: World, brain: Brain, rng: np.random.Generator, steps: int,
+                  pose=None) -> tuple[ChildRecord, Carry]:
+    """A childhood of `steps` steps from a random pose (in place on brain)."""
+    cfg = world.cfg
+    L, life = cfg.learning, cfg.life
+    if pose is None:
+        lo, hi = world.motion.lo, world.motion.hi
+        pose = (rng.uniform(lo, hi), rng.uniform(lo, hi), rng.uniform(-math.pi, math.pi))
+    carry = Carry.start(pose, brain.n_experts)
+    rec = ChildRecord.empty(n_windows(steps, life.window), brain.n_experts)
+    p = ChildParams(L.gamma, L.expert_critic_lr, L.expert_actor_lr, L.expert_noise_child,
+                    L.selector_critic_lr, L.selector_actor_lr_child, L.uniform_mix,
+                    SIGNALS.index(life.childhood_signal), life.window)
+    for t0, u, z in _blocks(rng, steps):
+        kernel.childhood(world.geo, world.motion, brain.Wa, brain.Wc, brain.G, brain.Ws, brain.Vs,
+                         carry.pose, carry.x_prev, carry.y_prev, carry.a_prev, carry.s_prev,
+                         carry.ints, rec.picks, rec.td_sum, rec.r_sum, rec.rho_sum, p, u, z, t0)
+    return rec, carry
+
+
+def adult_params(world: World, k: int, lr_c: float, lr_a: float, sd: float) -> AdultParams:
+    cfg = world.cfg
+    tx, ty = world.tasks[k].target
+    return AdultParams(cfg.learning.gamma, lr_c, lr_a, sd, tx, ty, cfg.arena.target_radius,
+                       cfg.life.trial_timeout, cfg.life.window)
+
+
+def run_subtask(world: World, brain: Brain, k: int, rng: np.random.Generator, steps: int,
+                learn: bool = True, selector: np.ndarray | None = None) -> AdultRecord:
+    """Adult sub-task k with frozen experts. The selector restarts from random weights
+    and learns (eq. 2), or, given `selector` weights, acts without learning."""
+    cfg = world.cfg
+    L = cfg.learning
+    E = brain.n_experts
+    w = L.init_weight
+    Ws = rng.uniform(-w, w, (E, N_INPUTS)) if selector is None else np.array(selector, dtype=float)
+    Vs = rng.uniform(-w, w, N_INPUTS)
+    lr_c, lr_a = (L.selector_critic_lr_adult, L.selector_actor_lr_adult) if learn else (0.0, 0.0)
+    p = adult_params(world, k, lr_c, lr_a, L.expert_noise_adult)
+    start = np.array(world.tasks[k].start, dtype=float)
+    carry = Carry.start(start, E)
+    rec = AdultRecord.empty(n_windows(steps, cfg.life.window), E)
+    for t0, u, z in _blocks(rng, steps):
+        kernel.adulthood(world.geo, world.motion, brain.Wa, Ws, Vs, carry.pose, carry.x_prev,
+                         carry.y_prev, carry.a_prev, carry.s_prev, carry.ints,
+                         rec.rewards, rec.trials, rec.picks, p, start, u, z, t0)
+    return rec
+
+
+def run_flat(world: World, k: int, rng: np.random.Generator, steps: int) -> AdultRecord:
+    """The flat learner on sub-task k, from random weights."""
+    cfg = world.cfg
+    L = cfg.learning
+    w = L.init_weight
+    Wa = rng.uniform(-w, w, (2, N_INPUTS))
+    Wc = rng.uniform(-w, w, N_INPUTS)
+    p = adult_params(world, k, L.flat_critic_lr, L.flat_actor_lr, L.flat_noise)
+    start = np.array(world.tasks[k].start, dtype=float)
+    carry = Carry.start(start, 1)
+    rec = AdultRecord.empty(n_windows(steps, cfg.life.window), 1)
+    for t0, _, z in _blocks(rng, steps):
+        kernel.flat(world.geo, world.motion, Wa, Wc, carry.pose, carry.x_prev, carry.y_prev,
+                    carry.a_prev, carry.ints, rec.rewards, rec.trials, rec.picks, p, start, z, t0)
+    return rec
+
+
+def random_genome(condition: str, cfg: Config, rng: np.random.Generator) -> np.ndarray:
+    """Genes drawn from U[-1, 1] (RECON), as a first GA generation does."""
+    return rng.uniform(-1.0, 1.0, genome_size(condition, cfg.life.n_experts))
+
+
+def live(condition: str, genome: np.ndarray | None, seed: int, cfg: Config) -> LifeResult:
+    """One whole life of `condition` with `genome`, from `seed`; returns its fitness."""
+    if condition not in CONDITIONS:
+        raise ValueError(f"unknown condition {condition!r} (allowed: {', '.join(CONDITIONS)})")
+    world = World.build(cfg)
+    E = cfg.life.n_experts
+    genome = np.zeros(0) if genome is None else np.asarray(genome, dtype=np.float64)
+    if genome.shape != (genome_size(condition, E),):
+        raise ValueError(f"a {condition} genome has {genome_size(condition, E)} genes, "
+                         f"got shape {genome.shape}")
+    s_init, s_child, *s_tasks = np.random.SeedSequence(seed).spawn(2 + N_TASKS)
+    brain = Brain.random(E, cfg.learning.init_weight, np.random.default_rng(s_init))
+    n_actor = E * 2 * N_INPUTS
+    child = None
+    selectors = [None] * N_TASKS
+    if condition == "reinforcers":
+        brain.G[:] = genome.reshape(E, N_INPUTS)
+        child, _ = run_childhood(world, brain, np.random.default_rng(s_child), cfg.life.childhood_steps)
+    elif condition in ("experts", "experts_selector"):
+        brain.Wa[:] = genome[:n_actor].reshape(E, 2, N_INPUTS)
+        if condition == "experts_selector":
+            selectors = list(genome[n_actor:].reshape(N_TASKS, E, N_INPUTS))
+    steps = cfg.life.adult_steps
+    adult = []
+    for k in range(N_TASKS):
+        rng = np.random.default_rng(s_tasks[k])
+        if condition == "flat":
+            adult.append(run_flat(world, k, rng, steps))
+        else:
+            learn = condition != "experts_selector"
+            adult.append(run_subtask(world, brain, k, rng, steps, learn=learn, selector=selectors[k]))
+    perf = np.array([rec.rewards.sum() / (world.rates[k] * steps) for k, rec in enumerate(adult)])
+    return LifeResult(condition, seed, float(perf.mean()), perf, child, adult, brain)

@@ -1,0 +1,94 @@
+"""The scripted oracle: ideal colour followers composed by a view -> expert table.
+
+It proves each sub-task solvable by composing colour-following skills, and its reward
+rate is the normaliser of the performance measure ("normalised number of received
+rewards": rewards in a window / the oracle's rewards in a window of the same length).
+
+A follower of colour c steers, at full speed, towards the centre of one blob of c in
+the camera (the far row when it shows c, else the near row); a left-handed follower
+takes the leftmost blob, a right-handed one the rightmost, which decides its branch at
+a junction. With c out of view it goes straight. The table of a sub-task whose path
+follows colours c1 > c2 > ... picks the follower of the latest colour of the sequence
+that is in view (e.g. B>G>R: red if red is in view, else green if green is, else blue).
+The normaliser is the best, over left- and right-handed variants, of the oracle's
+rewards per step (1 / its trial length): a true upper bound for composed followers.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from .arena import Floor, SubTask, rasterise
+from .body import COLS, Body
+from .config import Config
+
+CODE = {"R": 1, "G": 2, "B": 3}
+
+
+def follow(x: np.ndarray, colour: int, hand: int, gain: float = 1.0) -> tuple[float, float]:
+    """Command (a0, a1) of the ideal follower of `colour`; hand +1 left, -1 right."""
+    for row in (1, 0):
+        cov = np.array([x[3 * (COLS * row + col) + colour - 1] for col in range(COLS)])
+        if cov.sum() > 0:
+            break
+    else:
+        return 1.0, 0.5
+    cols = np.flatnonzero(cov > 0)
+    # split into contiguous blobs; take the leftmost (hand +1) or rightmost (hand -1)
+    blobs = np.split(cols, np.flatnonzero(np.diff(cols) > 1) + 1)
+    blob = blobs[0] if hand > 0 else blobs[-1]
+    centre = float(np.sum(cov[blob] * blob) / np.sum(cov[blob]))
+    offset = (centre - (COLS - 1) / 2) / ((COLS - 1) / 2)  # -1 left edge .. +1 right edge
+    return 1.0, float(np.clip(0.5 - 0.5 * gain * offset, 0.0, 1.0))
+
+
+def table_pick(x: np.ndarray, sequence: str) -> int:
+    """The colour whose follower acts: the latest colour of the sequence that is in view."""
+    colours = [CODE[c] for c in sequence.split(">")]
+    for c in reversed(colours):
+        if any(x[3 * j + c - 1] > 0 for j in range(12)):
+            return c
+    return colours[0]
+
+
+@dataclass(frozen=True)
+class OracleTrial:
+    steps: int | None  # steps from start to target; None if it timed out
+    path: tuple[tuple[float, float], ...]
+    followers: tuple[int, ...]  # colour of the follower acting at each step
+
+
+def trial(cfg: Config, task: SubTask, hand: int, sequence: str | None = None) -> OracleTrial:
+    """One oracle trial of `task` (with another task's table if `sequence` is given)."""
+    body = Body(cfg.arena, cfg.robot, cfg.camera)
+    floor = rasterise(cfg.arena)
+    pose = np.array(task.start, dtype=float)
+    seq = sequence or task.colours
+    path, used = [], []
+    for step in range(1, cfg.life.trial_timeout + 1):
+        x = body.see(pose, floor)
+        c = table_pick(x, seq)
+        a0, a1 = follow(x, c, hand)
+        pose = body.move(pose, a0, a1)
+        path.append((pose[0], pose[1]))
+        used.append(c)
+        if np.hypot(pose[0] - task.target[0], pose[1] - task.target[1]) < cfg.arena.target_radius:
+            return OracleTrial(step, tuple(path), tuple(used))
+    return OracleTrial(None, tuple(path), tuple(used))
+
+
+@lru_cache(maxsize=16)
+def reward_rates(cfg: Config) -> tuple[float, ...]:
+    """Best oracle rewards per step for each sub-task (the performance normaliser)."""
+    rates = []
+    for task in Floor(cfg.arena).subtasks():
+        lengths = [t.steps for h in (1, -1) if (t := trial(cfg, task, h)).steps]
+        if not lengths:
+            raise RuntimeError(f"the oracle cannot solve sub-task {task.name!r}")
+        # the step that sees the target also starts the next trial from the start pose
+        # (reference.adulthood), so a trial of L moves gives a reward every L steps
+        rates.append(1.0 / min(lengths))
+    return tuple(rates)

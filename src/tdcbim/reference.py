@@ -1,0 +1,118 @@
+"""The plain, readable step loops: childhood, adulthood and the flat learner.
+
+This is the model's truth: every line mirrors an equation of actor_critic.py or
+selector.py. The numba kernels in kernel.py compute the same steps, fast; tests run
+both from the same state and random numbers and compare. Random numbers are drawn
+outside (u: a uniform per step for the pick, z: two normals per step for exploration),
+so the two consume the very same stream.
+
+Step t (childhood):  see x_t; learn from the transition (x_{t-1}, a_{t-1}) -> x_t for
+the expert e picked at t-1 (eq. 1) and for the selector (eq. 3); pick e_t from x_t;
+the picked expert acts; the body moves.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import actor_critic as ac
+from . import selector as sel
+from .body import Body, dominant_colour
+from .brain import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRecord
+
+
+def childhood(body: Body, floor, brain: Brain, carry: Carry, rec: ChildRecord,
+              p: ChildParams, u: np.ndarray, z: np.ndarray, t0: int) -> None:
+    """len(u) childhood steps from global step t0; updates brain, carry and rec in place."""
+    E = brain.n_experts
+    per_cell = body.camera.samples**2
+    signal = sel.SIGNALS[p.signal]
+    for i in range(len(u)):
+        w = (t0 + i) // p.window
+        x = body.see(carry.pose, floor)
+        if carry.ints[1]:
+            e = int(carry.ints[0])
+            r = ac.reinforcer_reward(brain.G[e], x)
+            td_e = ac.td_error(r, brain.Wc[e] @ x, brain.Wc[e] @ carry.x_prev, p.gamma)  # eq. 1
+            ac.critic_update(brain.Wc[e], carry.x_prev, td_e, p.lr_ec)
+            ac.actor_update(brain.Wa[e], carry.x_prev, carry.y_prev, carry.a_prev, td_e, p.lr_ea)
+            rho = sel.intrinsic_reward(signal, td_e, r)  # eq. 3: reward = expert's TD error
+            if signal != "random":
+                td = ac.td_error(rho, brain.Vs @ x, brain.Vs @ carry.x_prev, p.gamma)  # eq. 3
+                ac.critic_update(brain.Vs, carry.x_prev, td, p.lr_sc)
+                sel.actor_update(brain.Ws, carry.x_prev, carry.s_prev, e, td, p.lr_sa)
+            rec.td_sum[w, e] += td_e
+            rec.r_sum[w, e] += r
+            rec.rho_sum[w] += rho
+        mix = 1.0 if signal == "random" else p.mix
+        s, prob = sel.probabilities(brain.Ws, x, mix)
+        k = sel.pick(prob, u[i])
+        rec.picks[w, dominant_colour(x, per_cell), k] += 1
+        y, a = ac.act(brain.Wa[k], x, p.sd, z[i])
+        carry.pose[:] = body.move(carry.pose, a[0], a[1])
+        carry.x_prev[:], carry.y_prev[:], carry.a_prev[:], carry.s_prev[:] = x, y, a, s
+        carry.ints[0], carry.ints[1] = k, 1
+
+
+def adulthood(body: Body, floor, brain: Brain, carry: Carry, rec: AdultRecord,
+              p: AdultParams, start: np.ndarray, u: np.ndarray, z: np.ndarray, t0: int) -> None:
+    """len(u) steps of one adult sub-task: frozen experts, selector learning from eq. 2.
+
+    With p.lr_a = p.lr_c = 0 the selector does not learn (the evolved-selector condition).
+    """
+    per_cell = body.camera.samples**2
+    for i in range(len(u)):
+        w = (t0 + i) // p.window
+        x = body.see(carry.pose, floor)
+        if carry.ints[1]:
+            e = int(carry.ints[0])
+            reached = math.hypot(carry.pose[0] - p.tx, carry.pose[1] - p.ty) < p.radius
+            rho = 1.0 if reached else 0.0  # eq. 2: extrinsic reward of the sub-task
+            v_now = 0.0 if reached else brain.Vs @ x  # a reached target ends the trial
+            td = ac.td_error(rho, v_now, brain.Vs @ carry.x_prev, p.gamma)  # eq. 2
+            ac.critic_update(brain.Vs, carry.x_prev, td, p.lr_c)
+            sel.actor_update(brain.Ws, carry.x_prev, carry.s_prev, e, td, p.lr_a)
+            if reached or carry.ints[2] >= p.timeout:
+                rec.rewards[w] += rho
+                rec.trials[w] += 1
+                carry.pose[:] = start
+                carry.ints[1], carry.ints[2] = 0, 0
+                x = body.see(carry.pose, floor)
+        s, prob = sel.probabilities(brain.Ws, x, 0.0)
+        k = sel.pick(prob, u[i])
+        rec.picks[w, dominant_colour(x, per_cell), k] += 1
+        y, a = ac.act(brain.Wa[k], x, p.sd, z[i])
+        carry.pose[:] = body.move(carry.pose, a[0], a[1])
+        carry.x_prev[:], carry.y_prev[:], carry.a_prev[:], carry.s_prev[:] = x, y, a, s
+        carry.ints[0], carry.ints[1] = k, 1
+        carry.ints[2] += 1
+
+
+def flat(body: Body, floor, Wa: np.ndarray, Wc: np.ndarray, carry: Carry, rec: AdultRecord,
+         p: AdultParams, start: np.ndarray, z: np.ndarray, t0: int) -> None:
+    """len(z) steps of the flat learner: one actor-critic learning a sub-task (eqs. 1, 2)."""
+    per_cell = body.camera.samples**2
+    for i in range(len(z)):
+        w = (t0 + i) // p.window
+        x = body.see(carry.pose, floor)
+        if carry.ints[1]:
+            reached = math.hypot(carry.pose[0] - p.tx, carry.pose[1] - p.ty) < p.radius
+            r = 1.0 if reached else 0.0
+            v_now = 0.0 if reached else Wc @ x
+            td = ac.td_error(r, v_now, Wc @ carry.x_prev, p.gamma)
+            ac.critic_update(Wc, carry.x_prev, td, p.lr_c)
+            ac.actor_update(Wa, carry.x_prev, carry.y_prev, carry.a_prev, td, p.lr_a)
+            if reached or carry.ints[2] >= p.timeout:
+                rec.rewards[w] += r
+                rec.trials[w] += 1
+                carry.pose[:] = start
+                carry.ints[1], carry.ints[2] = 0, 0
+                x = body.see(carry.pose, floor)
+        rec.picks[w, dominant_colour(x, per_cell), 0] += 1
+        y, a = ac.act(Wa, x, p.sd, z[i])
+        carry.pose[:] = body.move(carry.pose, a[0], a[1])
+        carry.x_prev[:], carry.y_prev[:], carry.a_prev[:] = x, y, a
+        carry.ints[1] = 1
+        carry.ints[2] += 1

@@ -1,0 +1,63 @@
+"""The selector: an actor-critic that picks, every step, the expert that acts (reference).
+
+    actor     s = sigmoid(W_s x)               one sigmoid unit per expert
+              p = s / sum(s)                   normalised into probabilities (FACT)
+              p <- (1 - m) p + m / E           childhood only: a share m of uniform pick
+                                               (RECON, m = 0.1; stops early lock-in)
+              k ~ p                            a new pick every step
+    critic    V = w_s . x
+    reward    childhood, TD-CB-IM:   rho_t = TD^e_t, the signed TD error of the expert
+                                     it picked at t-1                         (eq. 3)
+              (ablations: |TD^e_t|, the expert's reinforcer reward r^e_t, or a random
+              selector that does not learn)
+              adulthood: rho_t = r^k_t, the extrinsic reward of sub-task k    (eq. 2)
+    TD error  TD_t = (rho_t + gamma V(x_t)) - V(x_{t-1})             (eqs. 2 and 3)
+              a trial that reaches its target ends: TD_t = rho_t - V(x_{t-1})
+    critic    w_s <- w_s + lr_c TD_t x_{t-1}
+    actor     W_s <- W_s + lr_a TD_t ((onehot(k) - s) * s * (1 - s)) x_{t-1}^T
+              raises the picked expert's unit and lowers the others when TD_t > 0, and
+              the reverse when TD_t < 0 (RECON: the target vector is the one-hot pick).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .actor_critic import sigmoid
+
+SIGNALS = ("td", "abs_td", "reward", "random")
+
+
+def probabilities(W: np.ndarray, x: np.ndarray, mix: float) -> tuple[np.ndarray, np.ndarray]:
+    """Sigmoid outputs s and pick probabilities p (with a share `mix` of uniform)."""
+    s = sigmoid(W @ x)
+    p = s / s.sum()
+    return s, (1.0 - mix) * p + mix / len(s)
+
+
+def pick(p: np.ndarray, u: float) -> int:
+    """Roulette-wheel pick of an expert with probabilities p, from a uniform u in [0, 1)."""
+    c = 0.0
+    for k in range(len(p) - 1):
+        c += p[k]
+        if u < c:
+            return k
+    return len(p) - 1
+
+
+def intrinsic_reward(signal: str, td_e: float, r_e: float) -> float:
+    """The selector's childhood reward: eq. 3 (td) or one of the ablations."""
+    if signal == "td":
+        return td_e  # eq. 3: the selector is rewarded by the expert's signed TD error
+    if signal == "abs_td":
+        return abs(td_e)
+    if signal == "reward":
+        return r_e
+    return 0.0
+
+
+def actor_update(W, x_prev, s_prev, k_prev: int, td: float, lr: float) -> None:
+    """Delta rule on the pick: towards one-hot(k) when td > 0, away when td < 0."""
+    target = np.zeros_like(s_prev)
+    target[k_prev] = 1.0
+    W += lr * td * np.outer((target - s_prev) * s_prev * (1.0 - s_prev), x_prev)
