@@ -58,12 +58,15 @@ class Body:
         return np.array([x, y, theta])
 
     def sample_points(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Camera samples in the robot frame: forward (m), left (m), and cell index."""
+        """Camera samples in the robot frame: forward (m), left (m), and cell index.
+
+        Cell by cell (row-major), so the samples of one cell are consecutive.
+        """
         c, S = self.camera.cell, self.camera.samples
         fwd, left, cell = [], [], []
         for row in range(ROWS):
-            for i in range(S):
-                for col in range(COLS):
+            for col in range(COLS):
+                for i in range(S):
                     for j in range(S):
                         fwd.append(self.camera.offset + row * c + (i + 0.5) * c / S)
                         left.append((COLS / 2 - col) * c - (j + 0.5) * c / S)
@@ -83,7 +86,7 @@ class Body:
             colour = floor_colour(floor, wx * scale, wy * scale)
             if colour:
                 counts[3 * k + colour - 1] += 1.0
-        x = counts / self.camera.samples**2
+        x = counts * (1.0 / self.camera.samples**2)
         x[N_PIXELS] = 1.0
         return x
 

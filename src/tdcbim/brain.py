@@ -102,14 +102,22 @@ class AdultRecord:
 
 
 class Geometry(NamedTuple):
-    """Floor raster and camera samples, as plain arrays for the kernels."""
+    """Floor raster and camera samples, as plain arrays for the kernels.
 
-    floor: np.ndarray  # (n, n) uint8 colour indices
+    The kernel looks the floor up in `padded`: the raster with a black border of `pad`
+    pixels, wide enough that no camera sample of a robot inside the walls falls off it,
+    so the lookup needs no bounds check.
+    """
+
+    floor: np.ndarray  # (n, n) uint8 colour indices (row = y, column = x)
     scale: float  # raster pixels per metre
-    fwd: np.ndarray  # (S,) sample forward offsets (m)
+    fwd: np.ndarray  # (S,) sample forward offsets (m), cell by cell
     left: np.ndarray  # (S,) sample left offsets (m)
     cell: np.ndarray  # (S,) int64 camera cell of each sample
     per_cell: int  # samples per cell
+    padded: np.ndarray  # ((n + 2 pad)^2,) uint8, the bordered raster, flattened
+    pad: int  # border width (pixels)
+    stride: int  # n + 2 pad
 
 
 class Motion(NamedTuple):

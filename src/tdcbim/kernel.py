@@ -15,6 +15,7 @@ from numba import njit
 
 N_IN = 37
 N_PIX = 36
+INC = np.array([0, 1, 1 << 8, 1 << 16], dtype=np.int64)  # black, red, green, blue
 
 # ---------------------------------------------------------------- body and camera
 
@@ -30,33 +31,44 @@ def _sigmoid(v):
 
 
 @njit(cache=True)
-def see(geo, pose, x, counts):
-    """Camera inputs from `pose` into x (37,); returns the dominant colour in view."""
-    floor, scale, fwd, left, cell, per_cell = geo
-    n = floor.shape[0]
-    ct = math.cos(pose[2])
-    st = math.sin(pose[2])
-    px = pose[0]
-    py = pose[1]
-    for j in range(N_PIX):
-        counts[j] = 0.0
-    for j in range(fwd.shape[0]):
-        u = (px + fwd[j] * ct - left[j] * st) * scale
-        v = (py + fwd[j] * st + left[j] * ct) * scale
-        if u >= 0.0 and v >= 0.0 and u < n and v < n:
-            colour = floor[int(v), int(u)]
-            if colour != 0:
-                counts[3 * cell[j] + colour - 1] += 1.0
+def see(geo, pose, x):
+    """Camera inputs from `pose` into x (37,); returns the dominant colour in view.
+
+    Samples come cell by cell; one integer per cell counts its red, green and blue
+    samples in bytes 0, 1 and 2 (INC maps a colour index to its increment), so the loop
+    has no data-dependent branch and no scattered store. The bordered raster needs no
+    bounds check.
+    """
+    _, scale, fwd, left, _, per_cell, padded, pad, stride = geo
+    cs = math.cos(pose[2]) * scale
+    ss = math.sin(pose[2]) * scale
+    pu = pose[0] * scale + pad
+    pv = pose[1] * scale + pad
     inv = 1.0 / per_cell
-    tr = 0.0
-    tg = 0.0
-    tb = 0.0
-    for j in range(N_PIX // 3):
-        tr += counts[3 * j]
-        tg += counts[3 * j + 1]
-        tb += counts[3 * j + 2]
-    for j in range(N_PIX):
-        x[j] = counts[j] * inv
+    tr = 0
+    tg = 0
+    tb = 0
+    acc = 0
+    todo = per_cell
+    c = 0
+    for j in range(fwd.shape[0]):
+        u = pu + (fwd[j] * cs - left[j] * ss)
+        v = pv + (fwd[j] * ss + left[j] * cs)
+        acc += INC[padded[int(v) * stride + int(u)]]
+        todo -= 1
+        if todo == 0:  # the cell is complete
+            r = acc & 255
+            g = (acc >> 8) & 255
+            b = acc >> 16
+            tr += r
+            tg += g
+            tb += b
+            x[3 * c] = r * inv
+            x[3 * c + 1] = g * inv
+            x[3 * c + 2] = b * inv
+            c += 1
+            acc = 0
+            todo = per_cell
     x[N_PIX] = 1.0
     best = tr
     dom = 1
@@ -66,7 +78,7 @@ def see(geo, pose, x, counts):
     if tb > best:
         best = tb
         dom = 3
-    return dom if best > 0.0 else 0
+    return dom if best > 0 else 0
 
 
 @njit(cache=True, inline="always")
@@ -87,10 +99,18 @@ def move(mo, pose, a0, a1):
 
 @njit(cache=True, inline="always")
 def _dot(w, x):
-    s = 0.0
-    for j in range(N_IN):
-        s += w[j] * x[j]
-    return s
+    """w . x over the 37 inputs, in four interleaved partial sums (for speed: one long
+    chain of dependent additions would leave the core idle)."""
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    s3 = 0.0
+    for j in range(0, N_IN - 1, 4):
+        s0 += w[j] * x[j]
+        s1 += w[j + 1] * x[j + 1]
+        s2 += w[j + 2] * x[j + 2]
+        s3 += w[j + 3] * x[j + 3]
+    return ((s0 + s1) + (s2 + s3)) + w[N_IN - 1] * x[N_IN - 1]
 
 
 @njit(cache=True, inline="always")
@@ -155,7 +175,6 @@ def childhood(geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, 
     """len(u) childhood steps (reference.childhood)."""
     gamma, lr_ec, lr_ea, sd, lr_sc, lr_sa, mix, signal, window = p
     x = np.empty(N_IN)
-    counts = np.empty(N_PIX)
     y = np.empty(2)
     a = np.empty(2)
     s = np.empty(Ws.shape[0])
@@ -163,7 +182,7 @@ def childhood(geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, 
         mix = 1.0
     for i in range(u.shape[0]):
         w = (t0 + i) // window
-        dom = see(geo, pose, x, counts)
+        dom = see(geo, pose, x)
         if ints[1]:
             e = ints[0]
             r = math.tanh(_dot(G[e], x))
@@ -211,13 +230,12 @@ def adulthood(geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
     """len(u) steps of one adult sub-task (reference.adulthood)."""
     gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window = p
     x = np.empty(N_IN)
-    counts = np.empty(N_PIX)
     y = np.empty(2)
     a = np.empty(2)
     s = np.empty(Ws.shape[0])
     for i in range(u.shape[0]):
         w = (t0 + i) // window
-        dom = see(geo, pose, x, counts)
+        dom = see(geo, pose, x)
         if ints[1]:
             e = ints[0]
             reached = math.hypot(pose[0] - tx, pose[1] - ty) < radius
@@ -234,7 +252,7 @@ def adulthood(geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
                 pose[2] = start[2]
                 ints[1] = 0
                 ints[2] = 0
-                dom = see(geo, pose, x, counts)
+                dom = see(geo, pose, x)
         _selector_outputs(Ws, x, s)
         k = _pick(s, 0.0, u[i])
         picks[w, dom, k] += 1.0
@@ -259,12 +277,11 @@ def flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, p
     """len(z) steps of the flat learner on one sub-task (reference.flat)."""
     gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window = p
     x = np.empty(N_IN)
-    counts = np.empty(N_PIX)
     y = np.empty(2)
     a = np.empty(2)
     for i in range(z.shape[0]):
         w = (t0 + i) // window
-        dom = see(geo, pose, x, counts)
+        dom = see(geo, pose, x)
         if ints[1]:
             reached = math.hypot(pose[0] - tx, pose[1] - ty) < radius
             r = 1.0 if reached else 0.0
@@ -280,7 +297,7 @@ def flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, p
                 pose[2] = start[2]
                 ints[1] = 0
                 ints[2] = 0
-                dom = see(geo, pose, x, counts)
+                dom = see(geo, pose, x)
         picks[w, dom, 0] += 1.0
         _act(Wa, x, sd, z[i, 0], z[i, 1], y, a)
         move(mo, pose, a[0], a[1])

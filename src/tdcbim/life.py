@@ -58,7 +58,12 @@ class World:
         body = Body(cfg.arena, cfg.robot, cfg.camera)
         fwd, left, cell = body.sample_points()
         floor = rasterise(cfg.arena)
-        geo = Geometry(floor, cfg.arena.raster / cfg.arena.side, fwd, left, cell, cfg.camera.samples**2)
+        scale = cfg.arena.raster / cfg.arena.side
+        reach = float(np.max(np.hypot(fwd, left)))  # farthest sample from the robot centre (m)
+        pad = int(np.ceil(max(0.0, reach - cfg.arena.wall_margin) * scale)) + 2
+        padded = np.pad(floor, pad).ravel()
+        geo = Geometry(floor, scale, fwd, left, cell, cfg.camera.samples**2, padded, pad,
+                       floor.shape[0] + 2 * pad)
         m = cfg.arena.wall_margin
         motion = Motion(cfg.robot.max_translation, cfg.robot.speed_floor, body.max_rotation,
                         m, cfg.arena.side - m)

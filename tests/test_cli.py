@@ -1,0 +1,73 @@
+"""The command line: one JSON line from `life`, clear one-line errors with exit 2."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "tdcbim", *args], capture_output=True, text=True)
+
+
+def test_life_prints_one_json_line(tmp_path):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("life: {childhood_steps: 2000, adult_steps: 1000}\n")
+    out = run("life", "--condition", "reinforcers", "--seed", "4", "--config", str(cfg), "--json")
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.strip().splitlines()
+    assert len(lines) == 1
+    data = json.loads(lines[0])
+    assert data["condition"] == "reinforcers" and data["seed"] == 4
+    assert len(data["performance"]) == 6
+    assert data["fitness"] == pytest.approx(sum(data["performance"]) / 6)
+    again = json.loads(run("life", "--condition", "reinforcers", "--seed", "4", "--config", str(cfg),
+                           "--json").stdout)
+    assert again["fitness"] == data["fitness"]
+
+
+def test_genome_file_is_used(tmp_path):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("life: {adult_steps: 500}\n")
+    genome = tmp_path / "g.json"
+    genome.write_text(json.dumps([0.0] * 222))
+    out = run("life", "--condition", "experts", "--seed", "1", "--config", str(cfg),
+              "--genome", str(genome), "--json")
+    assert out.returncode == 0, out.stderr
+    genome.write_text(json.dumps([0.0] * 5))
+    out = run("life", "--condition", "experts", "--seed", "1", "--genome", str(genome))
+    assert out.returncode == 2 and "--genome: a experts genome has 222 genes" in out.stderr
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["life", "--condition", "bogus", "--seed", "1"], "--condition: invalid choice"),
+    (["life", "--condition", "flat", "--seed", "-1"], "--seed must be a non-negative integer"),
+    (["life", "--condition", "flat", "--seed", "1.5"], "--seed must be a non-negative integer"),
+    (["life", "--condition", "flat", "--seed", "1", "--config", "missing.yaml"], "no such file"),
+    (["bench", "--steps", "0"], "--steps must be a positive integer"),
+    (["life", "--seed", "1"], "--condition"),
+])
+def test_bad_arguments_give_one_line_and_exit_2(args, needle):
+    out = run(*args)
+    assert out.returncode == 2
+    assert needle in out.stderr
+    assert "Traceback" not in out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1
+
+
+def test_bad_config_value_names_the_key(tmp_path):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("learning: {gamma: 2}\n")
+    out = run("life", "--condition", "flat", "--seed", "1", "--config", str(cfg))
+    assert out.returncode == 2
+    assert "learning.gamma: 2.0 is outside the allowed range [0.0, 0.999]" in out.stderr
+    assert "Traceback" not in out.stderr
+
+
+def test_bench_json_has_the_promised_keys():
+    out = run("bench", "--json", "--steps", "20000", "--reference-steps", "200")
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert {"kernel_steps_per_s", "reference_steps_per_s", "ratio", "workload"} <= set(data)
+    assert data["kernel_steps_per_s"] > data["reference_steps_per_s"]

@@ -1,0 +1,66 @@
+"""Config: defaults, validation messages that name the key, schema from the same fields."""
+
+import jsonschema
+import pytest
+
+from tdcbim.config import Config, ConfigError, recon_table, schema
+
+
+def test_defaults_are_the_documented_starting_values():
+    c = Config()
+    assert (c.life.n_experts, c.learning.gamma, c.life.childhood_steps) == (3, 0.95, 200_000)
+    assert c.learning.uniform_mix == 0.1 and c.learning.expert_noise_adult == 0.0
+
+
+@pytest.mark.parametrize("data, message", [
+    ({"life": {"adult_step": 5}}, "life.adult_step: unknown key"),
+    ({"lif": {}}, "lif: unknown key"),
+    ({"life": {"adult_steps": -3}}, "life.adult_steps: -3 is outside the allowed range [1, "),
+    ({"life": {"adult_steps": 2.5}}, "life.adult_steps: expected an integer"),
+    ({"learning": {"gamma": "high"}}, "learning.gamma: expected a number in [0.0, 0.999]"),
+    ({"learning": {"gamma": 1.5}}, "learning.gamma: 1.5 is outside"),
+    ({"life": {"childhood_signal": "fun"}}, "life.childhood_signal: expected one of td, abs_td"),
+    ({"life": 3}, "life: expected a mapping"),
+])
+def test_bad_values_name_the_key_and_range(data, message):
+    with pytest.raises(ConfigError) as err:
+        Config.from_dict(data)
+    assert message in str(err.value)
+
+
+def test_partial_config_keeps_other_defaults():
+    c = Config.from_dict({"life": {"adult_steps": 100}})
+    assert c.life.adult_steps == 100 and c.life.childhood_steps == 200_000
+
+
+def test_missing_file_and_bad_yaml(tmp_path):
+    with pytest.raises(ConfigError, match="not found"):
+        Config.from_file(tmp_path / "nope.yaml")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("life: [1, 2\n")
+    with pytest.raises(ConfigError, match="not valid YAML"):
+        Config.from_file(bad)
+
+
+def test_schema_accepts_defaults_and_refuses_what_from_dict_refuses():
+    s = schema()
+    jsonschema.validate(Config().to_dict(), s)
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate({"life": {"adult_steps": 0}}, s)
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate({"lif": {}}, s)
+
+
+def test_every_field_is_tagged_and_documented():
+    rows = recon_table()
+    assert len(rows) > 30
+    for key, _, tag, doc in rows:
+        assert tag in ("FACT", "RECON") and doc, key
+
+
+def test_config_is_frozen_and_hashable():
+    c = Config()
+    with pytest.raises(AttributeError):
+        c.life.n_experts = 4
+    assert hash(c) == hash(Config())
+    assert c.replace(life__n_experts=2).life.n_experts == 2

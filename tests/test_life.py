@@ -1,0 +1,80 @@
+"""One life: fitness in range, seeding, determinism, genome checks, memory."""
+
+import resource
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from tdcbim.config import Config
+from tdcbim.life import CONDITIONS, genome_size, live, random_genome
+
+SMALL = Config().replace(life__childhood_steps=20_000, life__adult_steps=5_000)
+
+
+@pytest.fixture(scope="module")
+def genomes():
+    rng = np.random.default_rng(0)
+    return {c: (random_genome(c, SMALL, rng) if c != "flat" else None) for c in CONDITIONS}
+
+
+@pytest.mark.parametrize("condition", CONDITIONS)
+def test_same_seed_same_life(condition, genomes):
+    """The same seed gives bit-identical fitness and records; another seed differs."""
+    a = live(condition, genomes[condition], 5, SMALL)
+    b = live(condition, genomes[condition], 5, SMALL)
+    c = live(condition, genomes[condition], 6, SMALL)
+    assert a.fitness == b.fitness
+    for ra, rb in zip(a.adult, b.adult):
+        np.testing.assert_array_equal(ra.picks, rb.picks)
+        np.testing.assert_array_equal(ra.rewards, rb.rewards)
+    assert not all(np.array_equal(ra.picks, rc.picks) for ra, rc in zip(a.adult, c.adult))
+    if a.child is not None:
+        np.testing.assert_array_equal(a.child.picks, b.child.picks)
+        np.testing.assert_array_equal(a.child.td_sum, b.child.td_sum)
+
+
+@pytest.mark.parametrize("condition", CONDITIONS)
+def test_life_records_add_up(condition, genomes):
+    """Fitness is the mean of six normalised performances, each >= 0; every step is
+    recorded once; the childhood lasts its configured length."""
+    r = live(condition, genomes[condition], 1, SMALL)
+    assert r.performance.shape == (6,) and (r.performance >= 0).all()
+    assert r.fitness == pytest.approx(r.performance.mean())
+    for rec in r.adult:
+        assert rec.picks.sum() == SMALL.life.adult_steps
+        assert rec.rewards.sum() <= rec.trials.sum()
+    if condition == "reinforcers":
+        assert r.child.picks.sum() == SMALL.life.childhood_steps
+    else:
+        assert r.child is None
+
+
+def test_wrong_genome_size_is_refused():
+    with pytest.raises(ValueError, match="genome has 111 genes"):
+        live("reinforcers", np.zeros(5), 0, SMALL)
+    with pytest.raises(ValueError, match="unknown condition"):
+        live("nope", None, 0, SMALL)
+
+
+def test_genome_sizes():
+    """E = 3: 3 x 37 reinforcer genes; 3 x 2 x 37 actor genes; + 6 x 3 x 37 selector genes."""
+    assert genome_size("reinforcers", 3) == 111
+    assert genome_size("experts", 3) == 222
+    assert genome_size("experts_selector", 3) == 222 + 666
+
+
+def test_one_life_stays_under_200_mb(tmp_path):
+    """A whole default reinforcers life in a fresh process peaks under 200 MB RSS."""
+    code = (
+        "import resource, numpy as np\n"
+        "from tdcbim.config import Config\n"
+        "from tdcbim.life import live, random_genome\n"
+        "cfg = Config()\n"
+        "live('reinforcers', random_genome('reinforcers', cfg, np.random.default_rng(0)), 0, cfg)\n"
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    peak_mb = int(out.stdout.split()[-1]) / 1024
+    assert peak_mb < 200, f"peak RSS {peak_mb:.0f} MB"
