@@ -64,3 +64,12 @@ def test_config_is_frozen_and_hashable():
         c.life.n_experts = 4
     assert hash(c) == hash(Config())
     assert c.replace(life__n_experts=2).life.n_experts == 2
+
+
+def test_docs_list_every_config_value():
+    """docs/model.md lists every config key with its default and tag."""
+    from pathlib import Path
+
+    text = (Path(__file__).parents[1] / "docs" / "model.md").read_text()
+    for key, default, tag, _ in recon_table():
+        assert f"| `{key}` | {default} | {tag} |" in text, key

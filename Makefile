@@ -1,0 +1,28 @@
+# Two commands do everything on a fresh machine (Python 3.11 on PATH):
+#   make run    set up .venv from environment.lock and run one default life
+#   make test   set up .venv from environment.lock and run the test suite
+PYTHON ?= python3.11
+VENV   := .venv
+BIN    := $(VENV)/bin
+
+.PHONY: run test bench setup clean
+
+$(BIN)/tdcbim: environment.lock pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --require-hashes -r environment.lock
+	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
+	touch $@
+
+setup: $(BIN)/tdcbim
+
+run: setup
+	$(BIN)/tdcbim life --condition reinforcers --seed 0
+
+test: setup
+	$(BIN)/python -m pytest -q
+
+bench: setup
+	$(BIN)/tdcbim bench --json
+
+clean:
+	rm -rf $(VENV) .pytest_cache
