@@ -166,6 +166,27 @@ def _selector_outputs(Ws, x, s):
         s[k] = _sigmoid(_dot(Ws[k], x))
 
 
+@njit(cache=True, inline="always")
+def _remember(x, y, a, x_prev, y_prev, a_prev):
+    """Keep this step's inputs, actor outputs and command for the next step's update."""
+    for j in range(N_IN):
+        x_prev[j] = x[j]
+    y_prev[0] = y[0]
+    y_prev[1] = y[1]
+    a_prev[0] = a[0]
+    a_prev[1] = a[1]
+
+
+@njit(cache=True, inline="always")
+def _restart(pose, start, ints):
+    """Back to the sub-task's start; the next step has no previous state to learn from."""
+    pose[0] = start[0]
+    pose[1] = start[1]
+    pose[2] = start[2]
+    ints[1] = 0
+    ints[2] = 0
+
+
 # ---------------------------------------------------------------- childhood
 
 
@@ -209,12 +230,7 @@ def childhood(geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, 
         picks[w, dom, k] += 1.0
         _act(Wa[k], x, sd, z[i, 0], z[i, 1], y, a)
         move(mo, pose, a[0], a[1])
-        for j in range(N_IN):
-            x_prev[j] = x[j]
-        y_prev[0] = y[0]
-        y_prev[1] = y[1]
-        a_prev[0] = a[0]
-        a_prev[1] = a[1]
+        _remember(x, y, a, x_prev, y_prev, a_prev)
         for k2 in range(s.shape[0]):
             s_prev[k2] = s[k2]
         ints[0] = k
@@ -247,23 +263,14 @@ def adulthood(geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
             if reached or ints[2] >= timeout:
                 rewards[w] += rho
                 trials[w] += 1.0
-                pose[0] = start[0]
-                pose[1] = start[1]
-                pose[2] = start[2]
-                ints[1] = 0
-                ints[2] = 0
+                _restart(pose, start, ints)
                 dom = see(geo, pose, x)
         _selector_outputs(Ws, x, s)
         k = _pick(s, 0.0, u[i])
         picks[w, dom, k] += 1.0
         _act(Wa[k], x, sd, z[i, 0], z[i, 1], y, a)
         move(mo, pose, a[0], a[1])
-        for j in range(N_IN):
-            x_prev[j] = x[j]
-        y_prev[0] = y[0]
-        y_prev[1] = y[1]
-        a_prev[0] = a[0]
-        a_prev[1] = a[1]
+        _remember(x, y, a, x_prev, y_prev, a_prev)
         for k2 in range(s.shape[0]):
             s_prev[k2] = s[k2]
         ints[0] = k
@@ -292,20 +299,11 @@ def flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, p
             if reached or ints[2] >= timeout:
                 rewards[w] += r
                 trials[w] += 1.0
-                pose[0] = start[0]
-                pose[1] = start[1]
-                pose[2] = start[2]
-                ints[1] = 0
-                ints[2] = 0
+                _restart(pose, start, ints)
                 dom = see(geo, pose, x)
         picks[w, dom, 0] += 1.0
         _act(Wa, x, sd, z[i, 0], z[i, 1], y, a)
         move(mo, pose, a[0], a[1])
-        for j in range(N_IN):
-            x_prev[j] = x[j]
-        y_prev[0] = y[0]
-        y_prev[1] = y[1]
-        a_prev[0] = a[0]
-        a_prev[1] = a[1]
+        _remember(x, y, a, x_prev, y_prev, a_prev)
         ints[1] = 1
         ints[2] += 1
