@@ -1,6 +1,5 @@
 """One life: fitness in range, seeding, determinism, genome checks, memory."""
 
-import resource
 import subprocess
 import sys
 

@@ -6,7 +6,7 @@ exactly these arrays, so a test can run one, then the other, from the same state
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np

@@ -26,7 +26,6 @@ from .brain import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRec
 def childhood(body: Body, floor, brain: Brain, carry: Carry, rec: ChildRecord,
               p: ChildParams, u: np.ndarray, z: np.ndarray, t0: int) -> None:
     """len(u) childhood steps from global step t0; updates brain, carry and rec in place."""
-    E = brain.n_experts
     per_cell = body.camera.samples**2
     signal = sel.SIGNALS[p.signal]
     for i in range(len(u)):
