@@ -1,7 +1,7 @@
 """The `tdcbim` command line: every job of the workflow also runs by hand.
 
     tdcbim life  --condition C --seed S [--config FILE] [--genome FILE] [--json]
-    tdcbim bench [--json] [--steps N]
+    tdcbim bench [--json] [--steps N] [--reference-steps N]
     tdcbim oracle [--config FILE]
     tdcbim schema
 Bad arguments end with one line on stderr naming the argument, and exit status 2.

@@ -99,18 +99,10 @@ def move(mo, pose, a0, a1):
 
 @njit(cache=True, inline="always")
 def _dot(w, x):
-    """w . x over the 37 inputs, in four interleaved partial sums (for speed: one long
-    chain of dependent additions would leave the core idle)."""
-    s0 = 0.0
-    s1 = 0.0
-    s2 = 0.0
-    s3 = 0.0
-    for j in range(0, N_IN - 1, 4):
-        s0 += w[j] * x[j]
-        s1 += w[j + 1] * x[j + 1]
-        s2 += w[j + 2] * x[j + 2]
-        s3 += w[j + 3] * x[j + 3]
-    return ((s0 + s1) + (s2 + s3)) + w[N_IN - 1] * x[N_IN - 1]
+    s = 0.0
+    for j in range(N_IN):
+        s += w[j] * x[j]
+    return s
 
 
 @njit(cache=True, inline="always")
