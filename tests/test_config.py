@@ -55,7 +55,7 @@ def test_every_field_is_tagged_and_documented():
     rows = recon_table()
     assert len(rows) > 30
     for key, _, tag, doc in rows:
-        assert tag in ("FACT", "RECON") and doc, key
+        assert tag in ("FACT", "RECON", "RUN") and doc, key
 
 
 def test_config_is_frozen_and_hashable():

@@ -29,6 +29,8 @@ def _f(default, doc: str, tag: str, lo=None, hi=None, choices=None):
 
 @dataclass(frozen=True)
 class ArenaConfig:
+    """The walled square arena and its floor (see arena.py)."""
+
     side: float = _f(1.0, "side of the square arena (m)", "RECON", 0.2, 10.0)
     wall_margin: float = _f(0.02, "closest the robot centre gets to a wall (m)", "RECON", 0.0, 0.2)
     hex_side: float = _f(0.14, "side of each hexagon of the floor flower (m)", "RECON", 0.02, 0.3)
@@ -39,6 +41,8 @@ class ArenaConfig:
 
 @dataclass(frozen=True)
 class RobotConfig:
+    """Kinematics of the two-wheel robot."""
+
     max_translation: float = _f(0.01, "translation at a0 = 1 (m per step)", "RECON", 1e-4, 0.1)
     speed_floor: float = _f(0.5, "translation at a0 = 0, as a fraction of the maximum", "RECON", 0.0, 1.0)
     max_rotation_deg: float = _f(30.0, "rotation at a1 = 0 or 1 (degrees per step)", "RECON", 1.0, 180.0)
@@ -46,6 +50,8 @@ class RobotConfig:
 
 @dataclass(frozen=True)
 class CameraConfig:
+    """The 2 x 6 floor camera."""
+
     cell: float = _f(0.02, "side of one of the 2 x 6 camera cells (m)", "RECON", 0.002, 0.1)
     offset: float = _f(0.02, "distance from robot centre to the near row (m)", "RECON", 0.0, 0.2)
     samples: int = _f(3, "floor samples per cell side (samples x samples per cell)", "RECON", 1, 8)
@@ -53,6 +59,8 @@ class CameraConfig:
 
 @dataclass(frozen=True)
 class LearningConfig:
+    """Learning rates, noise and discount of the experts, the selector and the flat learner."""
+
     gamma: float = _f(0.95, "discount factor of every critic", "RECON", 0.0, 0.999)
     expert_critic_lr: float = _f(0.02, "expert critic learning rate", "RECON", 0.0, 10.0)
     expert_actor_lr: float = _f(0.02, "expert actor learning rate", "RECON", 0.0, 10.0)
@@ -71,6 +79,8 @@ class LearningConfig:
 
 @dataclass(frozen=True)
 class LifeConfig:
+    """One life: childhood, adult sub-tasks, records."""
+
     n_experts: int = _f(3, "number of experts (the paper uses 3)", "FACT", 1, 32)
     childhood_steps: int = _f(200_000, "length of childhood (steps)", "RECON", 0, 100_000_000)
     adult_steps: int = _f(20_000, "steps of adult learning per sub-task", "RECON", 1, 100_000_000)
@@ -82,12 +92,48 @@ class LifeConfig:
 
 
 @dataclass(frozen=True)
+class EvolutionConfig:
+    """The genetic algorithm (one run)."""
+
+    generations: int = _f(100, "generations of one GA run", "FACT", 1, 100_000)
+    population: int = _f(20, "individuals per generation", "RECON", 2, 10_000)
+    parents: int = _f(5, "best individuals that each get population / parents offspring", "RECON", 1, 10_000)
+    elites: int = _f(1, "of those offspring, unmutated copies of the best parents", "RECON", 0, 10_000)
+    mutation_rate: float = _f(0.1, "probability that a gene of an offspring is mutated", "RECON", 0.0, 1.0)
+    mutation_sd: float = _f(1.0, "sd of the Gaussian added to a mutated gene", "RECON", 0.0, 100.0)
+    gene_range: float = _f(1.0, "genes of the first generation are drawn from U[-g, g]", "RECON", 0.0, 100.0)
+    childhood_seeds: int = _f(2, "lives (childhood seeds) averaged into a reinforcers fitness", "RECON", 1, 100)
+    reevaluations: int = _f(10, "fresh-seed lives re-evaluating the final elite of a run", "RECON", 1, 10_000)
+
+
+@dataclass(frozen=True)
+class ExperimentConfig:
+    """The experiment as a whole: root seed and number of GA runs."""
+
+    seed: int = _f(2007, "root seed of the whole experiment", "RUN", 0, 2**63 - 1)
+    runs: int = _f(10, "GA runs per condition", "FACT", 1, 10_000)
+
+
+@dataclass(frozen=True)
 class Config:
+    """The whole configuration: model, one life, evolution and experiment."""
+
     arena: ArenaConfig = field(default_factory=ArenaConfig)
     robot: RobotConfig = field(default_factory=RobotConfig)
     camera: CameraConfig = field(default_factory=CameraConfig)
     learning: LearningConfig = field(default_factory=LearningConfig)
     life: LifeConfig = field(default_factory=LifeConfig)
+    evolution: EvolutionConfig = field(default_factory=EvolutionConfig)
+    experiment: ExperimentConfig = field(default_factory=ExperimentConfig)
+
+    def __post_init__(self):
+        ev = self.evolution
+        if ev.population % ev.parents:
+            raise ConfigError(f"evolution.parents: {ev.parents} must divide evolution.population "
+                              f"({ev.population}) so that every parent gets the same number of offspring")
+        if ev.elites > ev.parents:
+            raise ConfigError(f"evolution.elites: {ev.elites} is more than evolution.parents "
+                              f"({ev.parents}); allowed: 0 to {ev.parents}")
 
     @classmethod
     def from_dict(cls, data: dict[str, Any] | None) -> "Config":
@@ -176,6 +222,7 @@ def schema(cls=Config) -> dict[str, Any]:
         typ = hints[f.name]
         if dataclasses.is_dataclass(typ):
             sub = schema(typ)
+            sub["description"] = typ.__doc__.strip()
             sub["default"] = {}
             props[f.name] = sub
             continue
@@ -193,6 +240,17 @@ def schema(cls=Config) -> dict[str, Any]:
             entry["enum"] = list(m["choices"])
         props[f.name] = entry
     return {"type": "object", "additionalProperties": False, "properties": props}
+
+
+def schema_yaml() -> str:
+    """The workflow's config schema (workflow/schemas/config.schema.yaml), as YAML text."""
+    import yaml
+
+    doc = {"$schema": "https://json-schema.org/draft/2020-12/schema",
+           "description": "tdcbim workflow config; generated by `tdcbim schema --yaml` from "
+                          "src/tdcbim/config.py (do not edit by hand: a test checks it)",
+           **schema()}
+    return yaml.safe_dump(doc, sort_keys=False, width=100)
 
 
 def recon_table(cls=Config, prefix: str = "") -> list[tuple[str, Any, str, str]]:
