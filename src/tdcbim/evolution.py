@@ -1,0 +1,110 @@
+"""The genetic algorithm that evolves one condition's genomes (SPEC: RECON values).
+
+One run: a population of `population` genomes, genes drawn from U[-g, g]. Each
+generation every individual lives once (a `reinforcers` individual lives
+`childhood_seeds` times and its fitness is the mean, as childhood makes it noisy), on
+seeds of its own. The `parents` best (ties: lower index first) each get
+population / parents offspring; every gene of an offspring is mutated with probability
+`mutation_rate` by adding N(0, mutation_sd); the first `elites` offspring of the best
+parents are unmutated copies instead. No crossover. After the last generation the best
+individual of that generation is re-evaluated on `reevaluations` fresh seeds.
+
+Seeds: every random number of a run comes from SeedSequence(experiment.seed) with a
+spawn key naming what it is for, so any one life can be re-run by hand from its logged
+seed (`tdcbim life --seed S --genome G`), and a run resumed after an interruption draws
+exactly what an uninterrupted run draws:
+    (condition, run, generation, 0)                    mutation (generation 0: the genes)
+    (condition, run, generation, 1, individual, rep)   the seed of a life
+    (condition, run, generations, 2, rep)              the seed of a re-evaluation life
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .config import Config
+from .life import CONDITIONS, genome_size, live
+
+EVOLVED = ("reinforcers", "experts", "experts_selector")
+MUTATION, LIFE, REEVALUATION = 0, 1, 2
+
+
+def _stream(cfg: Config, condition: str, run: int, *key: int) -> np.random.SeedSequence:
+    return np.random.SeedSequence(cfg.experiment.seed, spawn_key=(CONDITIONS.index(condition), run, *key))
+
+
+def life_seed(cfg: Config, condition: str, run: int, *key: int) -> int:
+    """A 63-bit integer seed for one life, as `tdcbim life --seed` takes it."""
+    return int(_stream(cfg, condition, run, *key).generate_state(1, np.uint64)[0] >> np.uint64(1))
+
+
+def lives_per_individual(cfg: Config, condition: str) -> int:
+    return cfg.evolution.childhood_seeds if condition == "reinforcers" else 1
+
+
+def life_steps(cfg: Config, condition: str) -> int:
+    """Agent steps of one life (for progress and speed reports)."""
+    child = cfg.life.childhood_steps if condition == "reinforcers" else 0
+    return child + 6 * cfg.life.adult_steps
+
+
+def run_steps(cfg: Config, condition: str) -> int:
+    """Agent steps of one whole GA run, re-evaluation included."""
+    ev = cfg.evolution
+    lives = ev.generations * ev.population * lives_per_individual(cfg, condition) + ev.reevaluations
+    return lives * life_steps(cfg, condition)
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    fitness: float
+    performance: np.ndarray  # (6,) mean over the lives
+    seeds: tuple[int, ...]
+
+
+def evaluate(cfg: Config, condition: str, genome: np.ndarray, seeds) -> Evaluation:
+    """Mean fitness and per-sub-task performance of `genome` over lives with `seeds`."""
+    results = [live(condition, genome, s, cfg) for s in seeds]
+    perf = np.mean([r.performance for r in results], axis=0)
+    return Evaluation(float(np.mean([r.fitness for r in results])), perf, tuple(seeds))
+
+
+def first_generation(cfg: Config, condition: str, run: int) -> np.ndarray:
+    ev = cfg.evolution
+    rng = np.random.default_rng(_stream(cfg, condition, run, 0, MUTATION))
+    n = genome_size(condition, cfg.life.n_experts)
+    return rng.uniform(-ev.gene_range, ev.gene_range, (ev.population, n))
+
+
+def rank(fitness: np.ndarray) -> np.ndarray:
+    """Individuals from best to worst; ties keep the lower index first."""
+    return np.argsort(-np.asarray(fitness), kind="stable")
+
+
+def next_generation(cfg: Config, condition: str, run: int, generation: int,
+                    population: np.ndarray, fitness: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The offspring of generation `generation` and, for each, the index of its parent."""
+    ev = cfg.evolution
+    rng = np.random.default_rng(_stream(cfg, condition, run, generation + 1, MUTATION))
+    parents = rank(fitness)[: ev.parents]
+    parent_of = np.repeat(parents, ev.population // ev.parents)
+    children = population[parent_of].copy()
+    mutate = rng.random(children.shape) < ev.mutation_rate
+    children += mutate * rng.normal(0.0, ev.mutation_sd, children.shape)
+    elite_slots = np.arange(ev.population) % (ev.population // ev.parents) == 0
+    keep = np.flatnonzero(elite_slots)[: ev.elites]  # first child of each of the best parents
+    children[keep] = population[parent_of[keep]]
+    return children, parent_of
+
+
+def generation_seeds(cfg: Config, condition: str, run: int, generation: int) -> list[list[int]]:
+    n = lives_per_individual(cfg, condition)
+    return [[life_seed(cfg, condition, run, generation, LIFE, i, rep) for rep in range(n)]
+            for i in range(cfg.evolution.population)]
+
+
+def reevaluation_seeds(cfg: Config, condition: str, run: int) -> list[int]:
+    g = cfg.evolution.generations
+    return [life_seed(cfg, condition, run, g, REEVALUATION, rep) for rep in range(cfg.evolution.reevaluations)]

@@ -1,0 +1,178 @@
+"""MCAP logs: what every job writes, and the only thing tables are built from.
+
+A log is an MCAP file (zstd-compressed chunks, full index, CRCs) whose channels carry
+JSON messages, each channel with a JSON Schema. Log times come from the simulation
+(e.g. one second per GA generation), never from the wall clock, so the same seed gives
+a byte-identical file. A log is written under a temporary name and renamed when complete
+(see files.py). Each log holds the run's config as an attachment (`config.yaml`) and a
+metadata record `run` (seed, versions, git revision).
+
+Channels so far (schema name: fields):
+    /evolution/generation    tdcbim.Generation: condition, run, generation, and per
+                             individual: fitness, performance (6), seeds, parent
+    /evolution/best          tdcbim.BestGenome: generation, individual, fitness, genome
+    /evolution/reevaluation  tdcbim.Reevaluation: the final elite's lives on fresh seeds
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+import subprocess
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Iterator
+
+from .files import OutputError, atomic_path
+
+SECOND = 1_000_000_000  # ns
+PROFILE = "tdcbim"
+
+_num = {"type": "number"}
+_ints = {"type": "array", "items": {"type": "integer"}}
+_nums = {"type": "array", "items": _num}
+
+_perf6 = {"type": "array", "items": {**_nums, "minItems": 6, "maxItems": 6}}
+
+
+def _record(title: str, description: str, **props) -> dict[str, Any]:
+    """A JSON Schema object whose every property is required and no other is allowed."""
+    return {"title": title, "description": description, "type": "object", "properties": props,
+            "required": list(props), "additionalProperties": False}
+
+
+SCHEMAS: dict[str, dict[str, Any]] = {s["title"]: s for s in (
+    _record("tdcbim.Generation", "One GA generation: every individual's fitness and per-sub-task performance",
+            condition={"type": "string"}, run={"type": "integer"}, generation={"type": "integer"},
+            fitness=_nums, performance={"type": "array", "items": _perf6},
+            seeds={"type": "array", "items": _ints},
+            parent={**_ints, "description": "index of the parent in the previous generation; -1 in the first"}),
+    _record("tdcbim.BestGenome", "The best individual of a generation and its genes",
+            generation={"type": "integer"}, individual={"type": "integer"}, fitness=_num, genome=_nums),
+    _record("tdcbim.Reevaluation", "The final elite re-evaluated on fresh seeds, one life each",
+            generation={"type": "integer"}, individual={"type": "integer"}, fitness=_nums,
+            performance={"type": "array", "items": _perf6}, seeds=_ints, genome=_nums),
+)}
+
+TOPICS = {
+    "/evolution/generation": "tdcbim.Generation",
+    "/evolution/best": "tdcbim.BestGenome",
+    "/evolution/reevaluation": "tdcbim.Reevaluation",
+}
+
+
+class LogError(ValueError):
+    """A log that cannot be read or is not what it should be; the message names the file."""
+
+
+def encode(payload: dict[str, Any]) -> bytes:
+    """Compact JSON; floats keep their exact value (repr), NaN and inf are refused."""
+    return json.dumps(payload, separators=(",", ":"), allow_nan=False).encode()
+
+
+def provenance(seed: int) -> dict[str, str]:
+    """The `run` metadata: seed, versions and git revision (no clock, no host)."""
+    import mcap
+    import numba
+    import numpy
+
+    from . import __version__
+
+    here = Path(__file__).resolve().parent
+    try:
+        rev = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True,
+                             text=True, timeout=10).stdout.strip() or "unknown"
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=here,
+                               capture_output=True, text=True, timeout=10).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        rev, dirty = "unknown", ""
+    return {"seed": str(seed), "tdcbim": __version__, "git_revision": rev + ("+dirty" if dirty else ""),
+            "python": platform.python_version(), "numpy": numpy.__version__, "numba": numba.__version__,
+            "mcap": mcap.__version__ if hasattr(mcap, "__version__") else "unknown"}
+
+
+@dataclass
+class Message:
+    topic: str
+    log_time: int  # ns
+    payload: dict[str, Any]
+
+
+def write_log(path: str | Path, messages: list[Message], metadata: dict[str, dict[str, str]],
+              attachments: dict[str, tuple[str, bytes]]) -> None:
+    """Write a complete log atomically. `attachments`: name -> (media type, bytes)."""
+    from mcap.writer import CompressionType, Writer
+
+    with atomic_path(path) as tmp, open(tmp, "wb") as fh:
+        w = Writer(fh, compression=CompressionType.ZSTD, enable_data_crcs=True)
+        w.start(profile=PROFILE)
+        schema_ids = {name: w.register_schema(name, "jsonschema", json.dumps(s, sort_keys=True).encode())
+                      for name, s in SCHEMAS.items()}
+        channels: dict[str, int] = {}
+        for m in messages:
+            if m.topic not in channels:
+                channels[m.topic] = w.register_channel(m.topic, "json", schema_ids[TOPICS[m.topic]])
+            w.add_message(channels[m.topic], log_time=m.log_time, data=encode(m.payload),
+                          publish_time=m.log_time)
+        for name, data in metadata.items():
+            w.add_metadata(name, data)
+        for name, (media, data) in attachments.items():
+            w.add_attachment(create_time=0, log_time=0, name=name, media_type=media, data=data)
+        w.finish()
+
+
+def _reader(fh, path):
+    from mcap.reader import make_reader
+
+    try:
+        return make_reader(fh, validate_crcs=True)
+    except Exception as exc:  # mcap raises several kinds for a bad file
+        raise LogError(f"{path}: not a readable MCAP file ({exc})") from None
+
+
+def verify(path: str | Path) -> int:
+    """Read every record of a log once, checking the chunk and data-section CRCs; returns
+    the number of records. Raises LogError naming the file if it is damaged."""
+    from mcap.stream_reader import StreamReader
+
+    path = Path(path)
+    if not path.is_file():
+        raise LogError(f"{path}: no such log file")
+    n = 0
+    with open(path, "rb") as fh:
+        try:
+            for _ in StreamReader(fh, skip_magic=False, validate_crcs=True).records:
+                n += 1
+        except Exception as exc:  # truncation, bad CRC, garbage: mcap raises several kinds
+            raise LogError(f"{path}: damaged log ({type(exc).__name__}: {exc})") from None
+    return n
+
+
+def read_messages(path: str | Path, topics: list[str] | None = None) -> Iterator[Message]:
+    """Every message of a log, decoded, in log-time order, once the whole file has
+    passed `verify` (so a damaged log yields nothing, not its first part)."""
+    path = Path(path)
+    verify(path)
+    with open(path, "rb") as fh:
+        reader = _reader(fh, path)
+        try:
+            for _, channel, msg in reader.iter_messages(topics=topics, log_time_order=True):
+                yield Message(channel.topic, msg.log_time, json.loads(msg.data))
+        except LogError:
+            raise
+        except Exception as exc:
+            raise LogError(f"{path}: damaged log ({type(exc).__name__}: {exc})") from None
+
+
+def read_metadata(path: str | Path) -> dict[str, dict[str, str]]:
+    with open(path, "rb") as fh:
+        try:
+            return {m.name: dict(m.metadata) for m in _reader(fh, path).iter_metadata()}
+        except LogError:
+            raise
+        except Exception as exc:
+            raise LogError(f"{path}: damaged log ({type(exc).__name__}: {exc})") from None
+
+
+__all__ = ["LogError", "Message", "OutputError", "SCHEMAS", "SECOND", "TOPICS", "provenance",
+           "read_messages", "read_metadata", "verify", "write_log"]
