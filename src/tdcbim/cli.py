@@ -2,8 +2,13 @@
 
     tdcbim life  --condition C --seed S [--config FILE] [--genome FILE] [--json]
     tdcbim bench [--json] [--steps N] [--reference-steps N]
+    tdcbim evolve --config FILE --condition C --run R --out PATH.mcap
+    tdcbim aggregate --out-evolution CSV --out-elites CSV LOG.mcap...
+    tdcbim figure fig3a --evolution CSV --out STEM [--config FILE]
+    tdcbim summarize --config FILE --evolution CSV --elites CSV --md FILE --csv FILE
+    tdcbim config [--config FILE] [--json TEXT] --out FILE
     tdcbim oracle [--config FILE]
-    tdcbim schema
+    tdcbim schema [--yaml]
 Bad arguments end with one line on stderr naming the argument, and exit status 2.
 """
 
@@ -53,6 +58,7 @@ def _existing_file(name):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from .evolution import EVOLVED
     from .life import CONDITIONS
 
     ap = _Parser(prog="tdcbim", description="TD-CB-IM reproduction: one life, benchmarks, oracle.")
@@ -75,10 +81,48 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--reference-steps", type=_pos_int("--reference-steps"), default=5_000,
                    help="reference steps")
 
+    p = sub.add_parser("evolve", help="one GA run of one condition, logged to MCAP (resumable)",
+                       description="Evolve one condition for evolution.generations generations and "
+                                   "write the log PATH.mcap. Progress goes to stderr. Killed and started "
+                                   "again with the same arguments, it resumes from its last checkpoint.")
+    p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
+    p.add_argument("--condition", required=True, choices=EVOLVED, help="what the genome holds")
+    p.add_argument("--run", required=True, type=_nonneg_int("--run"), help="index of the GA run")
+    p.add_argument("--out", required=True, type=Path, help="the MCAP log to write")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+    p = sub.add_parser("aggregate", help="build the evolution tables from evolution logs",
+                       description="Read evolution logs (only them) into the tables evolution.csv "
+                                   "and elites.csv. A damaged or incomplete log is refused by name.")
+    p.add_argument("logs", nargs="+", type=Path, help="evolution MCAP logs")
+    p.add_argument("--out-evolution", required=True, type=Path, help="CSV: one row per individual")
+    p.add_argument("--out-elites", required=True, type=Path, help="CSV: one row per elite re-evaluation")
+
+    p = sub.add_parser("figure", help="draw a figure from the saved tables")
+    p.add_argument("name", choices=("fig3a",), help="which figure")
+    p.add_argument("--evolution", required=True, type=_existing_file("--evolution"), help="evolution.csv")
+    p.add_argument("--out", required=True, type=Path, help="output stem: STEM.png and STEM.pdf")
+    p.add_argument("--config", type=_existing_file("--config"), help="config, for the scale in the title")
+
+    p = sub.add_parser("summarize", help="write the claims table from the saved tables")
+    p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
+    p.add_argument("--evolution", required=True, type=_existing_file("--evolution"), help="evolution.csv")
+    p.add_argument("--elites", required=True, type=_existing_file("--elites"), help="elites.csv")
+    p.add_argument("--md", required=True, type=Path, help="the Markdown summary to write")
+    p.add_argument("--csv", required=True, type=Path, help="its CSV twin")
+
+    p = sub.add_parser("config", help="validate a config and write it out whole (every key)",
+                       description="Validate a config (a YAML file and/or JSON text, the latter winning) "
+                                   "and write the complete resolved config as YAML.")
+    p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
+    p.add_argument("--json", help="config as JSON text, e.g. the workflow's config")
+    p.add_argument("--out", required=True, type=Path, help="the YAML file to write")
+
     p = sub.add_parser("oracle", help="print the oracle's trial lengths per sub-task")
     p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
 
-    sub.add_parser("schema", help="print the config's JSON Schema (from the typed config)")
+    p = sub.add_parser("schema", help="print the config's JSON Schema (from the typed config)")
+    p.add_argument("--yaml", action="store_true", help="as YAML, as workflow/schemas/config.schema.yaml holds it")
     return ap
 
 
@@ -143,6 +187,18 @@ def cmd_bench(args) -> int:
     return 0
 
 
+def cmd_evolve(args) -> int:
+    from .files import OutputError
+    from .jobs import evolve
+
+    cfg = _load_config(args.config)
+    try:
+        evolve(cfg, args.condition, args.run, args.out, progress=None if args.quiet else sys.stderr)
+    except OutputError as exc:
+        _fail(f"--out: {exc}")
+    return 0
+
+
 def cmd_oracle(args) -> int:
     from . import oracle
     from .arena import Floor
@@ -154,15 +210,96 @@ def cmd_oracle(args) -> int:
 
 
 def cmd_schema(args) -> int:
-    from .config import schema
+    from .config import schema, schema_yaml
 
-    print(json.dumps(schema(), indent=2))
+    print(schema_yaml() if args.yaml else json.dumps(schema(), indent=2), end="\n" if not args.yaml else "")
+    return 0
+
+
+def cmd_config(args) -> int:
+    import yaml
+
+    from .config import Config, ConfigError
+    from .files import OutputError, write_text
+
+    cfg = _load_config(args.config)
+    if args.json:
+        try:
+            data = json.loads(args.json)
+            cfg = Config.from_dict(_merge(cfg.to_dict(), data))
+        except ValueError as exc:  # ConfigError is a ValueError, as is bad JSON
+            _fail(f"--json: {exc}" if isinstance(exc, ConfigError) else f"--json: not valid JSON ({exc})")
+    try:
+        write_text(args.out, yaml.safe_dump(cfg.to_dict(), sort_keys=False))
+    except OutputError as exc:
+        _fail(f"--out: {exc}")
+    return 0
+
+
+def _merge(base: dict, extra: dict) -> dict:
+    if not isinstance(extra, dict):
+        from .config import ConfigError
+
+        raise ConfigError(f"config: expected a mapping, got {extra!r}")
+    out = dict(base)
+    for key, value in extra.items():
+        out[key] = _merge(base[key], value) if isinstance(value, dict) and isinstance(base.get(key), dict) else value
+    return out
+
+
+def _guard(fn):
+    """Turn a bad log, a missing table or an unwritable output into one line and exit 2."""
+    from .files import OutputError
+    from .logs import LogError
+
+    def run(args):
+        try:
+            return fn(args)
+        except (LogError, OutputError, FileNotFoundError) as exc:
+            _fail(str(exc))
+    return run
+
+
+@_guard
+def cmd_aggregate(args) -> int:
+    from .tables import evolution_tables, write_csv
+
+    evo, elites = evolution_tables(args.logs)
+    write_csv(evo, args.out_evolution)
+    write_csv(elites, args.out_elites)
+    print(f"{len(args.logs)} logs -> {len(evo)} individuals, {len(elites)} elite lives", file=sys.stderr)
+    return 0
+
+
+@_guard
+def cmd_figure(args) -> int:
+    from .claims import scale_text
+    from .figures import fig3a
+    from .tables import read_csv
+
+    scale = scale_text(_load_config(args.config), short=True) if args.config else ""
+    fig3a(read_csv(args.evolution), args.out, scale=scale)
+    return 0
+
+
+@_guard
+def cmd_summarize(args) -> int:
+    from . import claims
+    from .tables import read_csv
+
+    cfg = _load_config(args.config)
+    rows = claims.write(read_csv(args.evolution), read_csv(args.elites), cfg, args.md, args.csv)
+    for r in rows:
+        print(f"{r['id']}: reproduced {r['reproduced']}", file=sys.stderr)
     return 0
 
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
-    return {"life": cmd_life, "bench": cmd_bench, "oracle": cmd_oracle, "schema": cmd_schema}[args.command](args)
+    commands = {"life": cmd_life, "bench": cmd_bench, "evolve": cmd_evolve, "aggregate": cmd_aggregate,
+                "figure": cmd_figure, "summarize": cmd_summarize, "config": cmd_config,
+                "oracle": cmd_oracle, "schema": cmd_schema}
+    return commands[args.command](args)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,89 @@
+"""pandas tables built from MCAP logs only (jobs -> logs -> tables -> figures).
+
+    evolution   one row per (condition, run, generation, individual): fitness,
+                perf_1..perf_6 (normalised performance per sub-task), parent, seed
+                (the first life's seed; `tdcbim life --seed` re-runs it), best (bool)
+    elites      one row per re-evaluation life of a run's final elite: condition, run,
+                rep, seed, fitness, perf_1..perf_6
+
+A log that cannot be read, or that lacks what a complete evolution log holds, is
+refused with its file name and the reason (LogError): no table is made from part of
+the data. CSVs are written atomically with exact float values (repr), so re-aggregating
+the same logs gives byte-identical tables.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .files import write_text
+from .logs import LogError, read_messages
+
+N_TASKS = 6
+PERF = [f"perf_{k}" for k in range(1, N_TASKS + 1)]
+EVOLUTION_COLUMNS = ["condition", "run", "generation", "individual", "fitness", *PERF, "parent", "seed", "best"]
+ELITE_COLUMNS = ["condition", "run", "rep", "seed", "fitness", *PERF]
+
+
+def _evolution_rows(path: Path):
+    gens, reeval = [], None
+    for m in read_messages(path):
+        if m.topic == "/evolution/generation":
+            gens.append(m.payload)
+        elif m.topic == "/evolution/reevaluation":
+            reeval = m.payload
+    if not gens:
+        raise LogError(f"{path}: holds no /evolution/generation messages (not an evolution log?)")
+    if reeval is None:
+        raise LogError(f"{path}: incomplete evolution log (no /evolution/reevaluation message)")
+    numbers = [p["generation"] for p in gens]
+    if numbers != list(range(len(gens))):
+        raise LogError(f"{path}: generations are not 0..{len(gens) - 1} in order (got {numbers[:5]}...)")
+    condition, run = gens[0]["condition"], gens[0]["run"]
+    rows = []
+    for p in gens:
+        fit = np.asarray(p["fitness"])
+        best = int(np.argsort(-fit, kind="stable")[0])
+        for i, f in enumerate(p["fitness"]):
+            rows.append([condition, run, p["generation"], i, f, *p["performance"][i], p["parent"][i],
+                         p["seeds"][i][0], i == best])
+    elites = [[condition, run, r, s, f, *perf]
+              for r, (s, f, perf) in enumerate(zip(reeval["seeds"], reeval["fitness"], reeval["performance"]))]
+    return rows, elites
+
+
+def evolution_tables(paths: list[str | Path]) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(evolution, elites) tables from evolution logs, sorted by condition and run."""
+    rows, elites = [], []
+    for path in sorted(Path(p) for p in paths):
+        r, e = _evolution_rows(path)
+        rows += r
+        elites += e
+    evo = pd.DataFrame(rows, columns=EVOLUTION_COLUMNS).sort_values(
+        ["condition", "run", "generation", "individual"], kind="stable", ignore_index=True)
+    eli = pd.DataFrame(elites, columns=ELITE_COLUMNS).sort_values(
+        ["condition", "run", "rep"], kind="stable", ignore_index=True)
+    dup = evo.duplicated(["condition", "run", "generation", "individual"])
+    if dup.any():
+        c, r = evo.loc[dup.idxmax(), ["condition", "run"]]
+        raise LogError(f"two logs hold {c} run {r}; each (condition, run) must come from one log")
+    return evo, eli
+
+
+def to_csv(df: pd.DataFrame) -> str:
+    """CSV text with exact floats (shortest repr that round-trips)."""
+    return df.to_csv(index=False, float_format=None, lineterminator="\n")
+
+
+def write_csv(df: pd.DataFrame, path: str | Path) -> None:
+    write_text(path, to_csv(df))
+
+
+def read_csv(path: str | Path) -> pd.DataFrame:
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"no such table: {path}")
+    return pd.read_csv(path)

@@ -1,0 +1,74 @@
+"""Tables come from the logs only: they hold exactly what the logs hold, and a damaged,
+incomplete or foreign log is refused by name instead of giving a partial table."""
+
+import pytest
+
+from conftest import tdcbim
+from tdcbim.jobs import evolve
+from tdcbim.logs import LogError, read_messages
+from tdcbim.tables import evolution_tables, read_csv, to_csv
+
+
+@pytest.fixture(scope="module")
+def logs(tmp_path_factory):
+    from tdcbim.config import Config
+
+    from conftest import TINY
+
+    cfg = Config.from_dict(TINY)
+    d = tmp_path_factory.mktemp("logs")
+    return [evolve(cfg, c, r, d / f"{c}_{r}.mcap", progress=None)
+            for c in ("reinforcers", "experts", "experts_selector") for r in (0, 1)]
+
+
+def test_table_equals_what_the_logs_hold(logs):
+    evo, elites = evolution_tables(logs)
+    assert len(evo) == 3 * 2 * 3 * 4 and set(evo.condition) == {"reinforcers", "experts", "experts_selector"}
+    for path in logs:
+        for m in read_messages(path, ["/evolution/generation"]):
+            p = m.payload
+            rows = evo[(evo.condition == p["condition"]) & (evo.run == p["run"]) & (evo.generation == p["generation"])]
+            assert list(rows.fitness) == p["fitness"]  # exact, not approximate
+            assert [list(r) for r in rows[[f"perf_{k}" for k in range(1, 7)]].to_numpy()] == p["performance"]
+            assert list(rows.seed) == [s[0] for s in p["seeds"]]
+            assert rows.best.sum() == 1 and rows.fitness[rows.best].iloc[0] == max(p["fitness"])
+    assert len(elites) == 3 * 2 * 2
+
+
+def test_csv_round_trips_exactly_and_reaggregation_is_byte_identical(logs, tmp_path):
+    evo, _ = evolution_tables(logs)
+    (tmp_path / "e.csv").write_text(to_csv(evo))
+    back = read_csv(tmp_path / "e.csv")
+    assert back.equals(evo)
+    assert to_csv(evolution_tables(list(reversed(logs)))[0]) == to_csv(evo)
+
+
+def test_truncated_corrupted_and_foreign_logs_are_refused_by_name(logs, tmp_path):
+    data = logs[0].read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: len(data) // 2])
+    flipped = tmp_path / "flipped.mcap"
+    flipped.write_bytes(data[:200] + bytes(b ^ 0xFF for b in data[200:260]) + data[260:])
+    foreign = tmp_path / "foreign.mcap"
+    foreign.write_bytes(b"this is not an MCAP file at all")
+    for bad in (cut, flipped, foreign):
+        with pytest.raises(LogError, match=bad.name):
+            evolution_tables([logs[1], bad])
+
+
+def test_aggregate_command_refuses_a_bad_log_with_one_line(logs, tmp_path):
+    bad = tmp_path / "bad.mcap"
+    bad.write_bytes(logs[0].read_bytes()[:300])
+    out = tdcbim("aggregate", logs[1], bad, "--out-evolution", tmp_path / "e.csv", "--out-elites", tmp_path / "x.csv")
+    assert out.returncode == 2 and "bad.mcap" in out.stderr and "Traceback" not in out.stderr
+    assert not (tmp_path / "e.csv").exists()
+    out = tdcbim("aggregate", logs[0], logs[1], "--out-evolution", tmp_path / "e.csv", "--out-elites", tmp_path / "x.csv")
+    assert out.returncode == 0, out.stderr
+    assert read_csv(tmp_path / "e.csv").equals(evolution_tables(logs[:2])[0])
+
+
+def test_two_logs_of_one_run_are_refused(logs, tmp_path):
+    copy = tmp_path / "copy.mcap"
+    copy.write_bytes(logs[0].read_bytes())
+    with pytest.raises(LogError, match="two logs hold"):
+        evolution_tables([logs[0], copy])
