@@ -1,5 +1,5 @@
 # Two commands do everything on a fresh machine (Python 3.11 on PATH):
-#   make run    set up .venv from environment.lock and run one default life
+#   make run    set up .venv from environment.lock and run the workflow (snakemake --cores 2)
 #   make test   set up .venv from environment.lock and run the test suite
 PYTHON ?= python3.11
 VENV   := .venv
@@ -16,7 +16,7 @@ $(BIN)/tdcbim: environment.lock pyproject.toml
 setup: $(BIN)/tdcbim
 
 run: setup
-	$(BIN)/tdcbim life --condition reinforcers --seed 0
+	$(BIN)/snakemake --cores 2
 
 test: setup
 	$(BIN)/python -m pytest -q

@@ -1,0 +1,37 @@
+# tdcbim: evolution, tables, figures and the claims table of the TD-CB-IM reproduction.
+#
+#   snakemake --cores 2                                  default scale (README: ~15 min)
+#   snakemake --cores 2 --configfile config/paper.yaml   the paper's full protocol
+#   snakemake --cores 2 --configfile config/tiny.yaml    a one-minute end-to-end check
+#
+# The config is validated against workflow/schemas/config.schema.yaml, and then by
+# tdcbim itself (cross-key checks), before any job starts. Every rule calls the
+# `tdcbim` command, so every job also runs by hand.
+
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+# tdcbim's own check first (one line naming the key and the allowed values), then the
+# schema, which a test keeps identical to tdcbim's typed config
+include: "workflow/rules/common.smk"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/settings.smk"
+include: "workflow/rules/evolution.smk"
+include: "workflow/rules/tables.smk"
+include: "workflow/rules/figures.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        rules.fig3a.output,
+        rules.summary.output,

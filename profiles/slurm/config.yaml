@@ -1,0 +1,19 @@
+# Snakemake profile for a SLURM cluster, through Snakemake's SLURM executor plugin.
+# Set up once, in the environment that runs Snakemake:
+#     pip install snakemake-executor-plugin-slurm
+# then, from the repository root on the cluster's login node:
+#     snakemake --profile profiles/slurm --configfile config/paper.yaml
+# Each GA run is one SLURM job of one core; its wall-time request comes from the rule
+# (three times an estimate from the config, at least 10 minutes). Fill in your account
+# and partition below (or drop the lines your cluster does not need).
+# Not tried here: our machines have no SLURM (see the README).
+executor: slurm
+jobs: 60
+latency-wait: 60
+retries: 1
+printshellcmds: true
+default-resources:
+  slurm_account: "YOUR_ACCOUNT"
+  slurm_partition: "YOUR_PARTITION"
+  mem_mb: 1000
+  runtime: 30

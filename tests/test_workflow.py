@@ -1,0 +1,100 @@
+"""The Snakemake workflow: lint-clean, formatted, its schema and conda file in step with
+the code and the lock, bad configs refused before any job, and the tiny config end to end."""
+
+import re
+import shutil
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from conftest import ROOT
+from tdcbim.config import Config, schema_yaml
+from tdcbim.logs import read_messages
+from tdcbim.tables import evolution_tables, read_csv
+
+
+def snakemake(cwd, *args):
+    return subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=cwd, capture_output=True, text=True)
+
+
+@pytest.fixture
+def workdir(tmp_path):
+    """A copy of the workflow (Snakefile, workflow/, config/) in a fresh folder."""
+    for name in ("Snakefile", "workflow", "config"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, tmp_path / name)
+    return tmp_path
+
+
+def test_schema_file_is_the_one_the_typed_config_makes():
+    assert (ROOT / "workflow/schemas/config.schema.yaml").read_text() == schema_yaml()
+
+
+def test_conda_environment_pins_what_the_lock_pins():
+    lock = dict(re.findall(r"^([a-z0-9_.-]+)==(\S+)", (ROOT / "environment.lock").read_text(), re.M))
+    env = yaml.safe_load((ROOT / "workflow/envs/tdcbim.yaml").read_text())
+    pins = [p for d in env["dependencies"] if isinstance(d, dict) for p in d["pip"] if "==" in p]
+    direct = [re.split(r"[<>=]", line)[0].strip() for line in (ROOT / "requirements.in").read_text().splitlines()
+              if line.strip() and not line.startswith("#")]
+    assert sorted(p.split("==")[0] for p in pins) == sorted(direct)
+    for p in pins:
+        name, version = p.split("==")
+        assert lock[name] == version, name
+
+
+def test_paper_config_restores_the_full_protocol_over_the_default():
+    default = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    paper = yaml.safe_load((ROOT / "config/paper.yaml").read_text())
+    merged = {k: {**default.get(k, {}), **paper.get(k, {})} for k in default.keys() | paper.keys()}
+    assert Config.from_dict(merged) == Config()
+    assert Config.from_dict(default) != Config()
+
+
+def test_lint_and_format_are_clean():
+    lint = snakemake(ROOT, "--lint")
+    assert lint.returncode == 0 and "Congratulations" in lint.stdout + lint.stderr, lint.stdout + lint.stderr
+    fmt = subprocess.run([sys.executable, "-m", "snakefmt", "--check", "Snakefile", "workflow"], cwd=ROOT,
+                         capture_output=True, text=True)
+    assert fmt.returncode == 0, fmt.stdout + fmt.stderr
+
+
+@pytest.mark.parametrize("bad, key", [
+    ("evolution: {population: 0}", "evolution.population: 0 is outside the allowed range"),
+    ("evolution: {populaton: 20}", "evolution.populaton: unknown key"),
+    ("life: {adult_steps: many}", "life.adult_steps: expected an integer"),
+    ("evolution: {population: 20, parents: 3}", "evolution.parents: 3 must divide"),
+    ("evolution: {elites: 9, parents: 5}", "evolution.elites: 9 is more than evolution.parents"),
+])
+def test_bad_config_is_refused_before_any_job_and_results_stay(workdir, bad, key):
+    kept = workdir / "results/tables/evolution.csv"
+    kept.parent.mkdir(parents=True)
+    kept.write_text("earlier results\n")
+    (workdir / "bad.yaml").write_text(bad + "\n")
+    out = snakemake(workdir, "--cores", "1", "--configfile", "bad.yaml")
+    assert out.returncode != 0
+    assert key in out.stdout + out.stderr
+    assert kept.read_text() == "earlier results\n"
+    assert sorted(p.name for p in (workdir / "results").rglob("*") if p.is_file()) == ["evolution.csv"]
+
+
+def test_tiny_config_end_to_end(workdir):
+    out = snakemake(workdir, "--cores", "2", "--configfile", "config/tiny.yaml")
+    assert out.returncode == 0, out.stderr[-3000:]
+    for name in ("figures/fig3a.png", "figures/fig3a.pdf", "results/summary.md", "results/summary.csv"):
+        assert (workdir / name).stat().st_size > 0, name
+    evo = read_csv(workdir / "results/tables/evolution.csv")
+    assert set(evo.condition) == {"reinforcers", "experts", "experts_selector"}
+    logs = sorted((workdir / "results/evolution").rglob("*.mcap"))
+    assert len(logs) == 3 * 2
+    assert evo.equals(evolution_tables(logs)[0])
+    assert all(next(read_messages(p)).topic.startswith("/evolution/") for p in logs)
+    summary = read_csv(workdir / "results/summary.csv")
+    assert list(summary.id) == ["C1"] and summary.reproduced[0].split()[0] in ("yes", "partly", "no")
+    assert "| C1 |" in (workdir / "results/summary.md").read_text()
+    bench = workdir / "results/benchmarks"
+    assert len(list((bench / "evolve").glob("*.tsv"))) == 6
+    assert all((bench / f"{rule}.tsv").is_file() for rule in ("aggregate_evolution", "fig3a", "summary"))
+    again = snakemake(workdir, "--cores", "2", "--configfile", "config/tiny.yaml")
+    assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr

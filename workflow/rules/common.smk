@@ -1,0 +1,42 @@
+# Shared by every rule: the checked config, the PATH of `tdcbim`, the grid of jobs.
+
+import json
+import math
+import os
+import sys
+
+from snakemake.exceptions import WorkflowError
+
+from tdcbim.config import Config, ConfigError
+from tdcbim.evolution import EVOLVED, run_steps
+
+try:
+    CFG = Config.from_dict(config)
+except ConfigError as exc:
+    raise WorkflowError(f"config: {exc}")
+
+
+# Jobs run `tdcbim` from the environment that runs Snakemake (the bin folder of its
+# Python goes first on PATH, whatever PATH held); with --use-conda the activated
+# environment's own bin folder goes before it.
+envvars:
+    "PATH",
+
+
+os.environ["PATH"] = os.pathsep.join(
+    [os.path.dirname(sys.executable), os.environ.get("PATH", "")]
+)
+
+ENV = "../envs/tdcbim.yaml"
+CONDITIONS = list(EVOLVED)
+RUNS = list(range(CFG.experiment.runs))
+
+
+def evolve_minutes(wildcards):
+    """Wall-time request of one GA run (cluster): 3x its steps at 0.5 M steps/s, >= 10 min."""
+    return max(10, math.ceil(3 * run_steps(CFG, wildcards.condition) / 0.5e6 / 60))
+
+
+wildcard_constraints:
+    condition="|".join(CONDITIONS),
+    run=r"\d+",

@@ -1,0 +1,19 @@
+# ---- one GA run of one condition: an MCAP log (resumable; see `tdcbim evolve --help`)
+rule evolve:
+    input:
+        config=rules.settings.output[0],
+    output:
+        log="results/evolution/{condition}/run{run}.mcap",
+    log:
+        "results/logs/evolve/{condition}_run{run}.log",
+    benchmark:
+        "results/benchmarks/evolve/{condition}_run{run}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=evolve_minutes,
+    shell:
+        "tdcbim evolve --config {input.config} --condition {wildcards.condition}"
+        " --run {wildcards.run} --out {output.log} 2> {log}"
