@@ -73,6 +73,13 @@ def evolution_tables(paths: list[str | Path]) -> tuple[pd.DataFrame, pd.DataFram
     return evo, eli
 
 
+# name -> function(logs) -> the table, for `tdcbim audit` to rebuild a saved table
+BUILDERS = {
+    "evolution": lambda logs: evolution_tables(logs)[0],
+    "elites": lambda logs: evolution_tables(logs)[1],
+}
+
+
 def to_csv(df: pd.DataFrame) -> str:
     """CSV text with exact floats (shortest repr that round-trips)."""
     return df.to_csv(index=False, float_format=None, lineterminator="\n")
