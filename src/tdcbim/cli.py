@@ -9,6 +9,7 @@
     tdcbim config [--config FILE] [--json TEXT] --out FILE
     tdcbim oracle [--config FILE]
     tdcbim schema [--yaml]
+    tdcbim audit LOG.mcap... [--table NAME=CSV ...] [--json]
 Bad arguments end with one line on stderr naming the argument, and exit status 2.
 """
 
@@ -123,6 +124,16 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("schema", help="print the config's JSON Schema (from the typed config)")
     p.add_argument("--yaml", action="store_true", help="as YAML, as workflow/schemas/config.schema.yaml holds it")
+
+    p = sub.add_parser("audit", help="check logs (CRCs, index, statistics, schemas) and saved tables",
+                       description="Check each log: whole (CRCs), indexed, statistics equal to what it "
+                                   "holds, log times in order, every message valid against its schema. "
+                                   "Each --table NAME=CSV is rebuilt from all the logs and compared byte "
+                                   "for byte. Exit status 1 if anything is BAD.")
+    p.add_argument("logs", nargs="+", type=_existing_file("LOG"), help="MCAP logs")
+    p.add_argument("--table", action="append", default=[], metavar="NAME=CSV",
+                   help="a saved table to rebuild from the logs and compare (repeatable)")
+    p.add_argument("--json", action="store_true", help="one JSON line per log and table")
     return ap
 
 
@@ -294,11 +305,38 @@ def cmd_summarize(args) -> int:
     return 0
 
 
+def cmd_audit(args) -> int:
+    from .audit import audit_log, audit_table, parse_table_arg
+
+    try:
+        tables = [parse_table_arg(t) for t in args.table]
+    except ValueError as exc:
+        _fail(str(exc))
+    bad = False
+    for path in args.logs:
+        found = audit_log(path)
+        bad |= bool(found)
+        if args.json:
+            print(json.dumps({"log": str(path), "ok": not found, "problems": list(found),
+                              "messages": found.messages, "channels": found.channels}))
+        else:
+            print(f"BAD {path}: {'; '.join(found)}" if found else
+                  f"OK  {path}  ({found.messages} messages on {found.channels} channels)")
+    for name, csv in tables:
+        found = audit_table(name, csv, args.logs)
+        bad |= bool(found)
+        if args.json:
+            print(json.dumps({"table": name, "csv": str(csv), "ok": not found, "problems": found}))
+        else:
+            print(f"BAD table {name}: {'; '.join(found)}" if found else f"OK  table {name} = {csv}")
+    return 1 if bad else 0
+
+
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     commands = {"life": cmd_life, "bench": cmd_bench, "evolve": cmd_evolve, "aggregate": cmd_aggregate,
                 "figure": cmd_figure, "summarize": cmd_summarize, "config": cmd_config,
-                "oracle": cmd_oracle, "schema": cmd_schema}
+                "oracle": cmd_oracle, "schema": cmd_schema, "audit": cmd_audit}
     return commands[args.command](args)
 
 

@@ -1,0 +1,261 @@
+"""`tdcbim audit`: are the logs whole and honest, and are the saved tables what they give?
+
+Checks on one log (`audit_log`), each problem one line:
+    whole       a stream pass with chunk and data-section CRCs holds (logs.verify), and
+                the CRCs are there (a zero CRC means "not computed", which our logs never are)
+    indexed     a summary section with chunk indexes, and its CRC (in the footer) holds
+    statistics  message, schema, channel, attachment, metadata and chunk counts, and the
+                per-channel message counts, equal what is read; no statistics is BAD
+    times       log times never decrease within a channel in file order; the statistics'
+                message_start_time / message_end_time are the first / last log time read
+    messages    every message is JSON without NaN or infinity (json.loads takes `NaN`,
+                `Infinity` and `1e999`; they are refused here) and is valid against its
+                channel's JSON Schema as stored in the file
+    encodings   message encoding "json", schema encoding "jsonschema"; one definition per id
+A table (`audit_table`): tables.BUILDERS[name](logs) written by tables.to_csv is the saved
+CSV, byte for byte.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import struct
+import zlib
+from collections import Counter, defaultdict
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .logs import LogError, verify
+
+
+class Findings(list):
+    """The problems found in one log (empty: OK), and what it holds."""
+    messages = 0
+    channels = 0
+
+
+@dataclass
+class _Contents:
+    """What one stream pass over a log reads, in file order."""
+    schemas: dict[int, Any] = field(default_factory=dict)
+    channels: dict[int, Any] = field(default_factory=dict)
+    messages: list[Any] = field(default_factory=list)
+    records: Counter = field(default_factory=Counter)  # record type name -> count
+    conflicts: list[str] = field(default_factory=list)
+    data_crc: int | None = None
+    chunk_crcs: list[int] = field(default_factory=list)
+
+
+def _reason(exc: Exception, path: Path) -> str:
+    text = str(exc)
+    return text[len(f"{path}: "):] if text.startswith(f"{path}: ") else text
+
+
+def _read(path: Path) -> _Contents:
+    from mcap.records import Channel, Chunk, DataEnd, Message, Schema
+    from mcap.stream_reader import StreamReader, breakup_chunk
+
+    out = _Contents()
+    with open(path, "rb") as fh:
+        for rec in StreamReader(fh, skip_magic=False, emit_chunks=True).records:
+            if isinstance(rec, Chunk):
+                out.chunk_crcs.append(rec.uncompressed_crc)
+                inner = breakup_chunk(rec)
+            else:
+                inner = [rec]
+            for r in inner:
+                out.records[type(r).__name__] += 1
+                if isinstance(r, Message):
+                    out.messages.append(r)
+                elif isinstance(r, (Schema, Channel)):
+                    known = out.schemas if isinstance(r, Schema) else out.channels
+                    if known.setdefault(r.id, r) != r:
+                        out.conflicts.append(f"two different {type(r).__name__.lower()}s with id {r.id}")
+                elif isinstance(r, DataEnd):
+                    out.data_crc = r.data_section_crc
+    return out
+
+
+def check_crcs(c: _Contents) -> list[str]:
+    problems = [] if c.data_crc else ["no data-section CRC"]
+    missing = sum(1 for crc in c.chunk_crcs if not crc)
+    return problems + ([f"{missing} of {len(c.chunk_crcs)} chunks have no CRC"] if missing else [])
+
+
+def check_index(path: Path, summary) -> list[str]:
+    if summary is None:
+        return ["no summary section (no index, no statistics)"]
+    problems = [] if summary.chunk_indexes else ["no chunk indexes in the summary"]
+    with open(path, "rb") as fh:  # footer: opcode, length, summary start, offset start, CRC; magic
+        fh.seek(-(1 + 8 + 8 + 8 + 4 + 8), 2)
+        _, _, start, _, crc = struct.unpack("<BQQQI", fh.read(29))
+        fh.seek(start)
+        covered = fh.read()[:-(4 + 8)]
+    if crc and zlib.crc32(covered) != crc:
+        problems.append("summary section CRC does not hold")
+    return problems
+
+
+def check_statistics(c: _Contents, summary) -> list[str]:
+    stats = summary.statistics if summary is not None else None
+    if stats is None:
+        return ["no statistics in the summary"]
+    per_channel = Counter(m.channel_id for m in c.messages)
+    read = {"message_count": len(c.messages), "schema_count": len(c.schemas),
+            "channel_count": len(c.channels), "attachment_count": c.records["Attachment"],
+            "metadata_count": c.records["Metadata"], "chunk_count": len(c.chunk_crcs),
+            "channel_message_counts": dict(per_channel)}
+    said = {k: getattr(stats, k) for k in read}
+    said["channel_message_counts"] = {k: v for k, v in stats.channel_message_counts.items() if v}
+    problems = [f"statistics say {k} {said[k]}, read {v}" for k, v in read.items() if said[k] != v]
+    if len(summary.chunk_indexes) != len(c.chunk_crcs):
+        problems.append(f"{len(summary.chunk_indexes)} chunk indexes for {len(c.chunk_crcs)} chunks")
+    return problems
+
+
+def check_times(c: _Contents, summary) -> list[str]:
+    problems, last = [], {}
+    for m in c.messages:
+        before = last.get(m.channel_id)
+        if before is not None and m.log_time < before:
+            topic = c.channels[m.channel_id].topic if m.channel_id in c.channels else f"channel {m.channel_id}"
+            problems.append(f"{topic}: log time goes back from {before} to {m.log_time}")
+        last[m.channel_id] = m.log_time
+    stats = summary.statistics if summary is not None else None
+    if stats is not None and c.messages:
+        times = [m.log_time for m in c.messages]
+        if (stats.message_start_time, stats.message_end_time) != (min(times), max(times)):
+            problems.append(f"statistics say log times {stats.message_start_time}..{stats.message_end_time}, "
+                            f"read {min(times)}..{max(times)}")
+    return problems
+
+
+def check_encodings(c: _Contents) -> list[str]:
+    problems = list(c.conflicts)
+    for ch in c.channels.values():
+        schema = c.schemas.get(ch.schema_id)
+        if ch.message_encoding != "json":
+            problems.append(f"{ch.topic}: message encoding {ch.message_encoding!r}, not 'json'")
+        if schema is None:
+            problems.append(f"{ch.topic}: no schema (id {ch.schema_id})")
+        elif schema.encoding != "jsonschema":
+            problems.append(f"{ch.topic}: schema encoding {schema.encoding!r}, not 'jsonschema'")
+    return problems
+
+
+def _refuse(token: str):
+    raise ValueError(f"{token} is not JSON")
+
+
+def _finite(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"{text} overflows to infinity")
+    return value
+
+
+def _validators(c: _Contents) -> dict[int, Any]:
+    """channel id -> a validator for its schema as stored in the file, or the reason there is none."""
+    import jsonschema
+
+    out = {}
+    for ch in c.channels.values():
+        try:
+            schema = json.loads(c.schemas[ch.schema_id].data)
+            cls = jsonschema.validators.validator_for(schema)
+            cls.check_schema(schema)
+            out[ch.id] = cls(schema)
+        except (KeyError, ValueError, jsonschema.SchemaError) as exc:
+            out[ch.id] = f"unusable schema ({type(exc).__name__}: {str(exc).splitlines()[0]})"
+    return out
+
+
+def check_messages(c: _Contents) -> list[str]:
+    """At most one problem per channel (the first bad message) and how many more there are."""
+    from jsonschema.exceptions import best_match
+
+    validators, bad = _validators(c), defaultdict(list)
+    for i, m in enumerate(c.messages):
+        v = validators.get(m.channel_id, "no channel record")
+        if isinstance(v, str):
+            bad[m.channel_id].append(v)
+            continue
+        try:
+            payload = json.loads(m.data, parse_constant=_refuse, parse_float=_finite)
+        except ValueError as exc:
+            bad[m.channel_id].append(f"message {i} (log time {m.log_time}) is not strict JSON: {exc}")
+            continue
+        error = best_match(v.iter_errors(payload))
+        if error is not None:
+            where = "/".join(map(str, error.absolute_path)) or "the message"
+            bad[m.channel_id].append(f"message {i} (log time {m.log_time}) violates the schema at "
+                                     f"{where}: {error.message[:120]}")
+    problems = []
+    for cid, found in bad.items():
+        topic = c.channels[cid].topic if cid in c.channels else f"channel {cid}"
+        more = f" (and {len(found) - 1} more)" if len(found) > 1 else ""
+        problems.append(f"{topic}: {found[0]}{more}")
+    return problems
+
+
+def audit_log(path: str | Path) -> Findings:
+    """Every check above on one log; never raises for a bad file."""
+    from mcap.reader import make_reader
+
+    path, found = Path(path), Findings()
+    if path.is_file() and path.stat().st_size == 0:
+        return Findings(["empty file"])
+    try:
+        verify(path)
+        contents = _read(path)
+        with open(path, "rb") as fh:
+            summary = make_reader(fh, validate_crcs=True).get_summary()
+        found.messages, found.channels = len(contents.messages), len(contents.channels)
+        if not contents.messages:
+            found.append("holds no messages")
+        found += check_crcs(contents) + check_index(path, summary) + check_statistics(contents, summary)
+        found += check_times(contents, summary) + check_encodings(contents) + check_messages(contents)
+    except LogError as exc:
+        found.append(_reason(exc, path))
+    except Exception as exc:  # mcap raises several kinds for a bad file
+        found.append(f"not a readable MCAP file ({type(exc).__name__}: {exc})")
+    return found
+
+
+def _first_difference(saved: str, rebuilt: str) -> str:
+    a, b = saved.splitlines(), rebuilt.splitlines()
+    for n, (x, y) in enumerate(zip(a, b), start=1):
+        if x != y:
+            return f"line {n} (saved {x[:80]!r}, from the logs {y[:80]!r})"
+    return f"saved has {len(a)} lines, the logs give {len(b)}" if len(a) != len(b) else "line endings or encoding"
+
+
+def audit_table(name: str, csv_path: str | Path, logs: list[str | Path]) -> list[str]:
+    """The table `name` rebuilt from `logs` against the saved CSV; problems (empty: OK)."""
+    from .tables import BUILDERS, to_csv
+
+    try:
+        saved = Path(csv_path).read_bytes()
+        rebuilt = to_csv(BUILDERS[name](logs)).encode()
+    except (LogError, OSError) as exc:
+        return [f"cannot compare: {exc}"]
+    if saved == rebuilt:
+        return []
+    return [f"{csv_path} differs from the table the logs give, first at "
+            f"{_first_difference(saved.decode(errors='replace'), rebuilt.decode())}"]
+
+
+def parse_table_arg(text: str) -> tuple[str, Path]:
+    """`NAME=CSV` -> (NAME, Path(CSV)); ValueError with the reason if malformed or unknown."""
+    from .tables import BUILDERS
+
+    name, eq, csv = text.partition("=")
+    if not eq or not name or not csv:
+        raise ValueError(f"--table: expected NAME=CSV, got {text!r}")
+    if name not in BUILDERS:
+        raise ValueError(f"--table: unknown table {name!r} (known: {', '.join(BUILDERS)})")
+    if not Path(csv).is_file():
+        raise ValueError(f"--table: no such file: {csv}")
+    return name, Path(csv)
