@@ -12,7 +12,6 @@ from tdcbim.logs import SCHEMAS, Message, write_log
 from tdcbim.tables import evolution_tables, to_csv
 
 BEST = {"generation": 0, "individual": 1, "fitness": 0.5, "genome": [0.25, -1.0]}
-SCHEMA_BUG = "logs.SCHEMAS nests `performance` one array too deep, so every evolution log violates it"
 
 
 @pytest.fixture(scope="module")
@@ -78,7 +77,6 @@ def test_an_evolution_log_is_whole_indexed_and_its_statistics_and_times_are_righ
     assert audit.check_encodings(contents) == []
 
 
-@pytest.mark.xfail(strict=True, reason=SCHEMA_BUG)
 def test_an_evolution_log_and_its_table_pass(log, table):
     assert audit.audit_log(log) == []
     out = tdcbim("audit", log, "--table", f"evolution={table}")
@@ -99,7 +97,9 @@ def test_damaged_empty_and_foreign_files_are_bad_by_name_without_a_traceback(log
              "summary": flip(data, data.rindex(b"/evolution/best") + 3),
              "empty": b"",
              "foreign": b"this is not an MCAP file at all, but it is long enough to seek in." * 3}
-    says = {"cut": "damaged log (EndOfFile", "chunk": "damaged log (CRCValidationError: crc validation failed in Chunk",
+    # a flipped chunk byte is caught by the chunk CRC or, first, by the zstd frame check
+    says = {"cut": "damaged log (EndOfFile", "chunk": ("damaged log (CRCValidationError: crc validation failed in Chunk",
+                                                       "damaged log (ZstdError"),
             "attachment": "damaged log (CRCValidationError: crc validation failed in DataEnd",
             "summary": "summary section CRC does not hold", "empty": "empty file",
             "foreign": "damaged log (InvalidMagic"}
@@ -108,7 +108,7 @@ def test_damaged_empty_and_foreign_files_are_bad_by_name_without_a_traceback(log
         paths.append(tmp_path / f"{name}.mcap")
         paths[-1].write_bytes(content)
         found = audit.audit_log(paths[-1])
-        assert found and found[0].startswith(says[name]), (name, found)
+        assert found and found[0].startswith(says[name]), (name, found)  # str.startswith takes a tuple
     out = tdcbim("audit", *paths)
     assert out.returncode == 1 and "Traceback" not in out.stderr, out.stderr
     lines = out.stdout.splitlines()

@@ -12,6 +12,16 @@ Channels so far (schema name: fields):
                              individual: fitness, performance (6), seeds, parent
     /evolution/best          tdcbim.BestGenome: generation, individual, fitness, genome
     /evolution/reevaluation  tdcbim.Reevaluation: the final elite's lives on fresh seeds
+    /learning/curve          tdcbim.LearningCurve: one sub-task of one learning test,
+                             rewards, trials and normalised performance per window
+    /learning/childhood      tdcbim.ChildhoodRecord: a learning test's childhood, picks of
+                             each expert by the colour in view, per window
+    /trace/steps             tdcbim.TraceChunk: traced steps in arrays (pose, picked
+                             expert, selector probabilities, colours, rewards, TD errors)
+    /robot/pose              foxglove.PoseInFrame: the robot, one message per traced step
+    /arena                   foxglove.SceneUpdate: the coloured track and the targets
+Foxglove's well-known schemas are written as JSON Schema with the fields we use, so
+Foxglove draws the arena and the robot from a trace log.
 """
 
 from __future__ import annotations
@@ -32,13 +42,45 @@ _num = {"type": "number"}
 _ints = {"type": "array", "items": {"type": "integer"}}
 _nums = {"type": "array", "items": _num}
 
-_perf6 = {"type": "array", "items": {**_nums, "minItems": 6, "maxItems": 6}}
+_perf6 = {**_nums, "minItems": 6, "maxItems": 6}  # one number per sub-task
+_opt_nums = {"type": "array", "items": {"type": ["number", "null"]}}
 
 
 def _record(title: str, description: str, **props) -> dict[str, Any]:
     """A JSON Schema object whose every property is required and no other is allowed."""
     return {"title": title, "description": description, "type": "object", "properties": props,
             "required": list(props), "additionalProperties": False}
+
+
+def _obj(**props) -> dict[str, Any]:
+    return {"type": "object", "properties": props, "required": list(props)}
+
+
+_time = _obj(sec={"type": "integer", "minimum": 0}, nsec={"type": "integer", "minimum": 0, "maximum": 999_999_999})
+_vec3 = _obj(x=_num, y=_num, z=_num)
+_pose = _obj(position=_vec3, orientation=_obj(x=_num, y=_num, z=_num, w=_num))
+_colour = _obj(r=_num, g=_num, b=_num, a=_num)
+
+
+def _foxglove_pose() -> dict[str, Any]:
+    """Foxglove's well-known PoseInFrame (the fields we write), so Foxglove shows the robot."""
+    return {"title": "foxglove.PoseInFrame", "description": "A timestamped pose in a reference frame",
+            **_obj(timestamp=_time, frame_id={"type": "string"}, pose=_pose)}
+
+
+def _foxglove_scene() -> dict[str, Any]:
+    """Foxglove's well-known SceneUpdate, restricted to the primitives we draw (line
+    lists for the track, cylinders for the targets)."""
+    line = _obj(type={"type": "integer"}, pose=_pose, thickness=_num, scale_invariant={"type": "boolean"},
+                points={"type": "array", "items": _vec3}, color=_colour,
+                colors={"type": "array", "items": _colour}, indices={"type": "array", "items": {"type": "integer"}})
+    cylinder = _obj(pose=_pose, size=_vec3, bottom_scale=_num, top_scale=_num, color=_colour)
+    entity = _obj(timestamp=_time, frame_id={"type": "string"}, id={"type": "string"}, lifetime=_time,
+                  frame_locked={"type": "boolean"}, lines={"type": "array", "items": line},
+                  cylinders={"type": "array", "items": cylinder})
+    return {"title": "foxglove.SceneUpdate", "description": "The arena: track lines and target disks",
+            **_obj(deletions={"type": "array", "items": {"type": "object"}},
+                   entities={"type": "array", "items": entity})}
 
 
 SCHEMAS: dict[str, dict[str, Any]] = {s["title"]: s for s in (
@@ -52,12 +94,33 @@ SCHEMAS: dict[str, dict[str, Any]] = {s["title"]: s for s in (
     _record("tdcbim.Reevaluation", "The final elite re-evaluated on fresh seeds, one life each",
             generation={"type": "integer"}, individual={"type": "integer"}, fitness=_nums,
             performance={"type": "array", "items": _perf6}, seeds=_ints, genome=_nums),
+    _record("tdcbim.LearningCurve", "One sub-task of one learning test: rewards and trials per window",
+            condition={"type": "string"}, run={"type": "integer"}, test={"type": "integer"},
+            task={"type": "integer", "minimum": 1, "maximum": 6}, seed={"type": "integer"},
+            window={"type": "integer"}, steps={"type": "integer"}, rewards=_nums, trials=_nums,
+            performance=_nums),
+    _record("tdcbim.ChildhoodRecord", "Per window of a childhood: picks of each expert by dominant colour in view",
+            condition={"type": "string"}, run={"type": "integer"}, test={"type": "integer"},
+            window={"type": "integer"}, picks={"type": "array", "items": {"type": "array", "items": _nums}},
+            td_sum={"type": "array", "items": _nums}, r_sum={"type": "array", "items": _nums}),
+    _record("tdcbim.TraceChunk", "Consecutive traced steps of one segment (arrays; null where undefined)",
+            segment={"type": "string"}, run={"type": "integer"}, t=_ints, x=_nums, y=_nums, heading=_nums,
+            expert=_ints, floor=_ints, view=_ints, td_expert=_opt_nums, td_selector=_opt_nums,
+            reward=_opt_nums, prob={"type": "array", "items": _nums},
+            reinforcer={"type": "array", "items": _nums}),
+    _foxglove_pose(),
+    _foxglove_scene(),
 )}
 
 TOPICS = {
     "/evolution/generation": "tdcbim.Generation",
     "/evolution/best": "tdcbim.BestGenome",
     "/evolution/reevaluation": "tdcbim.Reevaluation",
+    "/learning/curve": "tdcbim.LearningCurve",
+    "/learning/childhood": "tdcbim.ChildhoodRecord",
+    "/trace/steps": "tdcbim.TraceChunk",
+    "/robot/pose": "foxglove.PoseInFrame",
+    "/arena": "foxglove.SceneUpdate",
 }
 
 
