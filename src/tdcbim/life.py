@@ -28,7 +28,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import kernel
+from . import kernel, reference
 from .arena import Floor, SubTask, rasterise
 from .body import N_INPUTS, Body
 from .brain import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRecord, Geometry, Motion
@@ -99,13 +99,26 @@ def _blocks(rng: np.random.Generator, n: int):
         yield t0, rng.random(m), rng.standard_normal((m, 2))
 
 
+def _pieces(t0: int, n: int, spans):
+    """Cut steps [t0, t0 + n) at the edges of the traced `spans` ((lo, hi) pairs):
+    yields (a, b, traced) offsets into the block."""
+    cuts = sorted({0, n, *(min(max(e - t0, 0), n) for span in spans for e in span)})
+    for a, b in zip(cuts, cuts[1:]):
+        if b > a:
+            yield a, b, any(lo <= t0 + a < hi for lo, hi in spans)
+
+
 def n_windows(steps: int, window: int) -> int:
     return max(1, math.ceil(steps / window))
 
 
 def run_childhood(world: World, brain: Brain, rng: np.random.Generator, steps: int,
-                  pose=None) -> tuple[ChildRecord, Carry]:
-    """A childhood of `steps` steps from a random pose (in place on brain)."""
+                  pose=None, trace=None) -> tuple[ChildRecord, Carry]:
+    """A childhood of `steps` steps from a random pose (in place on brain).
+
+    `trace` = (spans, callback): the steps in the spans ((lo, hi) pairs) run in the
+    reference implementation, which calls callback every step (see reference.py); the
+    rest run in the kernel. The random numbers are the same either way."""
     cfg = world.cfg
     L, life = cfg.learning, cfg.life
     if pose is None:
@@ -116,10 +129,17 @@ def run_childhood(world: World, brain: Brain, rng: np.random.Generator, steps: i
     p = ChildParams(L.gamma, L.expert_critic_lr, L.expert_actor_lr, L.expert_noise_child,
                     L.selector_critic_lr, L.selector_actor_lr_child, L.uniform_mix,
                     SIGNALS.index(life.childhood_signal), life.window)
+    spans, callback = trace or ((), None)
     for t0, u, z in _blocks(rng, steps):
-        kernel.childhood(world.geo, world.motion, brain.Wa, brain.Wc, brain.G, brain.Ws, brain.Vs,
-                         carry.pose, carry.x_prev, carry.y_prev, carry.a_prev, carry.s_prev,
-                         carry.ints, rec.picks, rec.td_sum, rec.r_sum, rec.rho_sum, p, u, z, t0)
+        for a, b, traced in _pieces(t0, len(u), spans):
+            if traced:
+                reference.childhood(world.body, world.geo.floor, brain, carry, rec, p, u[a:b], z[a:b],
+                                    t0 + a, trace=callback)
+                continue
+            kernel.childhood(world.geo, world.motion, brain.Wa, brain.Wc, brain.G, brain.Ws, brain.Vs,
+                             carry.pose, carry.x_prev, carry.y_prev, carry.a_prev, carry.s_prev,
+                             carry.ints, rec.picks, rec.td_sum, rec.r_sum, rec.rho_sum, p, u[a:b], z[a:b],
+                             t0 + a)
     return rec, carry
 
 
@@ -131,9 +151,10 @@ def adult_params(world: World, k: int, lr_c: float, lr_a: float, sd: float) -> A
 
 
 def run_subtask(world: World, brain: Brain, k: int, rng: np.random.Generator, steps: int,
-                learn: bool = True, selector: np.ndarray | None = None) -> AdultRecord:
+                learn: bool = True, selector: np.ndarray | None = None, trace=None) -> AdultRecord:
     """Adult sub-task k with frozen experts. The selector restarts from random weights
-    and learns (eq. 2), or, given `selector` weights, acts without learning."""
+    and learns (eq. 2), or, given `selector` weights, acts without learning.
+    `trace`: as for run_childhood."""
     cfg = world.cfg
     L = cfg.learning
     E = brain.n_experts
@@ -145,10 +166,17 @@ def run_subtask(world: World, brain: Brain, k: int, rng: np.random.Generator, st
     start = np.array(world.tasks[k].start, dtype=float)
     carry = Carry.start(start, E)
     rec = AdultRecord.empty(n_windows(steps, cfg.life.window), E)
+    spans, callback = trace or ((), None)
+    adult_brain = Brain(brain.Wa, brain.Wc, brain.G, Ws, Vs)  # the reference reads Ws, Vs from it
     for t0, u, z in _blocks(rng, steps):
-        kernel.adulthood(world.geo, world.motion, brain.Wa, Ws, Vs, carry.pose, carry.x_prev,
-                         carry.y_prev, carry.a_prev, carry.s_prev, carry.ints,
-                         rec.rewards, rec.trials, rec.picks, p, start, u, z, t0)
+        for a, b, traced in _pieces(t0, len(u), spans):
+            if traced:
+                reference.adulthood(world.body, world.geo.floor, adult_brain, carry, rec, p, start,
+                                    u[a:b], z[a:b], t0 + a, trace=callback)
+                continue
+            kernel.adulthood(world.geo, world.motion, brain.Wa, Ws, Vs, carry.pose, carry.x_prev,
+                             carry.y_prev, carry.a_prev, carry.s_prev, carry.ints,
+                             rec.rewards, rec.trials, rec.picks, p, start, u[a:b], z[a:b], t0 + a)
     return rec
 
 
@@ -174,8 +202,12 @@ def random_genome(condition: str, cfg: Config, rng: np.random.Generator) -> np.n
     return rng.uniform(-1.0, 1.0, genome_size(condition, cfg.life.n_experts))
 
 
-def live(condition: str, genome: np.ndarray | None, seed: int, cfg: Config) -> LifeResult:
-    """One whole life of `condition` with `genome`, from `seed`; returns its fitness."""
+def live(condition: str, genome: np.ndarray | None, seed: int, cfg: Config,
+         trace_child=None, trace_task=None) -> LifeResult:
+    """One whole life of `condition` with `genome`, from `seed`; returns its fitness.
+
+    Tracing (traces.py): trace_child = (spans, callback) for the childhood, trace_task =
+    a function k -> (spans, callback) for sub-task k; see run_childhood."""
     if condition not in CONDITIONS:
         raise ValueError(f"unknown condition {condition!r} (allowed: {', '.join(CONDITIONS)})")
     world = World.build(cfg)
@@ -191,7 +223,8 @@ def live(condition: str, genome: np.ndarray | None, seed: int, cfg: Config) -> L
     selectors = [None] * N_TASKS
     if condition == "reinforcers":
         brain.G[:] = genome.reshape(E, N_INPUTS)
-        child, _ = run_childhood(world, brain, np.random.default_rng(s_child), cfg.life.childhood_steps)
+        child, _ = run_childhood(world, brain, np.random.default_rng(s_child), cfg.life.childhood_steps,
+                                 trace=trace_child)
     elif condition in ("experts", "experts_selector"):
         brain.Wa[:] = genome[:n_actor].reshape(E, 2, N_INPUTS)
         if condition == "experts_selector":
@@ -204,6 +237,7 @@ def live(condition: str, genome: np.ndarray | None, seed: int, cfg: Config) -> L
             adult.append(run_flat(world, k, rng, steps))
         else:
             learn = condition != "experts_selector"
-            adult.append(run_subtask(world, brain, k, rng, steps, learn=learn, selector=selectors[k]))
+            adult.append(run_subtask(world, brain, k, rng, steps, learn=learn, selector=selectors[k],
+                                     trace=trace_task(k) if trace_task else None))
     perf = np.array([rec.rewards.sum() / (world.rates[k] * steps) for k, rec in enumerate(adult)])
     return LifeResult(condition, seed, float(perf.mean()), perf, child, adult, brain)

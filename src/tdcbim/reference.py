@@ -24,13 +24,18 @@ from .brain import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRec
 
 
 def childhood(body: Body, floor, brain: Brain, carry: Carry, rec: ChildRecord,
-              p: ChildParams, u: np.ndarray, z: np.ndarray, t0: int) -> None:
-    """len(u) childhood steps from global step t0; updates brain, carry and rec in place."""
+              p: ChildParams, u: np.ndarray, z: np.ndarray, t0: int, trace=None) -> None:
+    """len(u) childhood steps from global step t0; updates brain, carry and rec in place.
+
+    `trace`, if given, is called once a step as trace(t, pose, k, prob, x, td_e, td, rho)
+    before the body moves (td_e, td, rho: NaN at the very first step, which has no t - 1).
+    """
     per_cell = body.camera.samples**2
     signal = sel.SIGNALS[p.signal]
     for i in range(len(u)):
         w = (t0 + i) // p.window
         x = body.see(carry.pose, floor)
+        td_e = td = rho = math.nan
         if carry.ints[1]:
             e = int(carry.ints[0])
             r = ac.reinforcer_reward(brain.G[e], x)
@@ -49,6 +54,8 @@ def childhood(body: Body, floor, brain: Brain, carry: Carry, rec: ChildRecord,
         s, prob = sel.probabilities(brain.Ws, x, mix)
         k = sel.pick(prob, u[i])
         rec.picks[w, dominant_colour(x, per_cell), k] += 1
+        if trace is not None:
+            trace(t0 + i, carry.pose, k, prob, x, td_e, td, rho)
         y, a = ac.act(brain.Wa[k], x, p.sd, z[i])
         carry.pose[:] = body.move(carry.pose, a[0], a[1])
         carry.x_prev[:], carry.y_prev[:], carry.a_prev[:], carry.s_prev[:] = x, y, a, s
@@ -56,15 +63,19 @@ def childhood(body: Body, floor, brain: Brain, carry: Carry, rec: ChildRecord,
 
 
 def adulthood(body: Body, floor, brain: Brain, carry: Carry, rec: AdultRecord,
-              p: AdultParams, start: np.ndarray, u: np.ndarray, z: np.ndarray, t0: int) -> None:
+              p: AdultParams, start: np.ndarray, u: np.ndarray, z: np.ndarray, t0: int,
+              trace=None) -> None:
     """len(u) steps of one adult sub-task: frozen experts, selector learning from eq. 2.
 
     With p.lr_a = p.lr_c = 0 the selector does not learn (the evolved-selector condition).
+    `trace`: as for childhood, with td_e NaN (experts do not learn) and rho the extrinsic
+    reward received at this step.
     """
     per_cell = body.camera.samples**2
     for i in range(len(u)):
         w = (t0 + i) // p.window
         x = body.see(carry.pose, floor)
+        td = rho = math.nan
         if carry.ints[1]:
             e = int(carry.ints[0])
             reached = math.hypot(carry.pose[0] - p.tx, carry.pose[1] - p.ty) < p.radius
@@ -82,6 +93,8 @@ def adulthood(body: Body, floor, brain: Brain, carry: Carry, rec: AdultRecord,
         s, prob = sel.probabilities(brain.Ws, x, 0.0)
         k = sel.pick(prob, u[i])
         rec.picks[w, dominant_colour(x, per_cell), k] += 1
+        if trace is not None:
+            trace(t0 + i, carry.pose, k, prob, x, math.nan, td, rho)
         y, a = ac.act(brain.Wa[k], x, p.sd, z[i])
         carry.pose[:] = body.move(carry.pose, a[0], a[1])
         carry.x_prev[:], carry.y_prev[:], carry.a_prev[:], carry.s_prev[:] = x, y, a, s
