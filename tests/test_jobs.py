@@ -2,14 +2,12 @@
 half-written log under its final name."""
 
 import json
-import signal
 import subprocess
 import sys
-import time
 
 import yaml
 
-from conftest import TINY, tdcbim
+from conftest import TINY, kill_after_checkpoint, tdcbim
 from tdcbim import evolution as ga
 from tdcbim.config import Config
 from tdcbim.jobs import checkpoint_path, evolve
@@ -42,21 +40,6 @@ def test_same_seed_same_bytes_other_seed_other_log(tiny_cfg, tmp_path):
     assert a == b and a != c
 
 
-def _kill_after_checkpoint(cmd, ckpt, generation):
-    """Start cmd, SIGKILL it once its checkpoint says `generation` generations are done."""
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 120
-    while time.time() < deadline and proc.poll() is None:
-        try:
-            if json.loads(ckpt.read_text())["generation"] >= generation:
-                break
-        except (OSError, ValueError, KeyError):
-            pass
-        time.sleep(0.02)
-    proc.send_signal(signal.SIGKILL)
-    proc.wait()
-
-
 def test_killed_and_restarted_run_writes_exactly_the_uninterrupted_log(tmp_path):
     cfg = dict(TINY, evolution=dict(TINY["evolution"], generations=6))
     path = tmp_path / "c.yaml"
@@ -66,7 +49,7 @@ def test_killed_and_restarted_run_writes_exactly_the_uninterrupted_log(tmp_path)
     cmd = [sys.executable, "-m", "tdcbim", "evolve", "--config", str(path), "--condition", "reinforcers",
            "--run", "0", "--out", str(out)]
     for generation in (2, 4):  # killed twice, at different points
-        _kill_after_checkpoint(cmd, checkpoint_path(out), generation)
+        kill_after_checkpoint(cmd, checkpoint_path(out), "generation", generation)
         assert not out.exists(), "a killed run left its log under the final name"
         assert checkpoint_path(out).exists()
     done = subprocess.run(cmd, capture_output=True, text=True)

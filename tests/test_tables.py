@@ -59,10 +59,10 @@ def test_truncated_corrupted_and_foreign_logs_are_refused_by_name(logs, tmp_path
 def test_aggregate_command_refuses_a_bad_log_with_one_line(logs, tmp_path):
     bad = tmp_path / "bad.mcap"
     bad.write_bytes(logs[0].read_bytes()[:300])
-    out = tdcbim("aggregate", logs[1], bad, "--out-evolution", tmp_path / "e.csv", "--out-elites", tmp_path / "x.csv")
+    out = tdcbim("aggregate", logs[1], bad, "--out", f"evolution={tmp_path / 'e.csv'}", "--out", f"elites={tmp_path / 'x.csv'}")
     assert out.returncode == 2 and "bad.mcap" in out.stderr and "Traceback" not in out.stderr
     assert not (tmp_path / "e.csv").exists()
-    out = tdcbim("aggregate", logs[0], logs[1], "--out-evolution", tmp_path / "e.csv", "--out-elites", tmp_path / "x.csv")
+    out = tdcbim("aggregate", logs[0], logs[1], "--out", f"evolution={tmp_path / 'e.csv'}", "--out", f"elites={tmp_path / 'x.csv'}")
     assert out.returncode == 0, out.stderr
     assert read_csv(tmp_path / "e.csv").equals(evolution_tables(logs[:2])[0])
 

@@ -3,9 +3,12 @@
     tdcbim life  --condition C --seed S [--config FILE] [--genome FILE] [--json]
     tdcbim bench [--json] [--steps N] [--reference-steps N]
     tdcbim evolve --config FILE --condition C --run R --out PATH.mcap
-    tdcbim aggregate --out-evolution CSV --out-elites CSV LOG.mcap...
-    tdcbim figure fig3a --evolution CSV --out STEM [--config FILE]
-    tdcbim summarize --config FILE --evolution CSV --elites CSV --md FILE --csv FILE
+    tdcbim learn --config FILE --condition L --run R [--evolution LOG] --out PATH.mcap
+    tdcbim trace --config FILE --out PATH.mcap EVOLUTION_LOG...
+    tdcbim aggregate LOG.mcap... --out NAME=CSV [--out NAME=CSV ...]
+    tdcbim figure {fig3a,fig3b,fig4} --evolution|--learning|--traces CSV --out STEM [--config FILE]
+    tdcbim summarize --config FILE [--evolution CSV --elites CSV] [--learning CSV] [--childhood CSV]
+                     [--traces CSV] --md FILE --csv FILE
     tdcbim config [--config FILE] [--json TEXT] --out FILE
     tdcbim oracle [--config FILE]
     tdcbim schema [--yaml]
@@ -58,9 +61,20 @@ def _existing_file(name):
     return parse
 
 
+def _job_arguments(p, conditions, what: str) -> None:
+    """--config, --condition, --run, --out, --quiet: what every long job takes."""
+    p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
+    p.add_argument("--condition", required=True, choices=conditions, help=what)
+    p.add_argument("--run", required=True, type=_nonneg_int("--run"), help="index of the run")
+    p.add_argument("--out", required=True, type=Path, help="the MCAP log to write")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+
 def build_parser() -> argparse.ArgumentParser:
     from .evolution import EVOLVED
+    from .learning import LEARNERS
     from .life import CONDITIONS
+    from .tables import BUILDERS
 
     ap = _Parser(prog="tdcbim", description="TD-CB-IM reproduction: one life, benchmarks, oracle.")
     sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -86,29 +100,47 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Evolve one condition for evolution.generations generations and "
                                    "write the log PATH.mcap. Progress goes to stderr. Killed and started "
                                    "again with the same arguments, it resumes from its last checkpoint.")
+    _job_arguments(p, EVOLVED, "what the genome holds")
+
+    p = sub.add_parser("learn", help="learning tests (Figure 3b) of one learner and run, logged to MCAP",
+                       description="Run learning_test.repeats learning tests of the final elite of an "
+                                   "evolution log (reinforcers, experts) or of the flat learner (flat, "
+                                   "flat_tuned), and write the log PATH.mcap. Resumable like evolve.")
+    _job_arguments(p, LEARNERS, "which learner")
+    p.add_argument("--evolution", type=_existing_file("--evolution"),
+                   help="the run's evolution log (reinforcers and experts only)")
+
+    p = sub.add_parser("trace", help="behaviour traces (Figure 4) of the best reinforcers elite, to MCAP",
+                       description="Trace every step of the start and end of childhood and of the end of "
+                                   "each adult sub-task, for the elite that re-evaluated best among the "
+                                   "given reinforcers evolution logs. The log opens in Foxglove.")
+    p.add_argument("logs", nargs="+", type=_existing_file("LOG"), help="reinforcers evolution logs")
     p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
-    p.add_argument("--condition", required=True, choices=EVOLVED, help="what the genome holds")
-    p.add_argument("--run", required=True, type=_nonneg_int("--run"), help="index of the GA run")
     p.add_argument("--out", required=True, type=Path, help="the MCAP log to write")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
-    p = sub.add_parser("aggregate", help="build the evolution tables from evolution logs",
-                       description="Read evolution logs (only them) into the tables evolution.csv "
-                                   "and elites.csv. A damaged or incomplete log is refused by name.")
-    p.add_argument("logs", nargs="+", type=Path, help="evolution MCAP logs")
-    p.add_argument("--out-evolution", required=True, type=Path, help="CSV: one row per individual")
-    p.add_argument("--out-elites", required=True, type=Path, help="CSV: one row per elite re-evaluation")
+    p = sub.add_parser("aggregate", help="build tables from logs",
+                       description="Read logs (only them) into tables. A damaged, incomplete or foreign "
+                                   f"log is refused by name. Tables: {', '.join(BUILDERS)}.")
+    p.add_argument("logs", nargs="+", type=Path, help="MCAP logs")
+    p.add_argument("--out", action="append", required=True, metavar="NAME=CSV",
+                   help="a table to build and where to write it (repeatable)")
 
     p = sub.add_parser("figure", help="draw a figure from the saved tables")
-    p.add_argument("name", choices=("fig3a",), help="which figure")
-    p.add_argument("--evolution", required=True, type=_existing_file("--evolution"), help="evolution.csv")
+    p.add_argument("name", choices=("fig3a", "fig3b", "fig4"), help="which figure")
+    p.add_argument("--evolution", type=_existing_file("--evolution"), help="evolution.csv (fig3a)")
+    p.add_argument("--learning", type=_existing_file("--learning"), help="learning.csv (fig3b)")
+    p.add_argument("--traces", type=_existing_file("--traces"), help="traces.csv (fig4)")
     p.add_argument("--out", required=True, type=Path, help="output stem: STEM.png and STEM.pdf")
-    p.add_argument("--config", type=_existing_file("--config"), help="config, for the scale in the title")
+    p.add_argument("--config", type=_existing_file("--config"), help="config, for the scale and the arena")
 
-    p = sub.add_parser("summarize", help="write the claims table from the saved tables")
+    p = sub.add_parser("summarize", help="write the claims table from the saved tables",
+                       description="Write the claims table from whichever tables are given: C1 needs "
+                                   "evolution and elites, C2 learning, C3-C4 childhood and traces, C5 "
+                                   "learning and traces.")
     p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
-    p.add_argument("--evolution", required=True, type=_existing_file("--evolution"), help="evolution.csv")
-    p.add_argument("--elites", required=True, type=_existing_file("--elites"), help="elites.csv")
+    for name in ("evolution", "elites", "learning", "childhood", "traces"):
+        p.add_argument(f"--{name}", type=_existing_file(f"--{name}"), help=f"{name}.csv")
     p.add_argument("--md", required=True, type=Path, help="the Markdown summary to write")
     p.add_argument("--csv", required=True, type=Path, help="its CSV twin")
 
@@ -271,25 +303,75 @@ def _guard(fn):
     return run
 
 
+def _experiment_config(path):
+    from .config import ConfigError
+
+    cfg = _load_config(path)
+    try:
+        return cfg.check_experiment()
+    except ConfigError as exc:
+        _fail(f"--config: {exc}")
+
+
+@_guard
+def cmd_learn(args) -> int:
+    from .jobs import learn
+
+    cfg = _experiment_config(args.config)
+    try:
+        learn(cfg, args.condition, args.run, args.out, args.evolution, progress=None if args.quiet else sys.stderr)
+    except ValueError as exc:
+        _fail(str(exc))
+    return 0
+
+
+@_guard
+def cmd_trace(args) -> int:
+    from .jobs import trace
+
+    trace(_experiment_config(args.config), args.logs, args.out, progress=None if args.quiet else sys.stderr)
+    return 0
+
+
 @_guard
 def cmd_aggregate(args) -> int:
-    from .tables import evolution_tables, write_csv
+    from .tables import BUILDERS, write_csv
 
-    evo, elites = evolution_tables(args.logs)
-    write_csv(evo, args.out_evolution)
-    write_csv(elites, args.out_elites)
-    print(f"{len(args.logs)} logs -> {len(evo)} individuals, {len(elites)} elite lives", file=sys.stderr)
+    outs = []
+    for text in args.out:
+        name, eq, csv = text.partition("=")
+        if not eq or not csv or name not in BUILDERS:
+            _fail(f"--out: expected NAME=CSV with NAME one of {', '.join(BUILDERS)}, got {text!r}")
+        outs.append((name, Path(csv)))
+    tables = [(name, csv, BUILDERS[name](args.logs)) for name, csv in outs]  # all built before any is written
+    for name, csv, df in tables:
+        write_csv(df, csv)
+        print(f"{len(args.logs)} logs -> {name}: {len(df)} rows -> {csv}", file=sys.stderr)
     return 0
 
 
 @_guard
 def cmd_figure(args) -> int:
+    from . import figures
+    from .arena import Floor
     from .claims import scale_text
-    from .figures import fig3a
     from .tables import read_csv
 
-    scale = scale_text(_load_config(args.config), short=True) if args.config else ""
-    fig3a(read_csv(args.evolution), args.out, scale=scale)
+    cfg = _load_config(args.config)
+    scale = scale_text(cfg, short=True) if args.config else ""
+    need = {"fig3a": "evolution", "fig3b": "learning", "fig4": "traces"}[args.name]
+    table = getattr(args, need)
+    if table is None:
+        _fail(f"{args.name} needs --{need}")
+    df = read_csv(table)
+    if args.name == "fig3a":
+        figures.fig3a(df, args.out, scale=scale)
+    elif args.name == "fig3b":
+        figures.fig3b(df, args.out, scale=scale)
+    else:
+        floor = Floor(cfg.arena)
+        figures.fig4(df, floor, floor.subtasks(), args.out, mark_every=cfg.trace.mark_every,
+                     line_width=cfg.arena.line_width, side=cfg.arena.side)
     return 0
 
 
@@ -299,7 +381,11 @@ def cmd_summarize(args) -> int:
     from .tables import read_csv
 
     cfg = _load_config(args.config)
-    rows = claims.write(read_csv(args.evolution), read_csv(args.elites), cfg, args.md, args.csv)
+    if (args.evolution is None) != (args.elites is None):
+        _fail("--evolution and --elites go together")
+    tables = {name: read_csv(path) for name in ("evolution", "elites", "learning", "childhood", "traces")
+              if (path := getattr(args, name)) is not None}
+    rows = claims.write(tables, cfg, args.md, args.csv)
     for r in rows:
         print(f"{r['id']}: reproduced {r['reproduced']}", file=sys.stderr)
     return 0
@@ -334,7 +420,8 @@ def cmd_audit(args) -> int:
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
-    commands = {"life": cmd_life, "bench": cmd_bench, "evolve": cmd_evolve, "aggregate": cmd_aggregate,
+    commands = {"life": cmd_life, "bench": cmd_bench, "evolve": cmd_evolve, "learn": cmd_learn,
+                "trace": cmd_trace, "aggregate": cmd_aggregate,
                 "figure": cmd_figure, "summarize": cmd_summarize, "config": cmd_config,
                 "oracle": cmd_oracle, "schema": cmd_schema, "audit": cmd_audit}
     return commands[args.command](args)

@@ -107,6 +107,26 @@ class EvolutionConfig:
 
 
 @dataclass(frozen=True)
+class LearningTestConfig:
+    """Learning tests of Figure 3b: adult learning of the best individual of each run."""
+
+    repeats: int = _f(10, "learning tests per run (each: the 6 sub-tasks, fresh seeds)", "FACT", 1, 10_000)
+    steps: int = _f(1_000_000, "adult learning steps per sub-task in a learning test", "RECON", 1, 1_000_000_000)
+    window: int = _f(10_000, "steps per performance window of a learning curve", "RECON", 1, 100_000_000)
+    tuned_actor_lr: float = _f(0.5, "actor learning rate of the tuned flat learner", "RECON", 0.0, 10.0)
+    tuned_critic_lr: float = _f(0.1, "critic learning rate of the tuned flat learner", "RECON", 0.0, 10.0)
+
+
+@dataclass(frozen=True)
+class TraceConfig:
+    """Behaviour traces of Figure 4 (every step logged)."""
+
+    childhood_steps: int = _f(3000, "steps traced at the start and at the end of childhood", "RECON", 1, 1_000_000)
+    adult_steps: int = _f(600, "last steps of each adult sub-task traced, after learning", "RECON", 1, 1_000_000)
+    mark_every: int = _f(10, "the selected expert is marked every this many steps in Figure 4", "FACT", 1, 10_000)
+
+
+@dataclass(frozen=True)
 class ExperimentConfig:
     """The experiment as a whole: root seed and number of GA runs."""
 
@@ -124,6 +144,8 @@ class Config:
     learning: LearningConfig = field(default_factory=LearningConfig)
     life: LifeConfig = field(default_factory=LifeConfig)
     evolution: EvolutionConfig = field(default_factory=EvolutionConfig)
+    learning_test: LearningTestConfig = field(default_factory=LearningTestConfig)
+    trace: TraceConfig = field(default_factory=TraceConfig)
     experiment: ExperimentConfig = field(default_factory=ExperimentConfig)
 
     def __post_init__(self):
@@ -153,6 +175,19 @@ class Config:
         if data is not None and not isinstance(data, dict):
             raise ConfigError(f"config file {path} must hold a mapping at its top level")
         return cls.from_dict(data)
+
+    def check_experiment(self) -> "Config":
+        """The cross-key checks that only the learning tests and traces need (the
+        workflow runs them before any job; `tdcbim learn` and `trace` run them too)."""
+        lt, tr, life = self.learning_test, self.trace, self.life
+        if lt.window > lt.steps:
+            raise ConfigError(f"learning_test.window: {lt.window} is more than learning_test.steps ({lt.steps})")
+        if 2 * tr.childhood_steps > life.childhood_steps:
+            raise ConfigError(f"trace.childhood_steps: {tr.childhood_steps} twice is more than life.childhood_steps "
+                              f"({life.childhood_steps}); allowed: up to {life.childhood_steps // 2}")
+        if tr.adult_steps > lt.steps:
+            raise ConfigError(f"trace.adult_steps: {tr.adult_steps} is more than learning_test.steps ({lt.steps})")
+        return self
 
     def replace(self, **sections) -> "Config":
         """A copy with whole sections or `section__key=value` entries replaced."""

@@ -69,3 +69,84 @@ def fig3a(evo: pd.DataFrame, stem: str | Path, scale: str = "") -> list[Path]:
     paths = save(fig, stem)
     plt.close(fig)
     return paths
+
+
+LEARNER_LABELS = {"reinforcers": "evolved reinforcers (childhood, then adult)",
+                  "experts": "evolved experts + learning selector",
+                  "flat": "flat learner (rates matched)", "flat_tuned": "flat learner (tuned rates)"}
+LEARNER_STYLES = {"reinforcers": ("black", "-"), "experts": ("0.4", "--"), "flat": ("tab:red", ":"),
+                  "flat_tuned": ("tab:orange", "-.")}
+
+
+def fig3b(learning: pd.DataFrame, stem: str | Path, scale: str = "") -> list[Path]:
+    """Mean normalised performance (over the 6 sub-tasks) vs adult learning steps, with a
+    band of +/- sd over learning tests."""
+    from .stats import learning_units
+
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(4.6, 3.2))
+    for c in LEARNER_LABELS:
+        if c not in set(learning.condition):
+            continue
+        units, steps = learning_units(learning, c)
+        mean, sd = units.mean(axis=0), units.std(axis=0)
+        colour, ls = LEARNER_STYLES[c]
+        ax.plot(steps, mean, color=colour, ls=ls, lw=1.5, label=f"{LEARNER_LABELS[c]} (N={len(units)})")
+        ax.fill_between(steps, mean - sd, mean + sd, color=colour, alpha=0.12, lw=0)
+    ax.set_xlabel("adult learning steps per sub-task")
+    ax.set_ylabel("performance (normalised rewards)")
+    ax.set_ylim(bottom=0)
+    ax.legend(frameon=False, loc="upper left", fontsize=7)
+    if scale:
+        ax.set_title(f"Figure 3b ({scale}): mean +/- sd over tests", fontsize=9)
+    paths = save(fig, stem)
+    plt.close(fig)
+    return paths
+
+
+PANELS = {"childhood_start": "(a) start of childhood", "childhood_end": "(b) end of childhood",
+          **{f"task_{k}": f"({'cdefgh'[k - 1]}) sub-task {k}" for k in range(1, 7)}}
+MARKERS = ("o", "s", "^", "D", "v", "P")
+TRACK = {1: "#d62728", 2: "#2ca02c", 3: "#1f5fd6"}
+
+
+def fig4(traces: pd.DataFrame, floor, tasks, stem: str | Path, mark_every: int = 10,
+         line_width: float = 0.035, side: float = 1.0) -> list[Path]:
+    """Eight panels: each traced path on the drawn arena, the selected expert marked every
+    `mark_every` steps with one marker style per expert; adult panels show the start
+    (triangle) and the target (circle)."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(2, 4, figsize=(10, 5.4))
+    lw_pt = line_width / side * 5.4 / 2 * 72 * 0.9  # track width in points, roughly to scale
+    for ax, (seg, title) in zip(axes.ravel(), PANELS.items()):
+        for a, b, colour in floor.segments():
+            ax.plot([a[0], b[0]], [a[1], b[1]], color=TRACK[colour], lw=lw_pt, alpha=0.35,
+                    solid_capstyle="round")
+        d = traces[traces.segment == seg]
+        if len(d):
+            x, y = d.x.to_numpy(), d.y.to_numpy()
+            breaks = np.flatnonzero(np.hypot(np.diff(x), np.diff(y)) > 0.05) + 1  # trial restarts
+            for part in np.split(np.arange(len(x)), breaks):
+                ax.plot(x[part], y[part], color="0.25", lw=0.5)
+            m = d.iloc[::mark_every]
+            for e in sorted(set(d.expert)):
+                pts = m[m.expert == e]
+                ax.scatter(pts.x, pts.y, s=9, marker=MARKERS[e % len(MARKERS)], facecolor="white",
+                           edgecolor="black", lw=0.6, label=f"expert {e + 1}", zorder=3)
+        if seg.startswith("task_"):
+            t = tasks[int(seg[-1]) - 1]
+            ax.scatter([t.start[0]], [t.start[1]], marker=(3, 0, np.degrees(t.start[2]) - 90), s=60,
+                       color="black", zorder=4)
+            ax.add_patch(plt.Circle(t.target, 0.04, fill=False, lw=1.2, color="black", zorder=4))
+        ax.set_title(title, fontsize=8)
+        ax.set_xlim(0, side)
+        ax.set_ylim(0, side)
+        ax.set_aspect("equal")
+        ax.set_xticks([])
+        ax.set_yticks([])
+    handles, labels = axes.ravel()[1].get_legend_handles_labels()
+    if handles:
+        fig.legend(handles, labels, loc="lower center", ncol=len(handles), frameon=False, fontsize=8)
+    paths = save(fig, stem)
+    plt.close(fig)
+    return paths

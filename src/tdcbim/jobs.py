@@ -143,3 +143,137 @@ def _load_checkpoint(ckpt: Path, fingerprint: str, bar: Progress) -> dict | None
         bar.say(f"ignoring checkpoint {ckpt}: it was made with another config or job; starting over")
         return None
     return state
+
+
+def _write(out: Path, messages: list[dict], cfg: Config, **meta: str) -> None:
+    msgs = [Message(m["topic"], m["log_time"], m["payload"]) for m in messages]
+    run_meta = {"run": provenance(cfg.experiment.seed) | meta}
+    config_yaml = yaml.safe_dump(cfg.to_dict(), sort_keys=True).encode()
+    write_log(out, msgs, run_meta, {"config.yaml": ("application/yaml", config_yaml)})
+
+
+def elite(log: str | Path) -> tuple[np.ndarray, float]:
+    """The final elite's genome of an evolution log and its mean re-evaluated fitness."""
+    from .logs import LogError, read_messages
+
+    for m in read_messages(log, ["/evolution/reevaluation"]):
+        return np.array(m.payload["genome"], dtype=np.float64), float(np.mean(m.payload["fitness"]))
+    raise LogError(f"{log}: incomplete evolution log (no /evolution/reevaluation message)")
+
+
+def learn(cfg: Config, condition: str, run: int, out: str | Path, evolution_log: str | Path | None = None,
+          progress: TextIO | None = sys.stderr) -> Path:
+    """Learning tests of one run (learning.py): the elite of `evolution_log`, or the flat
+    learner. Checkpointed after every test, resumable like `evolve`."""
+    from . import learning
+
+    if condition not in learning.LEARNERS:
+        raise ValueError(f"unknown learner {condition!r} (allowed: {', '.join(learning.LEARNERS)})")
+    if (condition in learning.HIERARCHICAL) != (evolution_log is not None):
+        raise ValueError(f"{condition}: " + ("needs --evolution (the run's evolution log)"
+                                             if evolution_log is None else "takes no evolution log"))
+    out = Path(out)
+    genome = elite(evolution_log)[0] if evolution_log else None
+    lt = cfg.learning_test
+    ckpt = checkpoint_path(out)
+    fingerprint = _fingerprint(cfg, kind="learn", condition=condition, run=run,
+                               genome=None if genome is None else genome.tolist())
+    bar = Progress(f"learn {condition} run {run}", lt.repeats, progress)
+    state = _load_checkpoint(ckpt, fingerprint, bar) or {"fingerprint": fingerprint, "done": 0, "messages": []}
+    if state["done"]:
+        bar.say(f"resuming after test {state['done']}/{lt.repeats} from {ckpt}")
+    steps = 6 * lt.steps + (cfg.life.childhood_steps if condition == "reinforcers" else 0)
+    while state["done"] < lt.repeats:
+        test = state["done"]
+        result, curves = learning.run_test(cfg, condition, genome, run, test)
+        seed = learning.learning_seed(cfg, condition, run, test)
+        for c in curves:
+            state["messages"].append({"topic": "/learning/curve", "log_time": (test * 6 + c.task) * SECOND, "payload": {
+                "condition": condition, "run": run, "test": test, "task": c.task + 1, "seed": seed,
+                "window": lt.window, "steps": lt.steps, "rewards": c.rewards.tolist(),
+                "trials": c.trials.tolist(), "performance": c.performance.tolist()}})
+        if result.child is not None:
+            ch = result.child
+            state["messages"].append({"topic": "/learning/childhood", "log_time": test * 6 * SECOND, "payload": {
+                "condition": condition, "run": run, "test": test, "window": cfg.life.window,
+                "picks": ch.picks.tolist(), "td_sum": ch.td_sum.tolist(), "r_sum": ch.r_sum.tolist()}})
+        state["messages"].sort(key=lambda m: m["log_time"])
+        state["done"] = test + 1
+        write_text(ckpt, json.dumps(state))
+        last = np.mean([c.performance[-1] for c in curves])
+        bar.step(test + 1, f"last-window performance {last:.3f}", steps)
+    _write(out, state["messages"], cfg, kind="learn", condition=condition, run=str(run))
+    ckpt.unlink(missing_ok=True)
+    bar.say(f"done: wrote {out}")
+    return out
+
+
+STEP_NS = 100_000_000  # a traced step lasts 0.1 s of log time
+
+
+def trace(cfg: Config, evolution_logs: list[str | Path], out: str | Path,
+          progress: TextIO | None = sys.stderr) -> Path:
+    """Behaviour traces (traces.py) of the best final elite among reinforcers runs."""
+    from . import traces
+    from .arena import Floor
+
+    logs = sorted(Path(p) for p in evolution_logs)
+    if not logs:
+        raise ValueError("trace needs at least one reinforcers evolution log")
+    elites = [elite(p) for p in logs]
+    best = int(np.argmax([f for _, f in elites]))
+    run = int(read_metadata_run(logs[best]))
+    bar = Progress("trace", 1, progress)
+    bar.say(f"tracing the elite of {logs[best]} (re-evaluated fitness {elites[best][1]:.3f})")
+    segments = traces.trace_life(cfg, elites[best][0], run)
+    C, S = cfg.life.childhood_steps, cfg.learning_test.steps
+    messages = [{"topic": "/arena", "log_time": 0, "payload": _scene(Floor(cfg.arena), cfg)}]
+    for name, arr in segments.items():
+        offset = 0 if name.startswith("childhood") else C + (int(name[-1]) - 1) * S
+        for i, t in enumerate(arr["t"]):
+            ns = (offset + int(t)) * STEP_NS
+            h = float(arr["heading"][i])
+            messages.append({"topic": "/robot/pose", "log_time": ns, "payload": {
+                "timestamp": {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}, "frame_id": "arena",
+                "pose": {"position": {"x": float(arr["x"][i]), "y": float(arr["y"][i]), "z": 0.0},
+                         "orientation": {"x": 0.0, "y": 0.0, "z": float(np.sin(h / 2)), "w": float(np.cos(h / 2))}}}})
+        for lo in range(0, len(arr["t"]), 1000):
+            sl = slice(lo, lo + 1000)
+            payload = {"segment": name, "run": run}
+            for key, col in arr.items():
+                vals = col[sl].tolist()
+                payload[key] = [None if isinstance(v, float) and not np.isfinite(v) else v for v in vals] \
+                    if col.ndim == 1 else vals
+            messages.append({"topic": "/trace/steps", "log_time": (offset + int(arr["t"][lo])) * STEP_NS,
+                             "payload": payload})
+    messages.sort(key=lambda m: m["log_time"])
+    _write(out, messages, cfg, kind="trace", condition="reinforcers", run=str(run),
+           evolution_log=logs[best].name)
+    bar.say(f"done: {len(messages)} messages; wrote {out}")
+    return Path(out)
+
+
+def read_metadata_run(log: Path) -> str:
+    from .logs import read_metadata
+
+    return read_metadata(log)["run"]["run"]
+
+
+def _scene(floor, cfg: Config) -> dict:
+    """The arena as a foxglove.SceneUpdate: one line list per colour, a cylinder per target."""
+    rgb = {1: (0.9, 0.1, 0.1), 2: (0.1, 0.7, 0.1), 3: (0.1, 0.2, 0.9)}
+    ident = {"position": {"x": 0.0, "y": 0.0, "z": 0.0}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}}
+    zero = {"sec": 0, "nsec": 0}
+    lines = []
+    for colour, (r, g, b) in rgb.items():
+        pts = [{"x": float(p[0]), "y": float(p[1]), "z": 0.0}
+               for a, b_, c in floor.segments() if c == colour for p in (a, b_)]
+        lines.append({"type": 2, "pose": ident, "thickness": cfg.arena.line_width, "scale_invariant": False,
+                      "points": pts, "color": {"r": r, "g": g, "b": b, "a": 1.0}, "colors": [], "indices": []})
+    d = 2 * cfg.arena.target_radius
+    cylinders = [{"pose": {"position": {"x": t.target[0], "y": t.target[1], "z": 0.0}, "orientation": ident["orientation"]},
+                  "size": {"x": d, "y": d, "z": 0.005}, "bottom_scale": 1.0, "top_scale": 1.0,
+                  "color": {"r": 1.0, "g": 0.8, "b": 0.0, "a": 0.6}} for t in floor.subtasks()]
+    entity = {"timestamp": zero, "frame_id": "arena", "id": "arena", "lifetime": zero, "frame_locked": True,
+              "lines": lines, "cylinders": cylinders}
+    return {"deletions": [], "entities": [entity]}

@@ -141,3 +141,190 @@ def c1_verdict(conds, per, tests) -> str:
     if own or com:
         return "partly"
     return "no"
+
+
+# ---------------------------------------------------------------- C2: adult learning speed
+C2_HIERARCHICAL = ("reinforcers", "experts")
+C2_FLAT = ("flat", "flat_tuned")
+C2_LEVELS = (0.5, 0.9)
+
+
+def learning_units(learning: pd.DataFrame, condition: str) -> tuple[np.ndarray, np.ndarray]:
+    """(units, windows) performance averaged over the six sub-tasks, and the step at the
+    end of each window; a unit is one learning test of one run."""
+    sub = learning[learning.condition == condition]
+    table = sub.groupby(["run", "test", "window"]).performance.mean().unstack("window")
+    steps = sub.groupby("window").step_end.first().to_numpy()
+    return table.to_numpy(), steps
+
+
+def steps_to(curve: np.ndarray, steps: np.ndarray, level: float) -> float:
+    g = first_reaching(curve, level)
+    return float(steps[int(g)]) if np.isfinite(g) else float("nan")
+
+
+def c2(learning: pd.DataFrame, seed: int = 0) -> dict:
+    """Speed-up of hierarchical over flat learning: steps for the flat learner to reach
+    a fraction of its own final performance, divided by the hierarchy's steps to reach
+    the same level (> 1: the hierarchy is faster). Bootstrap over learning tests, each
+    condition resampled on its own. Undefined (NaN) where the hierarchy never gets there."""
+    rng = np.random.default_rng(seed)
+    units = {c: learning_units(learning, c) for c in set(learning.condition)}
+    out = {}
+    for flat in (f for f in C2_FLAT if f in units):
+        fu, steps = units[flat]
+        for hier in (h for h in C2_HIERARCHICAL if h in units):
+            hu, hsteps = units[hier]
+            for frac in C2_LEVELS:
+                def ratio(f_idx, h_idx):
+                    fc, hc = fu[f_idx].mean(axis=0), hu[h_idx].mean(axis=0)
+                    level = frac * final_value(fc)
+                    s_flat, s_hier = steps_to(fc, steps, level), steps_to(hc, hsteps, level)
+                    return s_flat / s_hier if np.isfinite(s_hier) and s_hier > 0 else float("nan")
+                value = ratio(np.arange(len(fu)), np.arange(len(hu)))
+                draws = np.array([ratio(rng.integers(0, len(fu), len(fu)), rng.integers(0, len(hu), len(hu)))
+                                  for _ in range(BOOTSTRAP)])
+                ok = draws[np.isfinite(draws)]
+                lo, hi = (np.percentile(ok, [2.5, 97.5]) if ok.size >= BOOTSTRAP / 2 else (np.nan, np.nan))
+                out[(hier, flat, frac)] = Estimate(value, float(lo), float(hi), min(len(fu), len(hu)))
+    return {"ratios": out, "verdict": c2_verdict(out),
+            "finals": {c: Estimate(final_value(u.mean(axis=0)), *bootstrap_ci(u, lambda r: final_value(r.mean(axis=0)), rng), len(u))
+                       for c, (u, _) in units.items()}}
+
+
+def _faster(e: Estimate | None) -> bool:
+    return e is not None and np.isfinite(e.lo) and e.lo > 1.0
+
+
+def c2_verdict(ratios: dict) -> str:
+    """yes: every hierarchical condition is faster (CI of the 90% ratio above 1) than both
+    flat baselines, and at least 2x faster than the rate-matched one; partly: some
+    hierarchical condition is faster than some baseline; no: none is."""
+    if not ratios:
+        return "no (no learning tests)"
+    pairs = [(h, f) for h in C2_HIERARCHICAL for f in C2_FLAT]
+    faster = {p: _faster(ratios.get((*p, 0.9))) for p in pairs}
+    if all(faster.values()) and all(ratios[(h, "flat", 0.9)].value >= 2 for h in C2_HIERARCHICAL):
+        return "yes"
+    return "partly" if any(faster.values()) else "no"
+
+
+# ---------------------------------------------------------------- C3, C4: childhood
+def edge_windows(n_windows: int) -> tuple[slice, slice]:
+    """The first and the last tenth of a childhood's windows (at least one each)."""
+    k = max(1, n_windows // 10)
+    return slice(0, k), slice(n_windows - k, n_windows)
+
+
+def nmi(counts: np.ndarray) -> float:
+    """Normalised mutual information I(C; E) / mean(H(C), H(E)) of a contingency table."""
+    p = counts / counts.sum() if counts.sum() > 0 else counts
+    pc, pe = p.sum(axis=1), p.sum(axis=0)
+    nz = p > 0
+    mi = float((p[nz] * np.log(p[nz] / np.outer(pc, pe)[nz])).sum())
+    h = lambda q: float(-(q[q > 0] * np.log(q[q > 0])).sum())  # noqa: E731
+    denom = (h(pc) + h(pe)) / 2
+    return mi / denom if denom > 0 else 0.0
+
+
+def childhood_arrays(childhood: pd.DataFrame) -> np.ndarray:
+    """(units, windows, 4 colours, experts) pick counts."""
+    t = childhood.set_index(["run", "test", "window", "colour", "expert"]).picks.sort_index()
+    shape = [len(t.index.levels[i]) for i in range(5)]
+    units = t.index.droplevel([2, 3, 4]).unique()
+    arr = t.to_numpy().reshape(len(units), shape[2], shape[3], shape[4])
+    return arr
+
+
+def c3_c4(childhood: pd.DataFrame, seed: int = 0) -> dict:
+    """C3: NMI between the track colour in view (R, G, B) and the picked expert; C4: the
+    fraction of steps with track in view; each over the first and the last tenth of
+    childhood, per learning test."""
+    rng = np.random.default_rng(seed)
+    arr = childhood_arrays(childhood)
+    first, last = edge_windows(arr.shape[1])
+    start = np.array([nmi(u[first, 1:, :].sum(axis=0)) for u in arr])
+    end = np.array([nmi(u[last, 1:, :].sum(axis=0)) for u in arr])
+    distinct = np.array([len(set(np.argmax(u[last, 1:, :].sum(axis=0), axis=1))) == 3 for u in arr])
+    on = lambda sl: np.array([1 - u[sl, 0, :].sum() / max(1, u[sl].sum()) for u in arr])  # noqa: E731
+    track0, track1 = on(first), on(last)
+
+    def est(v):
+        return Estimate(float(np.mean(v)), *bootstrap_ci(v, np.mean, rng), len(v))
+    return {"nmi_start": est(start), "nmi_end": est(end), "nmi_gain": est(end - start),
+            "distinct": float(distinct.mean()), "n": len(arr),
+            "track_start": est(track0), "track_end": est(track1), "track_gain": est(track1 - track0)}
+
+
+def c3_verdict(r: dict) -> str:
+    """yes: NMI rises (CI of the paired gain above 0) and, at the end, the three colours
+    go to three different experts in at least half of the childhoods; partly: one of
+    the two; no: neither."""
+    rises = r["nmi_gain"].lo > 0
+    split = r["distinct"] >= 0.5
+    return "yes" if rises and split else "partly" if rises or split else "no"
+
+
+def periodicity(x: np.ndarray, y: np.ndarray) -> tuple[float, int]:
+    """How strongly the path repeats itself: the highest autocorrelation of the position
+    (mean over x and y) after the autocorrelation has first fallen below zero, and its
+    lag (the period, in steps). Near 1 for a path that cycles; (0, 0) when it never
+    comes back (the autocorrelation of a drifting path stays positive)."""
+    n = len(x)
+    ac = np.zeros(n // 2)
+    for s in (x, y):
+        s = np.asarray(s, float) - np.mean(s)
+        var = float(s @ s)
+        if var > 1e-12:
+            ac += np.array([float(s[: n - k] @ s[k:]) / var for k in range(n // 2)]) / 2
+    below = np.flatnonzero(ac < 0)
+    if not below.size:
+        return 0.0, 0
+    lag = int(below[0] + np.argmax(ac[below[0]:]))
+    return (float(ac[lag]), lag) if ac[lag] > 0 else (0.0, 0)
+
+
+def c4_verdict(r: dict, period_start: float, period_end: float) -> str:
+    """yes: time on track rises (CI of the paired gain above 0) and the end-of-childhood
+    path is more periodic than the start's; partly: one of the two; no: neither."""
+    rises = r["track_gain"].lo > 0
+    cyclic = np.isfinite(period_end) and period_end > period_start
+    return "yes" if rises and cyclic else "partly" if rises or cyclic else "no"
+
+
+# ---------------------------------------------------------------- C5: adult sub-tasks
+def success_rates(learning: pd.DataFrame, condition: str) -> np.ndarray:
+    """(units, 6) share of the trials of the last window that reached the target."""
+    sub = learning[learning.condition == condition]
+    last = sub[sub.window == sub.window.max()]
+    t = last.groupby(["run", "test", "task"])[["rewards", "trials"]].sum()
+    rate = (t.rewards / t.trials.where(t.trials > 0)).fillna(0.0)
+    return rate.unstack("task").to_numpy()
+
+
+def junction_switching(traces: pd.DataFrame, window: int = 2) -> dict[str, float]:
+    """Per adult task trace: P(expert switch | the colour in view changed within `window`
+    steps) / P(switch | it did not). Above 1: switches happen at junctions; inf when all
+    switches are near colour changes; NaN when there is no switch at all."""
+    out = {}
+    for seg, d in traces[traces.segment.str.startswith("task_")].groupby("segment"):
+        switch = np.diff(d.expert.to_numpy()) != 0
+        change = np.diff(d.view.to_numpy()) != 0
+        near = np.convolve(change.astype(float), np.ones(2 * window + 1), mode="same") > 0
+        if not switch.any() or not near.any() or near.all():
+            out[seg] = float("nan")
+            continue
+        p_near, p_far = switch[near].mean(), switch[~near].mean()
+        out[seg] = float("inf") if p_far == 0 else float(p_near / p_far)
+    return out
+
+
+def c5_verdict(rates: np.ndarray, switching: dict[str, float]) -> str:
+    """yes: mean last-window success >= 0.8 on all six sub-tasks and switches concentrate
+    at colour changes (ratio > 2) on at least four traced sub-tasks; partly: either
+    success >= 0.8 on at least three sub-tasks or that switching pattern; no: neither."""
+    solved = int((np.nanmean(rates, axis=0) >= 0.8).sum()) if rates.size else 0
+    at_junctions = sum(1 for v in switching.values() if v > 2) >= 4  # NaN > 2 is False; inf > 2
+    if solved == 6 and at_junctions:
+        return "yes"
+    return "partly" if solved >= 3 or at_junctions else "no"

@@ -5,6 +5,12 @@
                 (the first life's seed; `tdcbim life --seed` re-runs it), best (bool)
     elites      one row per re-evaluation life of a run's final elite: condition, run,
                 rep, seed, fitness, perf_1..perf_6
+    learning    one row per window of a learning curve: condition, run, test, task,
+                window, step_end, rewards, trials, performance
+    childhood   one row per (learning test, window, colour in view, expert) of the
+                reinforcers' childhoods: condition, run, test, window, colour, expert, picks
+    traces      one row per traced step: segment, run, t, x, y, heading, expert, floor,
+                view, td_expert, td_selector, reward, prob_1.., reinforcer_1..
 
 A log that cannot be read, or that lacks what a complete evolution log holds, is
 refused with its file name and the reason (LogError): no table is made from part of
@@ -73,10 +79,75 @@ def evolution_tables(paths: list[str | Path]) -> tuple[pd.DataFrame, pd.DataFram
     return evo, eli
 
 
+def _payloads(paths, topic: str, what: str):
+    """(path, payload) of every `topic` message of the logs; refuses a log without any."""
+    for path in sorted(Path(p) for p in paths):
+        msgs = [m.payload for m in read_messages(path, [topic])]
+        if not msgs:
+            raise LogError(f"{path}: holds no {topic} messages (not a {what} log?)")
+        yield from ((path, p) for p in msgs)
+
+
+LEARNING_COLUMNS = ["condition", "run", "test", "task", "window", "step_end", "rewards", "trials", "performance"]
+CHILDHOOD_COLUMNS = ["condition", "run", "test", "window", "colour", "expert", "picks"]
+
+
+def learning_table(paths) -> pd.DataFrame:
+    rows = []
+    for _, p in _payloads(paths, "/learning/curve", "learning-test"):
+        for w, (r, n, perf) in enumerate(zip(p["rewards"], p["trials"], p["performance"])):
+            rows.append([p["condition"], p["run"], p["test"], p["task"], w,
+                         min((w + 1) * p["window"], p["steps"]), r, n, perf])
+    df = pd.DataFrame(rows, columns=LEARNING_COLUMNS)
+    return _unique(df.sort_values(LEARNING_COLUMNS[:5], kind="stable", ignore_index=True), LEARNING_COLUMNS[:5])
+
+
+def childhood_table(paths) -> pd.DataFrame:
+    """Childhood records of the reinforcers' learning tests (other learners have none)."""
+    rows = []
+    for path in sorted(Path(p) for p in paths):
+        for m in read_messages(path, ["/learning/childhood"]):
+            p = m.payload
+            for w, by_colour in enumerate(p["picks"]):
+                for colour, by_expert in enumerate(by_colour):
+                    rows += [[p["condition"], p["run"], p["test"], w, colour, e, n] for e, n in enumerate(by_expert)]
+    df = pd.DataFrame(rows, columns=CHILDHOOD_COLUMNS)
+    return _unique(df.sort_values(CHILDHOOD_COLUMNS[:6], kind="stable", ignore_index=True), CHILDHOOD_COLUMNS[:6])
+
+
+def traces_table(paths) -> pd.DataFrame:
+    frames = []
+    for _, p in _payloads(paths, "/trace/steps", "trace"):
+        cols = {k: v for k, v in p.items() if k not in ("prob", "reinforcer", "segment", "run")}
+        df = pd.DataFrame(cols)
+        for key in ("prob", "reinforcer"):
+            arr = np.array(p[key], dtype=float).reshape(len(df), -1)
+            for e in range(arr.shape[1]):
+                df[f"{key}_{e + 1}"] = arr[:, e]
+        df.insert(0, "run", p["run"])
+        df.insert(0, "segment", p["segment"])
+        frames.append(df)
+    out = pd.concat(frames, ignore_index=True)
+    for key in ("td_expert", "td_selector", "reward"):
+        out[key] = out[key].astype(float)
+    return _unique(out.sort_values(["segment", "t"], kind="stable", ignore_index=True), ["segment", "t"])
+
+
+def _unique(df: pd.DataFrame, key: list[str]) -> pd.DataFrame:
+    dup = df.duplicated(key)
+    if dup.any():
+        raise LogError(f"two logs hold the same rows ({dict(df.loc[dup.idxmax(), key])}); "
+                       "each must come from one log")
+    return df
+
+
 # name -> function(logs) -> the table, for `tdcbim audit` to rebuild a saved table
 BUILDERS = {
     "evolution": lambda logs: evolution_tables(logs)[0],
     "elites": lambda logs: evolution_tables(logs)[1],
+    "learning": learning_table,
+    "childhood": childhood_table,
+    "traces": traces_table,
 }
 
 

@@ -1,0 +1,65 @@
+"""Learning tests (Figure 3b): how fast the adult sub-tasks are learned.
+
+A learning test takes the final elite of a GA run and lets it learn each of the six
+sub-tasks for `learning_test.steps` steps, recording the normalised performance of every
+window of `learning_test.window` steps (rewards in the window / what the oracle would
+get in it):
+    reinforcers   a fresh childhood with the evolved reinforcers, then adult learning
+    experts       the evolved experts, the selector learning each sub-task
+    flat          the flat learner, reset before each sub-task, learning rates matched
+                  to the experts' (learning.flat_actor_lr / flat_critic_lr)
+    flat_tuned    the same with the tuned rates (learning_test.tuned_actor_lr / _critic_lr)
+Test t of run r lives on the seed (condition, r, generations, 3, t) of evolution.py's
+scheme; both flat variants use the same seeds, so they differ only in their rates.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .config import Config
+from .evolution import life_seed
+from .life import LifeResult, World, live
+
+LEARNERS = ("reinforcers", "experts", "flat", "flat_tuned")
+HIERARCHICAL = ("reinforcers", "experts")
+LEARN_KEY = 3
+
+
+def learning_config(cfg: Config, condition: str) -> Config:
+    """The config a learning test lives with: adult learning of learning_test.steps."""
+    lt = cfg.learning_test
+    out = cfg.replace(life__adult_steps=lt.steps, life__window=lt.window)
+    if condition == "flat_tuned":
+        out = out.replace(learning__flat_actor_lr=lt.tuned_actor_lr, learning__flat_critic_lr=lt.tuned_critic_lr)
+    return out
+
+
+def learning_seed(cfg: Config, condition: str, run: int, test: int) -> int:
+    seed_condition = "flat" if condition.startswith("flat") else condition
+    return life_seed(cfg, seed_condition, run, cfg.evolution.generations, LEARN_KEY, test)
+
+
+@dataclass
+class Curve:
+    task: int
+    rewards: np.ndarray  # (W,) targets reached per window
+    trials: np.ndarray  # (W,) trials ended per window
+    performance: np.ndarray  # (W,) normalised rewards per window
+
+
+def run_test(cfg: Config, condition: str, genome: np.ndarray | None, run: int, test: int) -> tuple[LifeResult, list[Curve]]:
+    """One learning test: a life of `condition` with learning_test.steps per sub-task."""
+    tcfg = learning_config(cfg, condition)
+    world = World.build(tcfg)
+    life_condition = "flat" if condition.startswith("flat") else condition
+    result = live(life_condition, genome, learning_seed(cfg, condition, run, test), tcfg)
+    curves = []
+    steps, window = tcfg.life.adult_steps, tcfg.life.window
+    sizes = np.minimum(window, steps - window * np.arange(len(result.adult[0].rewards)))
+    for k, rec in enumerate(result.adult):
+        perf = rec.rewards / (world.rates[k] * sizes)
+        curves.append(Curve(k, rec.rewards.copy(), rec.trials.copy(), perf))
+    return result, curves
