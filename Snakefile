@@ -26,12 +26,19 @@ validate(config, "workflow/schemas/config.schema.yaml")
 
 include: "workflow/rules/settings.smk"
 include: "workflow/rules/evolution.smk"
+include: "workflow/rules/learning.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/figures.smk"
+
+
+report: "workflow/report/workflow.rst"
 
 
 rule all:
     default_target: True
     input:
         rules.fig3a.output,
+        rules.fig3b.output,
+        rules.fig4.output,
         rules.summary.output,
+        rules.audit.output,

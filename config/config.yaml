@@ -15,3 +15,7 @@ evolution:
 life:
   childhood_steps: 100000
   adult_steps: 5000
+learning_test:
+  repeats: 3
+  steps: 200000
+  window: 5000

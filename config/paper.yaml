@@ -12,3 +12,7 @@ evolution:
 life:
   childhood_steps: 200000
   adult_steps: 20000
+learning_test:
+  repeats: 10
+  steps: 1000000
+  window: 10000

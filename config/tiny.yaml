@@ -11,3 +11,10 @@ evolution:
 life:
   childhood_steps: 5000
   adult_steps: 1000
+learning_test:
+  repeats: 1
+  steps: 2000
+  window: 500
+trace:
+  childhood_steps: 1000
+  adult_steps: 200

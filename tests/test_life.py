@@ -65,14 +65,17 @@ def test_genome_sizes():
 
 
 def test_one_life_stays_under_200_mb(tmp_path):
-    """A whole default reinforcers life in a fresh process peaks under 200 MB RSS."""
+    """A whole default reinforcers life in a fresh process peaks under 200 MB RSS.
+
+    Measured as VmHWM of the child's own address space: ru_maxrss would also count the
+    parent's pages at fork time (Linux keeps that high-water mark across exec)."""
     code = (
-        "import resource, numpy as np\n"
+        "import numpy as np\n"
         "from tdcbim.config import Config\n"
         "from tdcbim.life import live, random_genome\n"
         "cfg = Config()\n"
         "live('reinforcers', random_genome('reinforcers', cfg, np.random.default_rng(0)), 0, cfg)\n"
-        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n"
+        "print([l.split()[1] for l in open('/proc/self/status') if l.startswith('VmHWM')][0])\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     peak_mb = int(out.stdout.split()[-1]) / 1024

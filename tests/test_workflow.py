@@ -82,19 +82,37 @@ def test_bad_config_is_refused_before_any_job_and_results_stay(workdir, bad, key
 def test_tiny_config_end_to_end(workdir):
     out = snakemake(workdir, "--cores", "2", "--configfile", "config/tiny.yaml")
     assert out.returncode == 0, out.stderr[-3000:]
-    for name in ("figures/fig3a.png", "figures/fig3a.pdf", "results/summary.md", "results/summary.csv"):
-        assert (workdir / name).stat().st_size > 0, name
+    for fig in ("fig3a", "fig3b", "fig4"):
+        for ext in (".png", ".pdf"):
+            assert (workdir / "figures" / (fig + ext)).stat().st_size > 0, fig + ext
+    audit = (workdir / "results/audit.txt").read_text().splitlines()
+    assert len(audit) == 6 + 8 + 1 + 5 and all(line.startswith("OK") for line in audit)
     evo = read_csv(workdir / "results/tables/evolution.csv")
     assert set(evo.condition) == {"reinforcers", "experts", "experts_selector"}
+    assert set(read_csv(workdir / "results/tables/learning.csv").condition) == {
+        "reinforcers", "experts", "flat", "flat_tuned"}
     logs = sorted((workdir / "results/evolution").rglob("*.mcap"))
     assert len(logs) == 3 * 2
     assert evo.equals(evolution_tables(logs)[0])
     assert all(next(read_messages(p)).topic.startswith("/evolution/") for p in logs)
     summary = read_csv(workdir / "results/summary.csv")
-    assert list(summary.id) == ["C1"] and summary.reproduced[0].split()[0] in ("yes", "partly", "no")
+    assert list(summary.id) == ["C1", "C2", "C3", "C4", "C5"]
+    assert all(v.split()[0] in ("yes", "partly", "no") for v in summary.reproduced)
     assert "| C1 |" in (workdir / "results/summary.md").read_text()
     bench = workdir / "results/benchmarks"
     assert len(list((bench / "evolve").glob("*.tsv"))) == 6
-    assert all((bench / f"{rule}.tsv").is_file() for rule in ("aggregate_evolution", "fig3a", "summary"))
+    assert all((bench / f"{rule}.tsv").is_file() for rule in ("aggregate_evolution", "fig3a", "summary", "audit"))
+    report = snakemake(workdir, "--configfile", "config/tiny.yaml", "--report", "report.html")
+    assert report.returncode == 0 and (workdir / "report.html").stat().st_size > 100_000, report.stderr[-2000:]
     again = snakemake(workdir, "--cores", "2", "--configfile", "config/tiny.yaml")
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
+
+
+@pytest.mark.parametrize("bad, key", [
+    ("learning_test: {steps: 1000, window: 5000}", "learning_test.window: 5000 is more than learning_test.steps"),
+    ("trace: {childhood_steps: 60000}", "trace.childhood_steps: 60000 twice is more than life.childhood_steps"),
+])
+def test_learning_and_trace_lengths_are_checked_before_any_job(workdir, bad, key):
+    (workdir / "bad.yaml").write_text(bad + "\n")
+    out = snakemake(workdir, "--cores", "1", "-n", "--configfile", "bad.yaml")
+    assert out.returncode != 0 and key in out.stdout + out.stderr

@@ -9,9 +9,10 @@ from snakemake.exceptions import WorkflowError
 
 from tdcbim.config import Config, ConfigError
 from tdcbim.evolution import EVOLVED, run_steps
+from tdcbim.learning import HIERARCHICAL, LEARNERS
 
 try:
-    CFG = Config.from_dict(config)
+    CFG = Config.from_dict(config).check_experiment()
 except ConfigError as exc:
     raise WorkflowError(f"config: {exc}")
 
@@ -32,6 +33,23 @@ CONDITIONS = list(EVOLVED)
 RUNS = list(range(CFG.experiment.runs))
 
 
+def learn_inputs(wildcards):
+    """The resolved config, and for an evolved learner its run's evolution log."""
+    inputs = {"config": "results/config.yaml"}
+    if wildcards.learner in HIERARCHICAL:
+        inputs["evolution"] = (
+            f"results/evolution/{wildcards.learner}/run{wildcards.run}.mcap"
+        )
+    return inputs
+
+
+def learn_minutes(wildcards):
+    """Wall-time request of one learner's tests (cluster): as evolve_minutes."""
+    lt = CFG.learning_test
+    child = CFG.life.childhood_steps if wildcards.learner == "reinforcers" else 0
+    return max(10, math.ceil(3 * lt.repeats * (6 * lt.steps + child) / 0.5e6 / 60))
+
+
 def evolve_minutes(wildcards):
     """Wall-time request of one GA run (cluster): 3x its steps at 0.5 M steps/s, >= 10 min."""
     return max(10, math.ceil(3 * run_steps(CFG, wildcards.condition) / 0.5e6 / 60))
@@ -40,3 +58,4 @@ def evolve_minutes(wildcards):
 wildcard_constraints:
     condition="|".join(CONDITIONS),
     run=r"\d+",
+    learner="|".join(LEARNERS),

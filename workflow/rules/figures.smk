@@ -4,7 +4,9 @@ rule fig3a:
         config=rules.settings.output[0],
         evolution=rules.aggregate_evolution.output.evolution,
     output:
-        png="figures/fig3a.png",
+        png=report(
+            "figures/fig3a.png", caption="../report/fig3a.rst", category="Figures"
+        ),
         pdf="figures/fig3a.pdf",
     log:
         "results/logs/fig3a.log",
@@ -16,4 +18,48 @@ rule fig3a:
         stem=lambda wildcards, output: os.path.splitext(output.png)[0],
     shell:
         "tdcbim figure fig3a --evolution {input.evolution} --config {input.config}"
+        " --out {params.stem} 2> {log}"
+
+
+# ---- Figure 3b: adult learning curves of the hierarchy and the flat learners
+rule fig3b:
+    input:
+        config=rules.settings.output[0],
+        learning=rules.aggregate_learning.output.learning,
+    output:
+        png=report(
+            "figures/fig3b.png", caption="../report/fig3b.rst", category="Figures"
+        ),
+        pdf="figures/fig3b.pdf",
+    log:
+        "results/logs/fig3b.log",
+    benchmark:
+        "results/benchmarks/fig3b.tsv"
+    conda:
+        ENV
+    params:
+        stem=lambda wildcards, output: os.path.splitext(output.png)[0],
+    shell:
+        "tdcbim figure fig3b --learning {input.learning} --config {input.config}"
+        " --out {params.stem} 2> {log}"
+
+
+# ---- Figure 4: behaviour traces on the drawn arena, the selected expert marked
+rule fig4:
+    input:
+        config=rules.settings.output[0],
+        traces=rules.aggregate_traces.output.traces,
+    output:
+        png=report("figures/fig4.png", caption="../report/fig4.rst", category="Figures"),
+        pdf="figures/fig4.pdf",
+    log:
+        "results/logs/fig4.log",
+    benchmark:
+        "results/benchmarks/fig4.tsv"
+    conda:
+        ENV
+    params:
+        stem=lambda wildcards, output: os.path.splitext(output.png)[0],
+    shell:
+        "tdcbim figure fig4 --traces {input.traces} --config {input.config}"
         " --out {params.stem} 2> {log}"

@@ -289,6 +289,66 @@ properties:
         maximum: 10000
     description: The genetic algorithm (one run).
     default: {}
+  learning_test:
+    type: object
+    additionalProperties: false
+    properties:
+      repeats:
+        type: integer
+        description: 'learning tests per run (each: the 6 sub-tasks, fresh seeds) (FACT)'
+        default: 10
+        minimum: 1
+        maximum: 10000
+      steps:
+        type: integer
+        description: adult learning steps per sub-task in a learning test (RECON)
+        default: 1000000
+        minimum: 1
+        maximum: 1000000000
+      window:
+        type: integer
+        description: steps per performance window of a learning curve (RECON)
+        default: 10000
+        minimum: 1
+        maximum: 100000000
+      tuned_actor_lr:
+        type: number
+        description: actor learning rate of the tuned flat learner (RECON)
+        default: 0.5
+        minimum: 0.0
+        maximum: 10.0
+      tuned_critic_lr:
+        type: number
+        description: critic learning rate of the tuned flat learner (RECON)
+        default: 0.1
+        minimum: 0.0
+        maximum: 10.0
+    description: 'Learning tests of Figure 3b: adult learning of the best individual of each run.'
+    default: {}
+  trace:
+    type: object
+    additionalProperties: false
+    properties:
+      childhood_steps:
+        type: integer
+        description: steps traced at the start and at the end of childhood (RECON)
+        default: 3000
+        minimum: 1
+        maximum: 1000000
+      adult_steps:
+        type: integer
+        description: last steps of each adult sub-task traced, after learning (RECON)
+        default: 600
+        minimum: 1
+        maximum: 1000000
+      mark_every:
+        type: integer
+        description: the selected expert is marked every this many steps in Figure 4 (FACT)
+        default: 10
+        minimum: 1
+        maximum: 10000
+    description: Behaviour traces of Figure 4 (every step logged).
+    default: {}
   experiment:
     type: object
     additionalProperties: false

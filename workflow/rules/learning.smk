@@ -1,0 +1,42 @@
+# ---- learning tests (Figure 3b) of one learner and run: an MCAP log (resumable)
+rule learn:
+    input:
+        unpack(learn_inputs),
+    output:
+        log="results/learning/{learner}/run{run}.mcap",
+    log:
+        "results/logs/learn/{learner}_run{run}.log",
+    benchmark:
+        "results/benchmarks/learn/{learner}_run{run}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=learn_minutes,
+    params:
+        evolution=lambda wildcards, input: (
+            f"--evolution {input.evolution}" if "evolution" in input.keys() else ""
+        ),
+    shell:
+        "tdcbim learn --config {input.config} --condition {wildcards.learner}"
+        " --run {wildcards.run} {params.evolution} --out {output.log} 2> {log}"
+
+
+# ---- behaviour traces (Figure 4) of the best reinforcers elite: an MCAP log
+rule trace:
+    input:
+        config=rules.settings.output[0],
+        evolution=expand(rules.evolve.output.log, condition="reinforcers", run=RUNS),
+    output:
+        log="results/traces/trace.mcap",
+    log:
+        "results/logs/trace.log",
+    benchmark:
+        "results/benchmarks/trace.tsv"
+    conda:
+        ENV
+    resources:
+        mem_mb=1000,
+    shell:
+        "tdcbim trace --config {input.config} --out {output.log} {input.evolution} 2> {log}"
