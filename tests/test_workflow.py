@@ -1,10 +1,14 @@
 """The Snakemake workflow: lint-clean, formatted, its schema and conda file in step with
-the code and the lock, bad configs refused before any job, and the tiny config end to end."""
+the code and the lock, bad configs refused before any job, the tiny config end to end,
+and the same bytes whether run on 1 core or 2, whole or killed and resumed."""
 
+import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
+import time
 
 import pytest
 import yaml
@@ -19,13 +23,34 @@ def snakemake(cwd, *args):
     return subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=cwd, capture_output=True, text=True)
 
 
+def copy_workflow(folder):
+    """A copy of the workflow (Snakefile, workflow/, config/, profiles/) in `folder`."""
+    for name in ("Snakefile", "workflow", "config", "profiles"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, folder / name)
+    return folder
+
+
 @pytest.fixture
 def workdir(tmp_path):
-    """A copy of the workflow (Snakefile, workflow/, config/) in a fresh folder."""
-    for name in ("Snakefile", "workflow", "config"):
-        src = ROOT / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, tmp_path / name)
-    return tmp_path
+    return copy_workflow(tmp_path)
+
+
+TINY_RUN = ("--configfile", "config/tiny.yaml")
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    """The tiny config run whole on 2 cores; returns (folder, completed process)."""
+    folder = copy_workflow(tmp_path_factory.mktemp("tiny"))
+    return folder, snakemake(folder, "--cores", "2", *TINY_RUN)
+
+
+def outputs(folder) -> dict[str, bytes]:
+    """Every log, table and summary of a run, and the figures' PNGs, by relative path."""
+    paths = [*folder.glob("results/**/*.mcap"), *folder.glob("results/**/*.csv"), folder / "results/summary.md",
+             folder / "results/audit.txt", *folder.glob("figures/*.png")]
+    return {str(p.relative_to(folder)): p.read_bytes() for p in paths}
 
 
 def test_schema_file_is_the_one_the_typed_config_makes():
@@ -79,8 +104,8 @@ def test_bad_config_is_refused_before_any_job_and_results_stay(workdir, bad, key
     assert sorted(p.name for p in (workdir / "results").rglob("*") if p.is_file()) == ["evolution.csv"]
 
 
-def test_tiny_config_end_to_end(workdir):
-    out = snakemake(workdir, "--cores", "2", "--configfile", "config/tiny.yaml")
+def test_tiny_config_end_to_end(tiny_run):
+    workdir, out = tiny_run
     assert out.returncode == 0, out.stderr[-3000:]
     for fig in ("fig3a", "fig3b", "fig4"):
         for ext in (".png", ".pdf"):
@@ -106,6 +131,43 @@ def test_tiny_config_end_to_end(workdir):
     assert report.returncode == 0 and (workdir / "report.html").stat().st_size > 100_000, report.stderr[-2000:]
     again = snakemake(workdir, "--cores", "2", "--configfile", "config/tiny.yaml")
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
+
+
+def test_one_core_killed_twice_and_resumed_gives_the_same_bytes_as_two_cores_whole(tiny_run, tmp_path):
+    """SIGKILL to Snakemake and all its jobs at two points, then the same command again:
+    every log, table, summary and figure equals the uninterrupted 2-core run's."""
+    whole = outputs(tiny_run[0])
+    folder = copy_workflow(tmp_path)
+    cmd = [sys.executable, "-m", "snakemake", "--cores", "1", *TINY_RUN]
+    for n_logs in (2, 9):  # inside evolution; inside the learning tests
+        proc = subprocess.Popen(cmd, cwd=folder, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                start_new_session=True)
+        deadline = time.time() + 300
+        while time.time() < deadline and proc.poll() is None and len(list(folder.glob("results/**/*.mcap"))) < n_logs:
+            time.sleep(0.05)
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+        # a killed Snakemake leaves its lock behind: one --unlock, then the same command
+        assert snakemake(folder, "--unlock", *TINY_RUN).returncode == 0
+        for log in folder.glob("results/**/*.mcap"):  # whatever exists under a final name is whole
+            assert log.read_bytes() == whole[str(log.relative_to(folder))], log
+    done = snakemake(folder, *cmd[3:])
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert outputs(folder) == whole
+
+
+def test_a_damaged_log_stops_every_job_that_reads_it_naming_the_file(tiny_run, tmp_path):
+    folder = tmp_path / "copy"
+    shutil.copytree(tiny_run[0], folder, symlinks=True)
+    log = folder / "results/evolution/experts/run1.mcap"
+    log.write_bytes(log.read_bytes()[:-200])  # truncated, and newer than what was made from it
+    out = snakemake(folder, "--cores", "1", "--keep-going", *TINY_RUN)
+    assert out.returncode != 0, out.stdout[-2000:]
+    for job in ("aggregate_evolution", "learn/experts_run1"):
+        said = (folder / f"results/logs/{job}.log").read_text()
+        assert "run1.mcap" in said and "damaged log" in said and "Traceback" not in said, job
+    assert not (folder / "results/tables/evolution.csv").exists()  # no table from part of the data
 
 
 @pytest.mark.parametrize("bad, key", [
