@@ -30,45 +30,57 @@ def _sigmoid(v):
     return 1.0 / (1.0 + math.exp(-v))
 
 
-@njit(cache=True)
-def see(geo, pose, x):
-    """Camera inputs from `pose` into x (37,); returns the dominant colour in view.
+@njit(cache=True, inline="always")
+def _cells(padded, idx, x, n_cells, per_cell):
+    """Colour fractions of each cell into x; returns the red, green and blue totals.
 
-    Samples come cell by cell; one integer per cell counts its red, green and blue
-    samples in bytes 0, 1 and 2 (INC maps a colour index to its increment), so the loop
-    has no data-dependent branch and no scattered store. The bordered raster needs no
-    bounds check.
+    One integer per cell counts its red, green and blue samples in bytes 0, 1 and 2
+    (INC maps a colour index to its increment): no data-dependent branch, no scattered
+    store. Inlined with a literal per_cell, the inner loop is unrolled.
     """
-    _, scale, fwd, left, _, per_cell, padded, pad, stride = geo
-    cs = math.cos(pose[2]) * scale
-    ss = math.sin(pose[2]) * scale
-    pu = pose[0] * scale + pad
-    pv = pose[1] * scale + pad
     inv = 1.0 / per_cell
     tr = 0
     tg = 0
     tb = 0
-    acc = 0
-    todo = per_cell
-    c = 0
+    for c in range(n_cells):
+        acc = 0
+        for q in range(per_cell):
+            acc += INC[padded[idx[c * per_cell + q]]]
+        r = acc & 255
+        g = (acc >> 8) & 255
+        b = acc >> 16
+        tr += r
+        tg += g
+        tb += b
+        x[3 * c] = r * inv
+        x[3 * c + 1] = g * inv
+        x[3 * c + 2] = b * inv
+    return tr, tg, tb
+
+
+@njit(cache=True, inline="always")
+def _see(geo, pose, ct, st, x, idx):
+    """Camera inputs from `pose` (heading cosine ct, sine st) into x (37,); returns the
+    dominant colour in view. idx is scratch for the samples' raster offsets.
+
+    First every sample's offset in the flattened, bordered raster (a loop the compiler
+    vectorises: the bordered raster needs no bounds check, and unsigned offsets need no
+    negative-index wraparound), then the lookups cell by cell.
+    """
+    _, scale, fwd, left, _, per_cell, padded, pad, stride = geo
+    cs = ct * scale
+    ss = st * scale
+    pu = pose[0] * scale + pad
+    pv = pose[1] * scale + pad
     for j in range(fwd.shape[0]):
         u = pu + (fwd[j] * cs - left[j] * ss)
         v = pv + (fwd[j] * ss + left[j] * cs)
-        acc += INC[padded[int(v) * stride + int(u)]]
-        todo -= 1
-        if todo == 0:  # the cell is complete
-            r = acc & 255
-            g = (acc >> 8) & 255
-            b = acc >> 16
-            tr += r
-            tg += g
-            tb += b
-            x[3 * c] = r * inv
-            x[3 * c + 1] = g * inv
-            x[3 * c + 2] = b * inv
-            c += 1
-            acc = 0
-            todo = per_cell
+        idx[j] = np.uint32(int(v) * stride + int(u))
+    n_cells = fwd.shape[0] // per_cell
+    if per_cell == 9:  # the default 3 x 3 samples: a literal trip count
+        tr, tg, tb = _cells(padded, idx, x, n_cells, 9)
+    else:
+        tr, tg, tb = _cells(padded, idx, x, n_cells, per_cell)
     x[N_PIX] = 1.0
     best = tr
     dom = 1
@@ -81,20 +93,38 @@ def see(geo, pose, x):
     return dom if best > 0 else 0
 
 
+@njit(cache=True)
+def see(geo, pose, x):
+    """Camera inputs from `pose` into x (37,); returns the dominant colour in view."""
+    idx = np.empty(geo.fwd.shape[0], dtype=np.uint32)
+    ct, st = _heading(pose)
+    return _see(geo, pose, ct, st, x, idx)
+
+
 @njit(cache=True, inline="always")
 def move(mo, pose, a0, a1):
-    """Turn, then move along the new heading; clip to the walls (body.Body.move)."""
+    """Turn, then move along the new heading; clip to the walls (body.Body.move).
+
+    Returns the new heading's cosine and sine, which the next step's camera reuses."""
     max_t, floor_, max_r, lo, hi = mo
     a0 = _clip01(a0)
     a1 = _clip01(a1)
     th = pose[2] + (a1 - 0.5) * 2.0 * max_r
     th = th - 2.0 * math.pi * math.floor((th + math.pi) / (2.0 * math.pi))
     d = max_t * (floor_ + (1.0 - floor_) * a0)
-    x = pose[0] + d * math.cos(th)
-    y = pose[1] + d * math.sin(th)
+    ct = math.cos(th)
+    st = math.sin(th)
+    x = pose[0] + d * ct
+    y = pose[1] + d * st
     pose[0] = min(hi, max(lo, x))
     pose[1] = min(hi, max(lo, y))
     pose[2] = th
+    return ct, st
+
+
+@njit(cache=True, inline="always")
+def _heading(pose):
+    return math.cos(pose[2]), math.sin(pose[2])
 
 
 @njit(cache=True, inline="always")
@@ -191,11 +221,13 @@ def childhood(geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, 
     y = np.empty(2)
     a = np.empty(2)
     s = np.empty(Ws.shape[0])
+    idx = np.empty(geo.fwd.shape[0], dtype=np.uint32)
+    ct, st = _heading(pose)
     if signal == 3:  # random selector: uniform picks, no learning
         mix = 1.0
     for i in range(u.shape[0]):
         w = (t0 + i) // window
-        dom = see(geo, pose, x)
+        dom = _see(geo, pose, ct, st, x, idx)
         if ints[1]:
             e = ints[0]
             r = math.tanh(_dot(G[e], x))
@@ -221,7 +253,7 @@ def childhood(geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, 
         k = _pick(s, mix, u[i])
         picks[w, dom, k] += 1.0
         _act(Wa[k], x, sd, z[i, 0], z[i, 1], y, a)
-        move(mo, pose, a[0], a[1])
+        ct, st = move(mo, pose, a[0], a[1])
         _remember(x, y, a, x_prev, y_prev, a_prev)
         for k2 in range(s.shape[0]):
             s_prev[k2] = s[k2]
@@ -241,9 +273,11 @@ def adulthood(geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
     y = np.empty(2)
     a = np.empty(2)
     s = np.empty(Ws.shape[0])
+    idx = np.empty(geo.fwd.shape[0], dtype=np.uint32)
+    ct, st = _heading(pose)
     for i in range(u.shape[0]):
         w = (t0 + i) // window
-        dom = see(geo, pose, x)
+        dom = _see(geo, pose, ct, st, x, idx)
         if ints[1]:
             e = ints[0]
             reached = math.hypot(pose[0] - tx, pose[1] - ty) < radius
@@ -256,12 +290,13 @@ def adulthood(geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
                 rewards[w] += rho
                 trials[w] += 1.0
                 _restart(pose, start, ints)
-                dom = see(geo, pose, x)
+                ct, st = _heading(pose)
+                dom = _see(geo, pose, ct, st, x, idx)
         _selector_outputs(Ws, x, s)
         k = _pick(s, 0.0, u[i])
         picks[w, dom, k] += 1.0
         _act(Wa[k], x, sd, z[i, 0], z[i, 1], y, a)
-        move(mo, pose, a[0], a[1])
+        ct, st = move(mo, pose, a[0], a[1])
         _remember(x, y, a, x_prev, y_prev, a_prev)
         for k2 in range(s.shape[0]):
             s_prev[k2] = s[k2]
@@ -278,9 +313,11 @@ def flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, p
     x = np.empty(N_IN)
     y = np.empty(2)
     a = np.empty(2)
+    idx = np.empty(geo.fwd.shape[0], dtype=np.uint32)
+    ct, st = _heading(pose)
     for i in range(z.shape[0]):
         w = (t0 + i) // window
-        dom = see(geo, pose, x)
+        dom = _see(geo, pose, ct, st, x, idx)
         if ints[1]:
             reached = math.hypot(pose[0] - tx, pose[1] - ty) < radius
             r = 1.0 if reached else 0.0
@@ -292,10 +329,11 @@ def flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, p
                 rewards[w] += r
                 trials[w] += 1.0
                 _restart(pose, start, ints)
-                dom = see(geo, pose, x)
+                ct, st = _heading(pose)
+                dom = _see(geo, pose, ct, st, x, idx)
         picks[w, dom, 0] += 1.0
         _act(Wa, x, sd, z[i, 0], z[i, 1], y, a)
-        move(mo, pose, a[0], a[1])
+        ct, st = move(mo, pose, a[0], a[1])
         _remember(x, y, a, x_prev, y_prev, a_prev)
         ints[1] = 1
         ints[2] += 1
