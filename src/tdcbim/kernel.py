@@ -158,18 +158,23 @@ def _act(W, x, sd, z0, z1, y, a):
     a[1] = _clip01(y[1] + sd * z1)
 
 
+# The delta-rule updates loop over x_prev.shape[0] (= N_IN), not the literal N_IN: with a
+# literal trip count LLVM unrolls them into scalar code; with a run-time one it vectorises
+# them (behind a run-time check that the arrays do not overlap). Same operations, same bits.
+
+
 @njit(cache=True, inline="always")
 def _actor_update(W, x_prev, y_prev, a_prev, td, lr):
     for o in range(2):
         g = lr * td * ((a_prev[o] - y_prev[o]) * y_prev[o] * (1.0 - y_prev[o]))
-        for j in range(N_IN):
+        for j in range(x_prev.shape[0]):
             W[o, j] += g * x_prev[j]
 
 
 @njit(cache=True, inline="always")
 def _critic_update(w, x_prev, td, lr):
     g = lr * td
-    for j in range(N_IN):
+    for j in range(x_prev.shape[0]):
         w[j] += g * x_prev[j]
 
 
@@ -178,7 +183,7 @@ def _selector_update(Ws, x_prev, s_prev, k_prev, td, lr):
     for k in range(Ws.shape[0]):
         target = 1.0 if k == k_prev else 0.0
         g = lr * td * ((target - s_prev[k]) * s_prev[k] * (1.0 - s_prev[k]))
-        for j in range(N_IN):
+        for j in range(x_prev.shape[0]):
             Ws[k, j] += g * x_prev[j]
 
 
@@ -191,7 +196,7 @@ def _selector_outputs(Ws, x, s):
 @njit(cache=True, inline="always")
 def _remember(x, y, a, x_prev, y_prev, a_prev):
     """Keep this step's inputs, actor outputs and command for the next step's update."""
-    for j in range(N_IN):
+    for j in range(x.shape[0]):
         x_prev[j] = x[j]
     y_prev[0] = y[0]
     y_prev[1] = y[1]
