@@ -17,20 +17,25 @@ N_IN = 37
 N_PIX = 36
 INC = np.array([0, 1, 1 << 8, 1 << 16], dtype=np.int64)  # black, red, green, blue
 
+# error_model="numpy": no zero-division checks in the step loops (none of their divisors,
+# 1 + exp(-v), a sum of sigmoids, 2 pi, per_cell, the window, can vanish).
+_helper = njit(cache=True, inline="always", error_model="numpy")
+_loop = njit(cache=True, error_model="numpy")
+
 # ---------------------------------------------------------------- body and camera
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@_helper
 def _clip01(v):
     return 0.0 if v < 0.0 else (1.0 if v > 1.0 else v)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@_helper
 def _sigmoid(v):
     return 1.0 / (1.0 + math.exp(-v))
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@_helper
 def _cells(padded, idx, x, n_cells, per_cell):
     """Colour fractions of each cell into x; returns the red, green and blue totals.
 
@@ -58,7 +63,7 @@ def _cells(padded, idx, x, n_cells, per_cell):
     return tr, tg, tb
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@_helper
 def _see(geo, pose, ct, st, x, idx):
     """Camera inputs from `pose` (heading cosine ct, sine st) into x (37,); returns the
     dominant colour in view. idx is scratch for the samples' raster offsets.
@@ -93,7 +98,7 @@ def _see(geo, pose, ct, st, x, idx):
     return dom if best > 0 else 0
 
 
-@njit(cache=True, error_model="numpy")
+@_loop
 def see(geo, pose, x):
     """Camera inputs from `pose` into x (37,); returns the dominant colour in view."""
     idx = np.empty(geo.fwd.shape[0], dtype=np.uint32)
@@ -101,7 +106,7 @@ def see(geo, pose, x):
     return _see(geo, pose, ct, st, x, idx)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@_helper
 def move(mo, pose, a0, a1):
     """Turn, then move along the new heading; clip to the walls (body.Body.move).
 
@@ -122,12 +127,12 @@ def move(mo, pose, a0, a1):
     return ct, st
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@_helper
 def _heading(pose):
     return math.cos(pose[2]), math.sin(pose[2])
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@_helper
 def _dot(w, x):
     s = 0.0
     for j in range(N_IN):
@@ -135,7 +140,7 @@ def _dot(w, x):
     return s
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@_helper
 def _pick(s, mix, u):
     """Normalise sigmoid outputs into probabilities, mix in uniform, roulette pick."""
     E = s.shape[0]
@@ -150,7 +155,7 @@ def _pick(s, mix, u):
     return E - 1
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@_helper
 def _act(W, x, sd, z0, z1, y, a):
     y[0] = _sigmoid(_dot(W[0], x))
     y[1] = _sigmoid(_dot(W[1], x))
@@ -163,7 +168,7 @@ def _act(W, x, sd, z0, z1, y, a):
 # them (behind a run-time check that the arrays do not overlap). Same operations, same bits.
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@_helper
 def _actor_update(W, x_prev, y_prev, a_prev, td, lr):
     for o in range(2):
         g = lr * td * ((a_prev[o] - y_prev[o]) * y_prev[o] * (1.0 - y_prev[o]))
@@ -171,14 +176,14 @@ def _actor_update(W, x_prev, y_prev, a_prev, td, lr):
             W[o, j] += g * x_prev[j]
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@_helper
 def _critic_update(w, x_prev, td, lr):
     g = lr * td
     for j in range(x_prev.shape[0]):
         w[j] += g * x_prev[j]
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@_helper
 def _selector_update(Ws, x_prev, s_prev, k_prev, td, lr):
     for k in range(Ws.shape[0]):
         target = 1.0 if k == k_prev else 0.0
@@ -187,13 +192,13 @@ def _selector_update(Ws, x_prev, s_prev, k_prev, td, lr):
             Ws[k, j] += g * x_prev[j]
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@_helper
 def _selector_outputs(Ws, x, s):
     for k in range(Ws.shape[0]):
         s[k] = _sigmoid(_dot(Ws[k], x))
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@_helper
 def _remember(x, y, a, x_prev, y_prev, a_prev):
     """Keep this step's inputs, actor outputs and command for the next step's update."""
     for j in range(x.shape[0]):
@@ -204,7 +209,7 @@ def _remember(x, y, a, x_prev, y_prev, a_prev):
     a_prev[1] = a[1]
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@_helper
 def _restart(pose, start, ints):
     """Back to the sub-task's start; the next step has no previous state to learn from."""
     pose[0] = start[0]
@@ -217,7 +222,7 @@ def _restart(pose, start, ints):
 # ---------------------------------------------------------------- childhood
 
 
-@njit(cache=True, error_model="numpy")
+@_loop
 def childhood(geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
               picks, td_sum, r_sum, rho_sum, p, u, z, t0):
     """len(u) childhood steps (reference.childhood)."""
@@ -269,7 +274,7 @@ def childhood(geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, 
 # ---------------------------------------------------------------- adulthood
 
 
-@njit(cache=True, error_model="numpy")
+@_loop
 def adulthood(geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
               rewards, trials, picks, p, start, u, z, t0):
     """len(u) steps of one adult sub-task (reference.adulthood)."""
@@ -310,7 +315,7 @@ def adulthood(geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
         ints[2] += 1
 
 
-@njit(cache=True, error_model="numpy")
+@_loop
 def flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, picks,
          p, start, z, t0):
     """len(z) steps of the flat learner on one sub-task (reference.flat)."""
