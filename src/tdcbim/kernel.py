@@ -17,58 +17,75 @@ N_IN = 37
 N_PIX = 36
 INC = np.array([0, 1, 1 << 8, 1 << 16], dtype=np.int64)  # black, red, green, blue
 
+# error_model="numpy": no zero-division checks in the step loops (none of their divisors,
+# 1 + exp(-v), a sum of sigmoids, 2 pi, per_cell, the window, can vanish).
+_helper = njit(cache=True, inline="always", error_model="numpy")
+_loop = njit(cache=True, error_model="numpy")
+
 # ---------------------------------------------------------------- body and camera
 
 
-@njit(cache=True, inline="always")
+@_helper
 def _clip01(v):
     return 0.0 if v < 0.0 else (1.0 if v > 1.0 else v)
 
 
-@njit(cache=True, inline="always")
+@_helper
 def _sigmoid(v):
     return 1.0 / (1.0 + math.exp(-v))
 
 
-@njit(cache=True)
-def see(geo, pose, x):
-    """Camera inputs from `pose` into x (37,); returns the dominant colour in view.
+@_helper
+def _cells(padded, idx, x, n_cells, per_cell):
+    """Colour fractions of each cell into x; returns the red, green and blue totals.
 
-    Samples come cell by cell; one integer per cell counts its red, green and blue
-    samples in bytes 0, 1 and 2 (INC maps a colour index to its increment), so the loop
-    has no data-dependent branch and no scattered store. The bordered raster needs no
-    bounds check.
+    One integer per cell counts its red, green and blue samples in bytes 0, 1 and 2
+    (INC maps a colour index to its increment): no data-dependent branch, no scattered
+    store. Inlined with a literal per_cell, the inner loop is unrolled.
     """
-    _, scale, fwd, left, _, per_cell, padded, pad, stride = geo
-    cs = math.cos(pose[2]) * scale
-    ss = math.sin(pose[2]) * scale
-    pu = pose[0] * scale + pad
-    pv = pose[1] * scale + pad
     inv = 1.0 / per_cell
     tr = 0
     tg = 0
     tb = 0
-    acc = 0
-    todo = per_cell
-    c = 0
+    for c in range(n_cells):
+        acc = 0
+        for q in range(per_cell):
+            acc += INC[padded[idx[c * per_cell + q]]]
+        r = acc & 255
+        g = (acc >> 8) & 255
+        b = acc >> 16
+        tr += r
+        tg += g
+        tb += b
+        x[3 * c] = r * inv
+        x[3 * c + 1] = g * inv
+        x[3 * c + 2] = b * inv
+    return tr, tg, tb
+
+
+@_helper
+def _see(geo, pose, ct, st, x, idx):
+    """Camera inputs from `pose` (heading cosine ct, sine st) into x (37,); returns the
+    dominant colour in view. idx is scratch for the samples' raster offsets.
+
+    First every sample's offset in the flattened, bordered raster (a loop the compiler
+    vectorises: the bordered raster needs no bounds check, and unsigned offsets need no
+    negative-index wraparound), then the lookups cell by cell.
+    """
+    _, scale, fwd, left, _, per_cell, padded, pad, stride = geo
+    cs = ct * scale
+    ss = st * scale
+    pu = pose[0] * scale + pad
+    pv = pose[1] * scale + pad
     for j in range(fwd.shape[0]):
         u = pu + (fwd[j] * cs - left[j] * ss)
         v = pv + (fwd[j] * ss + left[j] * cs)
-        acc += INC[padded[int(v) * stride + int(u)]]
-        todo -= 1
-        if todo == 0:  # the cell is complete
-            r = acc & 255
-            g = (acc >> 8) & 255
-            b = acc >> 16
-            tr += r
-            tg += g
-            tb += b
-            x[3 * c] = r * inv
-            x[3 * c + 1] = g * inv
-            x[3 * c + 2] = b * inv
-            c += 1
-            acc = 0
-            todo = per_cell
+        idx[j] = np.uint32(int(v) * stride + int(u))
+    n_cells = fwd.shape[0] // per_cell
+    if per_cell == 9:  # the default 3 x 3 samples: a literal trip count
+        tr, tg, tb = _cells(padded, idx, x, n_cells, 9)
+    else:
+        tr, tg, tb = _cells(padded, idx, x, n_cells, per_cell)
     x[N_PIX] = 1.0
     best = tr
     dom = 1
@@ -81,23 +98,41 @@ def see(geo, pose, x):
     return dom if best > 0 else 0
 
 
-@njit(cache=True, inline="always")
+@_loop
+def see(geo, pose, x):
+    """Camera inputs from `pose` into x (37,); returns the dominant colour in view."""
+    idx = np.empty(geo.fwd.shape[0], dtype=np.uint32)
+    ct, st = _heading(pose)
+    return _see(geo, pose, ct, st, x, idx)
+
+
+@_helper
 def move(mo, pose, a0, a1):
-    """Turn, then move along the new heading; clip to the walls (body.Body.move)."""
+    """Turn, then move along the new heading; clip to the walls (body.Body.move).
+
+    Returns the new heading's cosine and sine, which the next step's camera reuses."""
     max_t, floor_, max_r, lo, hi = mo
     a0 = _clip01(a0)
     a1 = _clip01(a1)
     th = pose[2] + (a1 - 0.5) * 2.0 * max_r
     th = th - 2.0 * math.pi * math.floor((th + math.pi) / (2.0 * math.pi))
     d = max_t * (floor_ + (1.0 - floor_) * a0)
-    x = pose[0] + d * math.cos(th)
-    y = pose[1] + d * math.sin(th)
+    ct = math.cos(th)
+    st = math.sin(th)
+    x = pose[0] + d * ct
+    y = pose[1] + d * st
     pose[0] = min(hi, max(lo, x))
     pose[1] = min(hi, max(lo, y))
     pose[2] = th
+    return ct, st
 
 
-@njit(cache=True, inline="always")
+@_helper
+def _heading(pose):
+    return math.cos(pose[2]), math.sin(pose[2])
+
+
+@_helper
 def _dot(w, x):
     s = 0.0
     for j in range(N_IN):
@@ -105,7 +140,7 @@ def _dot(w, x):
     return s
 
 
-@njit(cache=True, inline="always")
+@_helper
 def _pick(s, mix, u):
     """Normalise sigmoid outputs into probabilities, mix in uniform, roulette pick."""
     E = s.shape[0]
@@ -120,7 +155,7 @@ def _pick(s, mix, u):
     return E - 1
 
 
-@njit(cache=True, inline="always")
+@_helper
 def _act(W, x, sd, z0, z1, y, a):
     y[0] = _sigmoid(_dot(W[0], x))
     y[1] = _sigmoid(_dot(W[1], x))
@@ -128,40 +163,45 @@ def _act(W, x, sd, z0, z1, y, a):
     a[1] = _clip01(y[1] + sd * z1)
 
 
-@njit(cache=True, inline="always")
+# The delta-rule updates loop over x_prev.shape[0] (= N_IN), not the literal N_IN: with a
+# literal trip count LLVM unrolls them into scalar code; with a run-time one it vectorises
+# them (behind a run-time check that the arrays do not overlap). Same operations, same bits.
+
+
+@_helper
 def _actor_update(W, x_prev, y_prev, a_prev, td, lr):
     for o in range(2):
         g = lr * td * ((a_prev[o] - y_prev[o]) * y_prev[o] * (1.0 - y_prev[o]))
-        for j in range(N_IN):
+        for j in range(x_prev.shape[0]):
             W[o, j] += g * x_prev[j]
 
 
-@njit(cache=True, inline="always")
+@_helper
 def _critic_update(w, x_prev, td, lr):
     g = lr * td
-    for j in range(N_IN):
+    for j in range(x_prev.shape[0]):
         w[j] += g * x_prev[j]
 
 
-@njit(cache=True, inline="always")
+@_helper
 def _selector_update(Ws, x_prev, s_prev, k_prev, td, lr):
     for k in range(Ws.shape[0]):
         target = 1.0 if k == k_prev else 0.0
         g = lr * td * ((target - s_prev[k]) * s_prev[k] * (1.0 - s_prev[k]))
-        for j in range(N_IN):
+        for j in range(x_prev.shape[0]):
             Ws[k, j] += g * x_prev[j]
 
 
-@njit(cache=True, inline="always")
+@_helper
 def _selector_outputs(Ws, x, s):
     for k in range(Ws.shape[0]):
         s[k] = _sigmoid(_dot(Ws[k], x))
 
 
-@njit(cache=True, inline="always")
+@_helper
 def _remember(x, y, a, x_prev, y_prev, a_prev):
     """Keep this step's inputs, actor outputs and command for the next step's update."""
-    for j in range(N_IN):
+    for j in range(x.shape[0]):
         x_prev[j] = x[j]
     y_prev[0] = y[0]
     y_prev[1] = y[1]
@@ -169,7 +209,7 @@ def _remember(x, y, a, x_prev, y_prev, a_prev):
     a_prev[1] = a[1]
 
 
-@njit(cache=True, inline="always")
+@_helper
 def _restart(pose, start, ints):
     """Back to the sub-task's start; the next step has no previous state to learn from."""
     pose[0] = start[0]
@@ -182,7 +222,7 @@ def _restart(pose, start, ints):
 # ---------------------------------------------------------------- childhood
 
 
-@njit(cache=True)
+@_loop
 def childhood(geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
               picks, td_sum, r_sum, rho_sum, p, u, z, t0):
     """len(u) childhood steps (reference.childhood)."""
@@ -191,11 +231,13 @@ def childhood(geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, 
     y = np.empty(2)
     a = np.empty(2)
     s = np.empty(Ws.shape[0])
+    idx = np.empty(geo.fwd.shape[0], dtype=np.uint32)
+    ct, st = _heading(pose)
     if signal == 3:  # random selector: uniform picks, no learning
         mix = 1.0
     for i in range(u.shape[0]):
         w = (t0 + i) // window
-        dom = see(geo, pose, x)
+        dom = _see(geo, pose, ct, st, x, idx)
         if ints[1]:
             e = ints[0]
             r = math.tanh(_dot(G[e], x))
@@ -221,7 +263,7 @@ def childhood(geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, 
         k = _pick(s, mix, u[i])
         picks[w, dom, k] += 1.0
         _act(Wa[k], x, sd, z[i, 0], z[i, 1], y, a)
-        move(mo, pose, a[0], a[1])
+        ct, st = move(mo, pose, a[0], a[1])
         _remember(x, y, a, x_prev, y_prev, a_prev)
         for k2 in range(s.shape[0]):
             s_prev[k2] = s[k2]
@@ -232,7 +274,7 @@ def childhood(geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, 
 # ---------------------------------------------------------------- adulthood
 
 
-@njit(cache=True)
+@_loop
 def adulthood(geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
               rewards, trials, picks, p, start, u, z, t0):
     """len(u) steps of one adult sub-task (reference.adulthood)."""
@@ -241,9 +283,11 @@ def adulthood(geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
     y = np.empty(2)
     a = np.empty(2)
     s = np.empty(Ws.shape[0])
+    idx = np.empty(geo.fwd.shape[0], dtype=np.uint32)
+    ct, st = _heading(pose)
     for i in range(u.shape[0]):
         w = (t0 + i) // window
-        dom = see(geo, pose, x)
+        dom = _see(geo, pose, ct, st, x, idx)
         if ints[1]:
             e = ints[0]
             reached = math.hypot(pose[0] - tx, pose[1] - ty) < radius
@@ -256,12 +300,13 @@ def adulthood(geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
                 rewards[w] += rho
                 trials[w] += 1.0
                 _restart(pose, start, ints)
-                dom = see(geo, pose, x)
+                ct, st = _heading(pose)
+                dom = _see(geo, pose, ct, st, x, idx)
         _selector_outputs(Ws, x, s)
         k = _pick(s, 0.0, u[i])
         picks[w, dom, k] += 1.0
         _act(Wa[k], x, sd, z[i, 0], z[i, 1], y, a)
-        move(mo, pose, a[0], a[1])
+        ct, st = move(mo, pose, a[0], a[1])
         _remember(x, y, a, x_prev, y_prev, a_prev)
         for k2 in range(s.shape[0]):
             s_prev[k2] = s[k2]
@@ -270,7 +315,7 @@ def adulthood(geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
         ints[2] += 1
 
 
-@njit(cache=True)
+@_loop
 def flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, picks,
          p, start, z, t0):
     """len(z) steps of the flat learner on one sub-task (reference.flat)."""
@@ -278,9 +323,11 @@ def flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, p
     x = np.empty(N_IN)
     y = np.empty(2)
     a = np.empty(2)
+    idx = np.empty(geo.fwd.shape[0], dtype=np.uint32)
+    ct, st = _heading(pose)
     for i in range(z.shape[0]):
         w = (t0 + i) // window
-        dom = see(geo, pose, x)
+        dom = _see(geo, pose, ct, st, x, idx)
         if ints[1]:
             reached = math.hypot(pose[0] - tx, pose[1] - ty) < radius
             r = 1.0 if reached else 0.0
@@ -292,10 +339,11 @@ def flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, p
                 rewards[w] += r
                 trials[w] += 1.0
                 _restart(pose, start, ints)
-                dom = see(geo, pose, x)
+                ct, st = _heading(pose)
+                dom = _see(geo, pose, ct, st, x, idx)
         picks[w, dom, 0] += 1.0
         _act(Wa, x, sd, z[i, 0], z[i, 1], y, a)
-        move(mo, pose, a[0], a[1])
+        ct, st = move(mo, pose, a[0], a[1])
         _remember(x, y, a, x_prev, y_prev, a_prev)
         ints[1] = 1
         ints[2] += 1
