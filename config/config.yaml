@@ -6,7 +6,7 @@
 #   --configfile config/tiny.yaml
 experiment:
   seed: 2007
-  runs: 4
+  runs: 5
 evolution:
   generations: 30
   population: 20
@@ -16,6 +16,6 @@ life:
   childhood_steps: 100000
   adult_steps: 5000
 learning_test:
-  repeats: 3
+  repeats: 4
   steps: 200000
   window: 5000

@@ -71,3 +71,10 @@ def test_bench_json_has_the_promised_keys():
     data = json.loads(out.stdout)
     assert {"kernel_steps_per_s", "reference_steps_per_s", "ratio", "workload"} <= set(data)
     assert data["kernel_steps_per_s"] > data["reference_steps_per_s"]
+
+
+def test_table_names_in_the_help_are_the_tables_that_exist():
+    from tdcbim.cli import TABLES
+    from tdcbim.tables import BUILDERS
+
+    assert TABLES == tuple(BUILDERS)

@@ -89,6 +89,8 @@ def test_lint_and_format_are_clean():
     ("evolution: {population: 0}", "evolution.population: 0 is outside the allowed range"),
     ("evolution: {populaton: 20}", "evolution.populaton: unknown key"),
     ("life: {adult_steps: many}", "life.adult_steps: expected an integer"),
+    ("evolution: {population: }", "evolution.population: expected an integer in [2, 10000], got None"),
+    ("experiment: {runs: 2.5}", "experiment.runs: expected an integer"),
     ("evolution: {population: 20, parents: 3}", "evolution.parents: 3 must divide"),
     ("evolution: {elites: 9, parents: 5}", "evolution.elites: 9 is more than evolution.parents"),
 ])

@@ -27,6 +27,9 @@ from pathlib import Path
 import numpy as np
 
 
+TABLES = ("evolution", "elites", "learning", "childhood", "traces")  # tables.BUILDERS (kept light: no pandas)
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, exit 2, no usage dump
         self.exit(2, f"tdcbim: error: {message}\n")
@@ -74,7 +77,6 @@ def build_parser() -> argparse.ArgumentParser:
     from .evolution import EVOLVED
     from .learning import LEARNERS
     from .life import CONDITIONS
-    from .tables import BUILDERS
 
     ap = _Parser(prog="tdcbim", description="TD-CB-IM reproduction: one life, benchmarks, oracle.")
     sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -121,7 +123,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("aggregate", help="build tables from logs",
                        description="Read logs (only them) into tables. A damaged, incomplete or foreign "
-                                   f"log is refused by name. Tables: {', '.join(BUILDERS)}.")
+                                   f"log is refused by name. Tables: {', '.join(TABLES)}.")
     p.add_argument("logs", nargs="+", type=Path, help="MCAP logs")
     p.add_argument("--out", action="append", required=True, metavar="NAME=CSV",
                    help="a table to build and where to write it (repeatable)")
@@ -367,6 +369,8 @@ def cmd_figure(args) -> int:
     if args.name == "fig3a":
         figures.fig3a(df, args.out, scale=scale)
     elif args.name == "fig3b":
+        lt = cfg.learning_test
+        scale = f"{lt.repeats} tests x {cfg.experiment.runs} runs, {lt.steps:,} steps" if args.config else ""
         figures.fig3b(df, args.out, scale=scale)
     else:
         floor = Floor(cfg.arena)

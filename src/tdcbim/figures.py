@@ -96,7 +96,8 @@ def fig3b(learning: pd.DataFrame, stem: str | Path, scale: str = "") -> list[Pat
     ax.set_xlabel("adult learning steps per sub-task")
     ax.set_ylabel("performance (normalised rewards)")
     ax.set_ylim(bottom=0)
-    ax.legend(frameon=False, loc="upper left", fontsize=7)
+    ax.xaxis.set_major_formatter(lambda v, _: f"{v / 1e6:g}M" if v >= 1e6 else f"{v / 1e3:g}k" if v else "0")
+    ax.legend(frameon=False, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, fontsize=7)
     if scale:
         ax.set_title(f"Figure 3b ({scale}): mean +/- sd over tests", fontsize=9)
     paths = save(fig, stem)

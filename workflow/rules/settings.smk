@@ -4,6 +4,8 @@ rule settings:
         "results/config.yaml",
     log:
         "results/logs/settings.log",
+    benchmark:
+        "results/benchmarks/settings.tsv"
     conda:
         ENV
     params:
