@@ -55,13 +55,13 @@ def fig3a(evo: pd.DataFrame, stem: str | Path, scale: str = "") -> list[Path]:
             continue
         runs = best_curves(evo, c)
         mean, sd = runs.mean(axis=0), runs.std(axis=0)
-        g = np.arange(1, runs.shape[1] + 1)
+        g = np.arange(runs.shape[1])  # generation 0: the random first generation
         colour, ls = STYLES[c]
         ax.plot(g, mean, color=colour, ls=ls, lw=1.6, label=f"{LABELS[c]} (N={len(runs)})")
         ax.fill_between(g, mean - sd, mean + sd, color=colour, alpha=0.15, lw=0)
-    ax.set_xlabel("generation")
+    ax.set_xlabel("generation (0: random genes)")
     ax.set_ylabel("best fitness (normalised rewards)")
-    ax.set_xlim(1, max(2, int(evo.generation.max()) + 1))
+    ax.set_xlim(0, max(1, int(evo.generation.max())))
     ax.set_ylim(bottom=0)
     ax.legend(frameon=False, loc="lower right")
     if scale:
