@@ -82,7 +82,11 @@ def _cmd(*jobs: str) -> str:
 def c2_row(result: dict) -> tuple[dict, str]:
     r = result["ratios"]
     short = {"flat": "matched", "flat_tuned": "tuned"}
-    ours = "; ".join(f"{SHORT[h]} vs {short[f]} flat: {r[(h, f, 0.9)].text(2)}"
+
+    def ratio(key):
+        return (">= " if key in result["first_window"] else "") + r[key].text(2)
+
+    ours = "; ".join(f"{SHORT[h]} vs {short[f]} flat: {ratio((h, f, 0.9))}"
                      for h in stats.C2_HIERARCHICAL for f in stats.C2_FLAT if (h, f, 0.9) in r)
     n = max((e.n for e in r.values()), default=0)
     row = {"id": "C2", "claim": "adult sub-tasks are learned faster by the hierarchy than by a flat learner",
@@ -91,12 +95,13 @@ def c2_row(result: dict) -> tuple[dict, str]:
            "command": _cmd("tdcbim learn (per learner and run)", "tdcbim aggregate", "tdcbim summarize")}
     lines = ["### C2: adult learning speed", "",
              "Speed-up = steps the flat learner needs to reach a fraction of its own final "
-             "performance / steps the hierarchy needs to reach that level (> 1: faster).", "",
+             "performance / steps the hierarchy needs to reach that level (> 1: faster). \">=\": the "
+             "hierarchy was at that level in its first window, so the ratio is a lower bound.", "",
              "| hierarchy | flat baseline | 50% level | 90% level |", "|---|---|---|---|"]
     for h in stats.C2_HIERARCHICAL:
         for f in stats.C2_FLAT:
             if (h, f, 0.5) in r:
-                lines.append(f"| {h} | {f} | {r[(h, f, 0.5)].text(2)} | {r[(h, f, 0.9)].text(2)} |")
+                lines.append(f"| {h} | {f} | {ratio((h, f, 0.5))} | {ratio((h, f, 0.9))} |")
     lines += ["", "Final performance (mean of the last tenth of the windows):", "",
               "| learner | final |", "|---|---|"]
     lines += [f"| {c} | {e.text(3)} |" for c, e in sorted(result["finals"].items())]

@@ -167,10 +167,11 @@ def c2(learning: pd.DataFrame, seed: int = 0) -> dict:
     """Speed-up of hierarchical over flat learning: steps for the flat learner to reach
     a fraction of its own final performance, divided by the hierarchy's steps to reach
     the same level (> 1: the hierarchy is faster). Bootstrap over learning tests, each
-    condition resampled on its own. Undefined (NaN) where the hierarchy never gets there."""
+    condition resampled on its own. Undefined (NaN) where the hierarchy never gets there;
+    a lower bound (listed in "first_window") where it is there in its first window."""
     rng = np.random.default_rng(seed)
     units = {c: learning_units(learning, c) for c in set(learning.condition)}
-    out = {}
+    out, at_once = {}, set()
     for flat in (f for f in C2_FLAT if f in units):
         fu, steps = units[flat]
         for hier in (h for h in C2_HIERARCHICAL if h in units):
@@ -182,12 +183,15 @@ def c2(learning: pd.DataFrame, seed: int = 0) -> dict:
                     s_flat, s_hier = steps_to(fc, steps, level), steps_to(hc, hsteps, level)
                     return s_flat / s_hier if np.isfinite(s_hier) and s_hier > 0 else float("nan")
                 value = ratio(np.arange(len(fu)), np.arange(len(hu)))
+                level = frac * final_value(fu.mean(axis=0))
+                if hu.mean(axis=0)[0] >= level:  # there in the first window: the ratio is a lower bound
+                    at_once.add((hier, flat, frac))
                 draws = np.array([ratio(rng.integers(0, len(fu), len(fu)), rng.integers(0, len(hu), len(hu)))
                                   for _ in range(BOOTSTRAP)])
                 ok = draws[np.isfinite(draws)]
                 lo, hi = (np.percentile(ok, [2.5, 97.5]) if ok.size >= BOOTSTRAP / 2 else (np.nan, np.nan))
                 out[(hier, flat, frac)] = Estimate(value, float(lo), float(hi), min(len(fu), len(hu)))
-    return {"ratios": out, "verdict": c2_verdict(out),
+    return {"ratios": out, "verdict": c2_verdict(out), "first_window": at_once,
             "finals": {c: Estimate(final_value(u.mean(axis=0)), *bootstrap_ci(u, lambda r: final_value(r.mean(axis=0)), rng), len(u))
                        for c, (u, _) in units.items()}}
 
