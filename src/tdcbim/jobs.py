@@ -1,5 +1,10 @@
 """Long jobs with progress, checkpoints and one MCAP log each.
 
+    evolve   one GA run of one condition (checkpoint after every generation)
+    learn    the learning tests of one learner and run (checkpoint after every test)
+    trace    the behaviour traces of the best reinforcers elite (short: no checkpoint;
+             run again, it writes the same log)
+
 `evolve` runs one GA run of one condition. After every generation it saves a checkpoint
 (`.<log name>.ckpt.json` beside the log, written atomically) holding the messages so far
 and the next population; started again with the same arguments after an interruption,
