@@ -84,3 +84,24 @@ def test_raster_is_cached_and_read_only(cfg):
     assert floor is rasterise(cfg.arena)
     assert not floor.flags.writeable
     assert floor.shape == (cfg.arena.raster, cfg.arena.raster) and floor.dtype == np.uint8
+
+
+@pytest.mark.parametrize("line_width, raster", [(0.035, 256), (0.08, 300), (0.01, 512)])
+def test_raster_equals_the_whole_floor_computation(line_width, raster):
+    """Rasterising side by side within bounding boxes gives the very pixels of computing
+    every side's distance over the whole floor."""
+    from tdcbim.config import ArenaConfig
+
+    cfg = ArenaConfig(line_width=line_width, raster=raster)
+    px = (np.arange(raster) + 0.5) * cfg.side / raster
+    X, Y = np.meshgrid(px, px)
+    best = np.full((raster, raster), line_width / 2)
+    want = np.zeros((raster, raster), np.uint8)
+    for (ax, ay), (bx, by), colour in Floor(cfg).segments():
+        dx, dy = bx - ax, by - ay
+        t = np.clip(((X - ax) * dx + (Y - ay) * dy) / (dx * dx + dy * dy), 0.0, 1.0)
+        d = np.hypot(X - ax - t * dx, Y - ay - t * dy)
+        hit = d <= best
+        best = np.where(hit, d, best)
+        want[hit] = colour
+    assert np.array_equal(rasterise(cfg), want)

@@ -171,12 +171,18 @@ def rasterise(cfg: ArenaConfig) -> np.ndarray:
     X, Y = np.meshgrid(px, px)  # X[i, j] = x of column j, Y[i, j] = y of row i
     best = np.full((n, n), cfg.line_width / 2)
     out = np.zeros((n, n), np.uint8)
+    reach = cfg.line_width / 2 + 2 * cfg.side / n  # farther pixels cannot be on the side
     for (ax, ay), (bx, by), colour in Floor(cfg).segments():
+        # only the pixels of the side's bounding box (the same numbers as over the whole floor)
+        j0, j1 = np.searchsorted(px, [min(ax, bx) - reach, max(ax, bx) + reach])
+        i0, i1 = np.searchsorted(px, [min(ay, by) - reach, max(ay, by) + reach])
+        box = np.s_[i0:i1, j0:j1]
+        Xb, Yb = X[box], Y[box]
         dx, dy = bx - ax, by - ay
-        t = np.clip(((X - ax) * dx + (Y - ay) * dy) / (dx * dx + dy * dy), 0.0, 1.0)
-        d = np.hypot(X - ax - t * dx, Y - ay - t * dy)
-        hit = d <= best
-        best = np.where(hit, d, best)
-        out[hit] = colour
+        t = np.clip(((Xb - ax) * dx + (Yb - ay) * dy) / (dx * dx + dy * dy), 0.0, 1.0)
+        d = np.hypot(Xb - ax - t * dx, Yb - ay - t * dy)
+        hit = d <= best[box]
+        best[box] = np.where(hit, d, best[box])
+        out[box][hit] = colour
     out.setflags(write=False)
     return out
