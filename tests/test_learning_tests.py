@@ -126,3 +126,18 @@ def test_periodicity_and_junction_switching_by_hand():
     rates = np.ones((3, 6))
     assert stats.c5_verdict(rates, {f"task_{k}": float("inf") for k in range(1, 7)}) == "yes"
     assert stats.c5_verdict(rates * 0, {}) == "no"
+
+
+def test_c2_numbers_do_not_depend_on_the_process_hash_seed(tmp_path):
+    """The bootstrap draws in a fixed order: two processes with different PYTHONHASHSEED
+    give the same CIs (set iteration order must not leak into the numbers)."""
+    import os
+
+    table = tmp_path / "learning.csv"
+    _learning({"reinforcers": 2, "experts": 3, "flat": 8, "flat_tuned": 6}).to_csv(table, index=False)
+    code = ("import sys; from tdcbim import stats; from tdcbim.tables import read_csv\n"
+            "r = stats.c2(read_csv(sys.argv[1]))\n"
+            "print(sorted((k, v.text(6)) for k, v in r['finals'].items()), sorted((k, v.text(6)) for k, v in r['ratios'].items()))")
+    outs = {subprocess.run([sys.executable, "-c", code, str(table)], capture_output=True, text=True, check=True,
+                           env=dict(os.environ, PYTHONHASHSEED=str(h))).stdout for h in (1, 2, 3, 4)}
+    assert len(outs) == 1

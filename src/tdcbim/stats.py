@@ -170,7 +170,7 @@ def c2(learning: pd.DataFrame, seed: int = 0) -> dict:
     condition resampled on its own. Undefined (NaN) where the hierarchy never gets there;
     a lower bound (listed in "first_window") where it is there in its first window."""
     rng = np.random.default_rng(seed)
-    units = {c: learning_units(learning, c) for c in set(learning.condition)}
+    units = {c: learning_units(learning, c) for c in sorted(set(learning.condition))}  # sorted: the bootstrap draws in a fixed order
     out, at_once = {}, set()
     for flat in (f for f in C2_FLAT if f in units):
         fu, steps = units[flat]
