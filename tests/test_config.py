@@ -73,3 +73,14 @@ def test_docs_list_every_config_value():
     text = (Path(__file__).parents[1] / "docs" / "model.md").read_text()
     for key, default, tag, _ in recon_table():
         assert f"| `{key}` | {default} | {tag} |" in text, key
+
+
+def test_numbers_written_as_text_are_read_as_numbers_and_nothing_else_is():
+    """Snakemake's --config passes nested values as strings ('{generations: 10}')."""
+    cfg = Config.from_dict({"evolution": {"generations": "10", "mutation_sd": "0.3"}, "learning": {"gamma": "9e-1"}})
+    assert cfg.evolution.generations == 10 and cfg.evolution.mutation_sd == 0.3 and cfg.learning.gamma == 0.9
+    for bad in ("ten", "1.5", "nan", ""):
+        with pytest.raises(ConfigError, match="evolution.generations: expected an integer"):
+            Config.from_dict({"evolution": {"generations": bad}})
+    with pytest.raises(ConfigError, match="learning.gamma: expected a number"):
+        Config.from_dict({"learning": {"gamma": "inf"}})

@@ -180,3 +180,27 @@ def test_learning_and_trace_lengths_are_checked_before_any_job(workdir, bad, key
     (workdir / "bad.yaml").write_text(bad + "\n")
     out = snakemake(workdir, "--cores", "1", "-n", "--configfile", "bad.yaml")
     assert out.returncode != 0 and key in out.stdout + out.stderr
+
+
+def _planned(out) -> dict[str, int]:
+    """Job counts from a dry run's stats table ("job  count" lines)."""
+    counts = {}
+    for line in (out.stdout + out.stderr).splitlines():
+        parts = line.split()
+        if len(parts) == 2 and parts[1].isdigit() and parts[0] not in ("total", "job"):
+            counts[parts[0]] = int(parts[1])
+    return counts
+
+
+@pytest.mark.parametrize("change, reruns, keeps", [
+    ("learning_test={repeats: 2}", "learn", "evolve"),
+    ("trace={adult_steps: 100}", "trace", "learn"),
+    ("evolution={mutation_sd: 0.3}", "evolve", None),
+])
+def test_a_change_re_runs_only_the_stages_that_read_it(tiny_run, tmp_path, change, reruns, keeps):
+    folder = tmp_path / "copy"
+    shutil.copytree(tiny_run[0], folder, symlinks=True)
+    plan = _planned(snakemake(folder, "-n", *TINY_RUN, "--config", change))
+    assert plan.get(reruns, 0) > 0, plan
+    if keeps:
+        assert keeps not in plan, plan

@@ -9,7 +9,7 @@
     tdcbim figure {fig3a,fig3b,fig4} --evolution|--learning|--traces CSV --out STEM [--config FILE]
     tdcbim summarize --config FILE [--evolution CSV --elites CSV] [--learning CSV] [--childhood CSV]
                      [--traces CSV] --md FILE --csv FILE
-    tdcbim config [--config FILE] [--json TEXT] --out FILE
+    tdcbim config [--config FILE] [--json TEXT] [--stage S] --out FILE
     tdcbim oracle [--config FILE]
     tdcbim schema [--yaml]
     tdcbim audit LOG.mcap... [--table NAME=CSV ...] [--json]
@@ -74,6 +74,7 @@ def _job_arguments(p, conditions, what: str) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from .config import STAGES
     from .evolution import EVOLVED
     from .learning import LEARNERS
     from .life import CONDITIONS
@@ -151,6 +152,8 @@ def build_parser() -> argparse.ArgumentParser:
                                    "and write the complete resolved config as YAML.")
     p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
     p.add_argument("--json", help="config as JSON text, e.g. the workflow's config")
+    p.add_argument("--stage", choices=STAGES, default="report",
+                   help="write only the sections this stage reads (default: all of them)")
     p.add_argument("--out", required=True, type=Path, help="the YAML file to write")
 
     p = sub.add_parser("oracle", help="print the oracle's trial lengths per sub-task")
@@ -275,7 +278,10 @@ def cmd_config(args) -> int:
         except ValueError as exc:  # ConfigError is a ValueError, as is bad JSON
             _fail(f"--json: {exc}" if isinstance(exc, ConfigError) else f"--json: not valid JSON ({exc})")
     try:
-        write_text(args.out, yaml.safe_dump(cfg.to_dict(), sort_keys=False))
+        cfg.check_experiment(args.stage)
+        write_text(args.out, yaml.safe_dump(cfg.stage_dict(args.stage), sort_keys=False))
+    except ConfigError as exc:
+        _fail(f"--config: {exc}")
     except OutputError as exc:
         _fail(f"--out: {exc}")
     return 0
@@ -305,12 +311,12 @@ def _guard(fn):
     return run
 
 
-def _experiment_config(path):
+def _experiment_config(path, stage: str):
     from .config import ConfigError
 
     cfg = _load_config(path)
     try:
-        return cfg.check_experiment()
+        return cfg.check_experiment(stage)
     except ConfigError as exc:
         _fail(f"--config: {exc}")
 
@@ -319,7 +325,7 @@ def _experiment_config(path):
 def cmd_learn(args) -> int:
     from .jobs import learn
 
-    cfg = _experiment_config(args.config)
+    cfg = _experiment_config(args.config, "learn")
     try:
         learn(cfg, args.condition, args.run, args.out, args.evolution, progress=None if args.quiet else sys.stderr)
     except ValueError as exc:
@@ -331,7 +337,7 @@ def cmd_learn(args) -> int:
 def cmd_trace(args) -> int:
     from .jobs import trace
 
-    trace(_experiment_config(args.config), args.logs, args.out, progress=None if args.quiet else sys.stderr)
+    trace(_experiment_config(args.config, "trace"), args.logs, args.out, progress=None if args.quiet else sys.stderr)
     return 0
 
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, get_type_hints
@@ -176,12 +177,15 @@ class Config:
             raise ConfigError(f"config file {path} must hold a mapping at its top level")
         return cls.from_dict(data)
 
-    def check_experiment(self) -> "Config":
-        """The cross-key checks that only the learning tests and traces need (the
-        workflow runs them before any job; `tdcbim learn` and `trace` run them too)."""
+    def check_experiment(self, stage: str = "report") -> "Config":
+        """The cross-key checks of the learning tests and traces, as far as `stage` reads
+        them (the workflow runs all of them before any job; `tdcbim learn` and `trace`
+        run their own)."""
         lt, tr, life = self.learning_test, self.trace, self.life
-        if lt.window > lt.steps:
+        if "learning_test" not in STAGES[stage] and lt.window > lt.steps:
             raise ConfigError(f"learning_test.window: {lt.window} is more than learning_test.steps ({lt.steps})")
+        if "trace" in STAGES[stage]:
+            return self
         if 2 * tr.childhood_steps > life.childhood_steps:
             raise ConfigError(f"trace.childhood_steps: {tr.childhood_steps} twice is more than life.childhood_steps "
                               f"({life.childhood_steps}); allowed: up to {life.childhood_steps // 2}")
@@ -200,8 +204,42 @@ class Config:
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
 
+    def stage_dict(self, stage: str) -> dict[str, Any]:
+        """The sections a stage of the experiment reads (see STAGES), as a mapping."""
+        if stage not in STAGES:
+            raise ValueError(f"unknown stage {stage!r} (allowed: {', '.join(STAGES)})")
+        full = self.to_dict()
+        return {k: v for k, v in full.items() if k not in STAGES[stage]}
+
+
+# Stage -> the sections it does NOT read. Each stage's jobs see (and log, and are
+# re-run by Snakemake for) only the other sections, so that e.g. changing the learning
+# tests does not re-run the evolution.
+STAGES = {
+    "evolve": ("learning_test", "trace"),
+    "learn": ("trace",),
+    "trace": (),
+    "report": (),
+}
+
+
+_INT = re.compile(r"[+-]?\d+")
+_FLOAT = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
+
+
+def _from_text(value, typ):
+    """A number written as text (Snakemake's --config passes nested values as strings)."""
+    if isinstance(value, str):
+        text = value.strip()
+        if typ is int and _INT.fullmatch(text):
+            return int(text)
+        if typ is float and _FLOAT.fullmatch(text):
+            return float(text)
+    return value
+
 
 def _check_value(key: str, value, typ, meta) -> Any:
+    value = _from_text(value, typ)
     if typ is bool or typ == "bool":
         if not isinstance(value, bool):
             raise ConfigError(f"{key}: expected true or false, got {value!r}")

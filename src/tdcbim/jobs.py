@@ -36,7 +36,7 @@ from .logs import SECOND, Message, provenance, write_log
 def _fingerprint(cfg: Config, **job) -> str:
     from . import __version__
 
-    text = json.dumps({"config": cfg.to_dict(), "job": job, "tdcbim": __version__}, sort_keys=True)
+    text = json.dumps({"config": cfg.stage_dict(job["kind"]), "job": job, "tdcbim": __version__}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()
 
 
@@ -125,10 +125,7 @@ def evolve(cfg: Config, condition: str, run: int, out: str | Path,
         "performance": [e.performance.tolist() for e in lives], "seeds": seeds,
         "genome": population[elite].tolist()}})
 
-    messages = [Message(m["topic"], m["log_time"], m["payload"]) for m in state["messages"]]
-    meta = {"run": provenance(cfg.experiment.seed) | {"kind": "evolve", "condition": condition, "run": str(run)}}
-    config_yaml = yaml.safe_dump(cfg.to_dict(), sort_keys=True).encode()
-    write_log(out, messages, meta, {"config.yaml": ("application/yaml", config_yaml)})
+    _write(out, state["messages"], cfg, kind="evolve", condition=condition, run=str(run))
     ckpt.unlink(missing_ok=True)
     fits = [e.fitness for e in lives]
     bar.say(f"done: re-evaluated elite {np.mean(fits):.3f} +/- {np.std(fits):.3f}; "
@@ -151,9 +148,10 @@ def _load_checkpoint(ckpt: Path, fingerprint: str, bar: Progress) -> dict | None
 
 
 def _write(out: Path, messages: list[dict], cfg: Config, **meta: str) -> None:
+    """The log, with the config sections its job reads as the `config.yaml` attachment."""
     msgs = [Message(m["topic"], m["log_time"], m["payload"]) for m in messages]
     run_meta = {"run": provenance(cfg.experiment.seed) | meta}
-    config_yaml = yaml.safe_dump(cfg.to_dict(), sort_keys=True).encode()
+    config_yaml = yaml.safe_dump(cfg.stage_dict(meta["kind"]), sort_keys=True).encode()
     write_log(out, msgs, run_meta, {"config.yaml": ("application/yaml", config_yaml)})
 
 

@@ -7,7 +7,7 @@ import sys
 
 from snakemake.exceptions import WorkflowError
 
-from tdcbim.config import Config, ConfigError
+from tdcbim.config import STAGES, Config, ConfigError
 from tdcbim.evolution import EVOLVED, run_steps
 from tdcbim.learning import HIERARCHICAL, LEARNERS
 
@@ -15,6 +15,8 @@ try:
     CFG = Config.from_dict(config).check_experiment()
 except ConfigError as exc:
     raise WorkflowError(f"config: {exc}")
+# from here on the config is typed and complete (--config gives nested values as text)
+config.update(CFG.to_dict())
 
 
 # Jobs run `tdcbim` from the environment that runs Snakemake (the bin folder of its
@@ -35,7 +37,7 @@ RUNS = list(range(CFG.experiment.runs))
 
 def learn_inputs(wildcards):
     """The resolved config, and for an evolved learner its run's evolution log."""
-    inputs = {"config": "results/config.yaml"}
+    inputs = {"config": "results/config/learn.yaml"}
     if wildcards.learner in HIERARCHICAL:
         inputs["evolution"] = (
             f"results/evolution/{wildcards.learner}/run{wildcards.run}.mcap"
@@ -59,3 +61,4 @@ wildcard_constraints:
     condition="|".join(CONDITIONS),
     run=r"\d+",
     learner="|".join(LEARNERS),
+    stage="|".join(STAGES),

@@ -26,7 +26,7 @@ rule learn:
 # ---- behaviour traces (Figure 4) of the best reinforcers elite: an MCAP log
 rule trace:
     input:
-        config=rules.settings.output[0],
+        config=expand(rules.settings.output[0], stage="trace"),
         evolution=expand(rules.evolve.output.log, condition="reinforcers", run=RUNS),
     output:
         log="results/traces/trace.mcap",

@@ -1,14 +1,17 @@
-# ---- the resolved config, every key written out; each job reads only this file
+# ---- the resolved config of each stage (every key written out, only the sections the
+#      stage reads), so that a change re-runs only the stages that read it
 rule settings:
     output:
-        "results/config.yaml",
+        "results/config/{stage}.yaml",
     log:
-        "results/logs/settings.log",
+        "results/logs/settings_{stage}.log",
     benchmark:
-        "results/benchmarks/settings.tsv"
+        "results/benchmarks/settings_{stage}.tsv"
     conda:
         ENV
     params:
-        config=json.dumps(config, sort_keys=True),
+        config=lambda wildcards: json.dumps(
+            CFG.stage_dict(wildcards.stage), sort_keys=True
+        ),
     shell:
-        "tdcbim config --json {params.config:q} --out {output} > {log} 2>&1"
+        "tdcbim config --stage {wildcards.stage} --json {params.config:q} --out {output} > {log} 2>&1"

@@ -57,7 +57,7 @@ rule aggregate_traces:
 # ---- the claims table, from the tables
 rule summary:
     input:
-        config=rules.settings.output[0],
+        config=expand(rules.settings.output[0], stage="report"),
         evolution=rules.aggregate_evolution.output.evolution,
         elites=rules.aggregate_evolution.output.elites,
         learning=rules.aggregate_learning.output.learning,
