@@ -30,7 +30,7 @@ import yaml
 from . import evolution as ga
 from .config import Config
 from .files import write_text
-from .logs import SECOND, Message, provenance, write_log
+from .logs import SECOND, Message, provenance, read_metadata, write_log
 
 
 def _fingerprint(cfg: Config, **job) -> str:
@@ -225,7 +225,7 @@ def trace(cfg: Config, evolution_logs: list[str | Path], out: str | Path,
         raise ValueError("trace needs at least one reinforcers evolution log")
     elites = [elite(p) for p in logs]
     best = int(np.argmax([f for _, f in elites]))
-    run = int(read_metadata_run(logs[best]))
+    run = int(read_metadata(logs[best])["run"]["run"])
     bar = Progress("trace", 1, progress)
     bar.say(f"tracing the elite of {logs[best]} (re-evaluated fitness {elites[best][1]:.3f})")
     segments = traces.trace_life(cfg, elites[best][0], run)
@@ -254,12 +254,6 @@ def trace(cfg: Config, evolution_logs: list[str | Path], out: str | Path,
            evolution_log=logs[best].name)
     bar.say(f"done: {len(messages)} messages; wrote {out}")
     return Path(out)
-
-
-def read_metadata_run(log: Path) -> str:
-    from .logs import read_metadata
-
-    return read_metadata(log)["run"]["run"]
 
 
 def _scene(floor, cfg: Config) -> dict:

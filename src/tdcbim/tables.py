@@ -72,11 +72,7 @@ def evolution_tables(paths: list[str | Path]) -> tuple[pd.DataFrame, pd.DataFram
         ["condition", "run", "generation", "individual"], kind="stable", ignore_index=True)
     eli = pd.DataFrame(elites, columns=ELITE_COLUMNS).sort_values(
         ["condition", "run", "rep"], kind="stable", ignore_index=True)
-    dup = evo.duplicated(["condition", "run", "generation", "individual"])
-    if dup.any():
-        c, r = evo.loc[dup.idxmax(), ["condition", "run"]]
-        raise LogError(f"two logs hold {c} run {r}; each (condition, run) must come from one log")
-    return evo, eli
+    return _unique(evo, EVOLUTION_COLUMNS[:4]), eli
 
 
 def _payloads(paths, topic: str, what: str):
