@@ -1,7 +1,10 @@
 """The numba kernels compute the same steps as the plain reference (same seeds, 1e-9)."""
 
+import math
+
 import numpy as np
 import pytest
+from numba import njit
 
 from tdcbim import kernel, reference
 from tdcbim.brain import AdultRecord, Brain, Carry, ChildParams, ChildRecord
@@ -110,3 +113,36 @@ def test_flat_kernel_equals_reference(world):
     np.testing.assert_allclose(out[0][1], out[1][1], atol=1e-9)
     _assert_same(out[0][2], out[1][2])
     np.testing.assert_array_equal(out[0][3].trials, out[1][3].trials)
+
+
+@njit
+def _see_sparse(geo, pose, x, nz):
+    idx = np.empty(geo.fwd.shape[0], dtype=np.uint32)
+    ct, st = math.cos(pose[2]), math.sin(pose[2])
+    return kernel._see(geo, pose, ct, st, x, nz, idx)[1]
+
+
+@njit
+def _sparse_dot(w, x, nz, n):
+    return kernel._dot(w, x, nz, n)
+
+
+def test_sparse_inputs_and_dots_are_exact(world):
+    """The camera's list of non-zero inputs is exactly np.flatnonzero(x), and a dot
+    product over it gives, bit for bit, the plain left-to-right sum over all 37 inputs."""
+    rng = np.random.default_rng(5)
+    side, m = world.cfg.arena.side, world.cfg.arena.wall_margin
+    x = np.empty(kernel.N_IN)
+    nz = np.empty(kernel.N_IN + 1, dtype=np.int64)
+    counts = []
+    for _ in range(2000):
+        pose = np.array([*rng.uniform(m, side - m, 2), rng.uniform(-np.pi, np.pi)])
+        n = _see_sparse(world.geo, pose, x, nz)
+        np.testing.assert_array_equal(nz[:n], np.flatnonzero(x))
+        w = rng.uniform(-1, 1, kernel.N_IN)
+        dense = 0.0
+        for j in range(kernel.N_IN):
+            dense += float(w[j]) * float(x[j])
+        assert _sparse_dot(w, x, nz, n) == dense
+        counts.append(n)
+    assert 1 < np.mean(counts) < kernel.N_IN  # some colour is seen, and the inputs are sparse

@@ -1,9 +1,12 @@
 """The numba step loops: the same steps as reference.py, compiled.
 
-Each function here mirrors its namesake in reference.py line for line (same order of
-operations, same random numbers), with the numpy calls written out as loops over the
-37 inputs so that nothing is allocated inside the step loop. Compiled with cache=True:
-the first call in a fresh environment compiles (a few seconds), later ones load.
+Each function here mirrors its namesake in reference.py (same order of operations, same
+random numbers), with the numpy calls written out as loops so that nothing is allocated
+inside the step loop. Two things differ in form, not in result: the camera keeps a list
+of its non-zero inputs, and every dot product and update loops over that list only (see
+_dot); and the camera computes every sample's raster offset before it looks any up.
+Compiled with cache=True: the first call in a fresh environment compiles (a few
+seconds), later ones load.
 """
 
 from __future__ import annotations
@@ -36,8 +39,9 @@ def _sigmoid(v):
 
 
 @_helper
-def _cells(padded, idx, x, n_cells, per_cell):
-    """Colour fractions of each cell into x; returns the red, green and blue totals.
+def _cells(padded, idx, x, nz, n_cells, per_cell):
+    """Colour fractions of each cell into x and the indices of x's non-zero entries into
+    nz (ascending, the bias last); returns the red, green and blue totals and len(nz).
 
     One integer per cell counts its red, green and blue samples in bytes 0, 1 and 2
     (INC maps a colour index to its increment): no data-dependent branch, no scattered
@@ -47,6 +51,7 @@ def _cells(padded, idx, x, n_cells, per_cell):
     tr = 0
     tg = 0
     tb = 0
+    n = 0
     for c in range(n_cells):
         acc = 0
         for q in range(per_cell):
@@ -60,13 +65,21 @@ def _cells(padded, idx, x, n_cells, per_cell):
         x[3 * c] = r * inv
         x[3 * c + 1] = g * inv
         x[3 * c + 2] = b * inv
-    return tr, tg, tb
+        nz[n] = 3 * c  # appended always, kept only if non-zero: no branch
+        n += r > 0
+        nz[n] = 3 * c + 1
+        n += g > 0
+        nz[n] = 3 * c + 2
+        n += b > 0
+    nz[n] = N_PIX
+    return tr, tg, tb, n + 1
 
 
 @_helper
-def _see(geo, pose, ct, st, x, idx):
-    """Camera inputs from `pose` (heading cosine ct, sine st) into x (37,); returns the
-    dominant colour in view. idx is scratch for the samples' raster offsets.
+def _see(geo, pose, ct, st, x, nz, idx):
+    """Camera inputs from `pose` (heading cosine ct, sine st) into x (37,) and the indices
+    of its non-zero entries into nz (N_IN + 1,); returns the dominant colour in view and
+    the number of non-zero entries. idx is scratch for the samples' raster offsets.
 
     First every sample's offset in the flattened, bordered raster (a loop the compiler
     vectorises: the bordered raster needs no bounds check, and unsigned offsets need no
@@ -83,9 +96,9 @@ def _see(geo, pose, ct, st, x, idx):
         idx[j] = np.uint32(int(v) * stride + int(u))
     n_cells = fwd.shape[0] // per_cell
     if per_cell == 9:  # the default 3 x 3 samples: a literal trip count
-        tr, tg, tb = _cells(padded, idx, x, n_cells, 9)
+        tr, tg, tb, n = _cells(padded, idx, x, nz, n_cells, 9)
     else:
-        tr, tg, tb = _cells(padded, idx, x, n_cells, per_cell)
+        tr, tg, tb, n = _cells(padded, idx, x, nz, n_cells, per_cell)
     x[N_PIX] = 1.0
     best = tr
     dom = 1
@@ -95,15 +108,16 @@ def _see(geo, pose, ct, st, x, idx):
     if tb > best:
         best = tb
         dom = 3
-    return dom if best > 0 else 0
+    return (dom if best > 0 else 0), n
 
 
 @_loop
 def see(geo, pose, x):
     """Camera inputs from `pose` into x (37,); returns the dominant colour in view."""
     idx = np.empty(geo.fwd.shape[0], dtype=np.uint32)
+    nz = np.empty(N_IN + 1, dtype=np.int64)
     ct, st = _heading(pose)
-    return _see(geo, pose, ct, st, x, idx)
+    return _see(geo, pose, ct, st, x, nz, idx)[0]
 
 
 @_helper
@@ -132,12 +146,31 @@ def _heading(pose):
     return math.cos(pose[2]), math.sin(pose[2])
 
 
+# The inputs are sparse: most of the floor is black, so a step's 37 inputs have ~5 non-zero
+# entries on average (the bias among them). Every dot product and delta-rule update below
+# runs over the non-zero entries only, in ascending order. That is the same arithmetic,
+# bit for bit, as the loop over all 37: a sum that starts at +0.0 and adds w * 0.0 = +-0.0
+# is unchanged by it, and so is a weight updated by g * 0.0 (finite weights assumed).
+
+
 @_helper
-def _dot(w, x):
+def _dot(w, x, nz, n):
     s = 0.0
-    for j in range(N_IN):
+    for m in range(n):
+        j = nz[m]
         s += w[j] * x[j]
     return s
+
+
+@_helper
+def _nonzero(x, nz):
+    """Indices of x's non-zero entries into nz, ascending; returns their number."""
+    n = 0
+    for j in range(x.shape[0]):
+        if x[j] != 0.0:
+            nz[n] = j
+            n += 1
+    return n
 
 
 @_helper
@@ -156,57 +189,59 @@ def _pick(s, mix, u):
 
 
 @_helper
-def _act(W, x, sd, z0, z1, y, a):
-    y[0] = _sigmoid(_dot(W[0], x))
-    y[1] = _sigmoid(_dot(W[1], x))
+def _act(W, x, nz, n, sd, z0, z1, y, a):
+    y[0] = _sigmoid(_dot(W[0], x, nz, n))
+    y[1] = _sigmoid(_dot(W[1], x, nz, n))
     a[0] = _clip01(y[0] + sd * z0)
     a[1] = _clip01(y[1] + sd * z1)
 
 
-# The delta-rule updates loop over x_prev.shape[0] (= N_IN), not the literal N_IN: with a
-# literal trip count LLVM unrolls them into scalar code; with a run-time one it vectorises
-# them (behind a run-time check that the arrays do not overlap). Same operations, same bits.
-
-
 @_helper
-def _actor_update(W, x_prev, y_prev, a_prev, td, lr):
+def _actor_update(W, x_prev, nz, n, y_prev, a_prev, td, lr):
     for o in range(2):
         g = lr * td * ((a_prev[o] - y_prev[o]) * y_prev[o] * (1.0 - y_prev[o]))
-        for j in range(x_prev.shape[0]):
+        for m in range(n):
+            j = nz[m]
             W[o, j] += g * x_prev[j]
 
 
 @_helper
-def _critic_update(w, x_prev, td, lr):
+def _critic_update(w, x_prev, nz, n, td, lr):
     g = lr * td
-    for j in range(x_prev.shape[0]):
+    for m in range(n):
+        j = nz[m]
         w[j] += g * x_prev[j]
 
 
 @_helper
-def _selector_update(Ws, x_prev, s_prev, k_prev, td, lr):
+def _selector_update(Ws, x_prev, nz, n, s_prev, k_prev, td, lr):
     for k in range(Ws.shape[0]):
         target = 1.0 if k == k_prev else 0.0
         g = lr * td * ((target - s_prev[k]) * s_prev[k] * (1.0 - s_prev[k]))
-        for j in range(x_prev.shape[0]):
+        for m in range(n):
+            j = nz[m]
             Ws[k, j] += g * x_prev[j]
 
 
 @_helper
-def _selector_outputs(Ws, x, s):
+def _selector_outputs(Ws, x, nz, n, s):
     for k in range(Ws.shape[0]):
-        s[k] = _sigmoid(_dot(Ws[k], x))
+        s[k] = _sigmoid(_dot(Ws[k], x, nz, n))
 
 
 @_helper
-def _remember(x, y, a, x_prev, y_prev, a_prev):
-    """Keep this step's inputs, actor outputs and command for the next step's update."""
+def _remember(x, nz, n, y, a, x_prev, nz_prev, y_prev, a_prev):
+    """Keep this step's inputs (and their non-zero indices), actor outputs and command for
+    the next step's update; returns the number of non-zero inputs."""
     for j in range(x.shape[0]):
         x_prev[j] = x[j]
+    for m in range(n):
+        nz_prev[m] = nz[m]
     y_prev[0] = y[0]
     y_prev[1] = y[1]
     a_prev[0] = a[0]
     a_prev[1] = a[1]
+    return n
 
 
 @_helper
@@ -228,22 +263,25 @@ def childhood(geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, 
     """len(u) childhood steps (reference.childhood)."""
     gamma, lr_ec, lr_ea, sd, lr_sc, lr_sa, mix, signal, window = p
     x = np.empty(N_IN)
+    nz = np.empty(N_IN + 1, dtype=np.int64)
+    nz_prev = np.empty(N_IN + 1, dtype=np.int64)
     y = np.empty(2)
     a = np.empty(2)
     s = np.empty(Ws.shape[0])
     idx = np.empty(geo.fwd.shape[0], dtype=np.uint32)
     ct, st = _heading(pose)
+    n_prev = _nonzero(x_prev, nz_prev)
     if signal == 3:  # random selector: uniform picks, no learning
         mix = 1.0
     for i in range(u.shape[0]):
         w = (t0 + i) // window
-        dom = _see(geo, pose, ct, st, x, idx)
+        dom, n = _see(geo, pose, ct, st, x, nz, idx)
         if ints[1]:
             e = ints[0]
-            r = math.tanh(_dot(G[e], x))
-            td_e = (r + gamma * _dot(Wc[e], x)) - _dot(Wc[e], x_prev)  # eq. 1
-            _critic_update(Wc[e], x_prev, td_e, lr_ec)
-            _actor_update(Wa[e], x_prev, y_prev, a_prev, td_e, lr_ea)
+            r = math.tanh(_dot(G[e], x, nz, n))
+            td_e = (r + gamma * _dot(Wc[e], x, nz, n)) - _dot(Wc[e], x_prev, nz_prev, n_prev)  # eq. 1
+            _critic_update(Wc[e], x_prev, nz_prev, n_prev, td_e, lr_ec)
+            _actor_update(Wa[e], x_prev, nz_prev, n_prev, y_prev, a_prev, td_e, lr_ea)
             if signal == 0:
                 rho = td_e  # eq. 3: the selector is rewarded by the expert's TD error
             elif signal == 1:
@@ -253,18 +291,18 @@ def childhood(geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, 
             else:
                 rho = 0.0
             if signal != 3:
-                td = (rho + gamma * _dot(Vs, x)) - _dot(Vs, x_prev)  # eq. 3
-                _critic_update(Vs, x_prev, td, lr_sc)
-                _selector_update(Ws, x_prev, s_prev, e, td, lr_sa)
+                td = (rho + gamma * _dot(Vs, x, nz, n)) - _dot(Vs, x_prev, nz_prev, n_prev)  # eq. 3
+                _critic_update(Vs, x_prev, nz_prev, n_prev, td, lr_sc)
+                _selector_update(Ws, x_prev, nz_prev, n_prev, s_prev, e, td, lr_sa)
             td_sum[w, e] += td_e
             r_sum[w, e] += r
             rho_sum[w] += rho
-        _selector_outputs(Ws, x, s)
+        _selector_outputs(Ws, x, nz, n, s)
         k = _pick(s, mix, u[i])
         picks[w, dom, k] += 1.0
-        _act(Wa[k], x, sd, z[i, 0], z[i, 1], y, a)
+        _act(Wa[k], x, nz, n, sd, z[i, 0], z[i, 1], y, a)
         ct, st = move(mo, pose, a[0], a[1])
-        _remember(x, y, a, x_prev, y_prev, a_prev)
+        n_prev = _remember(x, nz, n, y, a, x_prev, nz_prev, y_prev, a_prev)
         for k2 in range(s.shape[0]):
             s_prev[k2] = s[k2]
         ints[0] = k
@@ -280,34 +318,37 @@ def adulthood(geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
     """len(u) steps of one adult sub-task (reference.adulthood)."""
     gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window = p
     x = np.empty(N_IN)
+    nz = np.empty(N_IN + 1, dtype=np.int64)
+    nz_prev = np.empty(N_IN + 1, dtype=np.int64)
     y = np.empty(2)
     a = np.empty(2)
     s = np.empty(Ws.shape[0])
     idx = np.empty(geo.fwd.shape[0], dtype=np.uint32)
     ct, st = _heading(pose)
+    n_prev = _nonzero(x_prev, nz_prev)
     for i in range(u.shape[0]):
         w = (t0 + i) // window
-        dom = _see(geo, pose, ct, st, x, idx)
+        dom, n = _see(geo, pose, ct, st, x, nz, idx)
         if ints[1]:
             e = ints[0]
             reached = math.hypot(pose[0] - tx, pose[1] - ty) < radius
             rho = 1.0 if reached else 0.0  # eq. 2
-            v_now = 0.0 if reached else _dot(Vs, x)
-            td = (rho + gamma * v_now) - _dot(Vs, x_prev)  # eq. 2
-            _critic_update(Vs, x_prev, td, lr_c)
-            _selector_update(Ws, x_prev, s_prev, e, td, lr_a)
+            v_now = 0.0 if reached else _dot(Vs, x, nz, n)
+            td = (rho + gamma * v_now) - _dot(Vs, x_prev, nz_prev, n_prev)  # eq. 2
+            _critic_update(Vs, x_prev, nz_prev, n_prev, td, lr_c)
+            _selector_update(Ws, x_prev, nz_prev, n_prev, s_prev, e, td, lr_a)
             if reached or ints[2] >= timeout:
                 rewards[w] += rho
                 trials[w] += 1.0
                 _restart(pose, start, ints)
                 ct, st = _heading(pose)
-                dom = _see(geo, pose, ct, st, x, idx)
-        _selector_outputs(Ws, x, s)
+                dom, n = _see(geo, pose, ct, st, x, nz, idx)
+        _selector_outputs(Ws, x, nz, n, s)
         k = _pick(s, 0.0, u[i])
         picks[w, dom, k] += 1.0
-        _act(Wa[k], x, sd, z[i, 0], z[i, 1], y, a)
+        _act(Wa[k], x, nz, n, sd, z[i, 0], z[i, 1], y, a)
         ct, st = move(mo, pose, a[0], a[1])
-        _remember(x, y, a, x_prev, y_prev, a_prev)
+        n_prev = _remember(x, nz, n, y, a, x_prev, nz_prev, y_prev, a_prev)
         for k2 in range(s.shape[0]):
             s_prev[k2] = s[k2]
         ints[0] = k
@@ -321,29 +362,32 @@ def flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, p
     """len(z) steps of the flat learner on one sub-task (reference.flat)."""
     gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window = p
     x = np.empty(N_IN)
+    nz = np.empty(N_IN + 1, dtype=np.int64)
+    nz_prev = np.empty(N_IN + 1, dtype=np.int64)
     y = np.empty(2)
     a = np.empty(2)
     idx = np.empty(geo.fwd.shape[0], dtype=np.uint32)
     ct, st = _heading(pose)
+    n_prev = _nonzero(x_prev, nz_prev)
     for i in range(z.shape[0]):
         w = (t0 + i) // window
-        dom = _see(geo, pose, ct, st, x, idx)
+        dom, n = _see(geo, pose, ct, st, x, nz, idx)
         if ints[1]:
             reached = math.hypot(pose[0] - tx, pose[1] - ty) < radius
             r = 1.0 if reached else 0.0
-            v_now = 0.0 if reached else _dot(Wc, x)
-            td = (r + gamma * v_now) - _dot(Wc, x_prev)
-            _critic_update(Wc, x_prev, td, lr_c)
-            _actor_update(Wa, x_prev, y_prev, a_prev, td, lr_a)
+            v_now = 0.0 if reached else _dot(Wc, x, nz, n)
+            td = (r + gamma * v_now) - _dot(Wc, x_prev, nz_prev, n_prev)
+            _critic_update(Wc, x_prev, nz_prev, n_prev, td, lr_c)
+            _actor_update(Wa, x_prev, nz_prev, n_prev, y_prev, a_prev, td, lr_a)
             if reached or ints[2] >= timeout:
                 rewards[w] += r
                 trials[w] += 1.0
                 _restart(pose, start, ints)
                 ct, st = _heading(pose)
-                dom = _see(geo, pose, ct, st, x, idx)
+                dom, n = _see(geo, pose, ct, st, x, nz, idx)
         picks[w, dom, 0] += 1.0
-        _act(Wa, x, sd, z[i, 0], z[i, 1], y, a)
+        _act(Wa, x, nz, n, sd, z[i, 0], z[i, 1], y, a)
         ct, st = move(mo, pose, a[0], a[1])
-        _remember(x, y, a, x_prev, y_prev, a_prev)
+        n_prev = _remember(x, nz, n, y, a, x_prev, nz_prev, y_prev, a_prev)
         ints[1] = 1
         ints[2] += 1
