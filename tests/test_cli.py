@@ -71,6 +71,8 @@ def test_bench_json_has_the_promised_keys():
     data = json.loads(out.stdout)
     assert {"kernel_steps_per_s", "reference_steps_per_s", "ratio", "workload"} <= set(data)
     assert data["kernel_steps_per_s"] > data["reference_steps_per_s"]
+    assert len(data["kernel_runs_steps_per_s"]) == 3
+    assert data["kernel_steps_per_s"] == max(data["kernel_runs_steps_per_s"])
 
 
 def test_table_names_in_the_help_are_the_tables_that_exist():

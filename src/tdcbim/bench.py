@@ -56,10 +56,12 @@ def time_reference(world: World, steps: int, seed: int = 0) -> float:
 
 def run(kernel_steps: int = 2_000_000, reference_steps: int = 5_000, repeats: int = 3) -> dict:
     world = World.build(Config())
-    k = max(time_kernel(world, kernel_steps, seed=i) for i in range(repeats))
+    runs = [time_kernel(world, kernel_steps, seed=i) for i in range(repeats)]
+    k = max(runs)
     r = time_reference(world, reference_steps)
     return {
         "kernel_steps_per_s": round(k),
+        "kernel_runs_steps_per_s": [round(v) for v in runs],  # all runs: how noisy the hour is
         "reference_steps_per_s": round(r),
         "ratio": round(k / r, 1),
         "workload": (f"childhood, {world.cfg.life.n_experts} experts, TD-CB-IM selector, "
