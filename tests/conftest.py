@@ -12,18 +12,18 @@ import pytest
 from tdcbim.config import Config
 
 ROOT = Path(__file__).resolve().parents[1]
-TINY = {"life": {"childhood_steps": 3000, "adult_steps": 600},
-        "evolution": {"generations": 3, "population": 4, "parents": 2, "reevaluations": 2,
-                      "childhood_seeds": 1},
-        "learning_test": {"repeats": 2, "steps": 1200, "window": 300},
-        "trace": {"childhood_steps": 500, "adult_steps": 150},
-        "experiment": {"runs": 2, "seed": 11}}
+TINY = {
+    "life": {"childhood_steps": 3000, "adult_steps": 600},
+    "evolution": {"generations": 3, "population": 4, "parents": 2, "reevaluations": 2, "childhood_seeds": 1},
+    "learning_test": {"repeats": 2, "steps": 1200, "window": 300},
+    "trace": {"childhood_steps": 500, "adult_steps": 150},
+    "experiment": {"runs": 2, "seed": 11},
+}
 
 
 def tdcbim(*args, **kw):
     """Run `python -m tdcbim ARGS`; returns the CompletedProcess (text)."""
-    return subprocess.run([sys.executable, "-m", "tdcbim", *map(str, args)], capture_output=True,
-                          text=True, **kw)
+    return subprocess.run([sys.executable, "-m", "tdcbim", *map(str, args)], capture_output=True, text=True, **kw)
 
 
 @pytest.fixture

@@ -5,9 +5,9 @@ import itertools
 import numpy as np
 import pytest
 
-from tdcbim import oracle
-from tdcbim.arena import BLACK, Floor, rasterise
 from tdcbim.config import Config
+from tdcbim.model import oracle
+from tdcbim.model.arena import BLACK, Floor, rasterise
 
 
 @pytest.fixture(scope="module")

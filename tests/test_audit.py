@@ -7,9 +7,9 @@ import pytest
 from mcap.writer import Writer
 
 from conftest import TINY, tdcbim
-from tdcbim import audit
-from tdcbim.logs import SCHEMAS, Message, write_log
-from tdcbim.tables import evolution_tables, to_csv
+from tdcbim.data import audit
+from tdcbim.data.logs import SCHEMAS, Message, write_log
+from tdcbim.data.tables import evolution_tables, to_csv
 
 BEST = {"generation": 0, "individual": 1, "fitness": 0.5, "genome": [0.25, -1.0]}
 
@@ -17,10 +17,9 @@ BEST = {"generation": 0, "individual": 1, "fitness": 0.5, "genome": [0.25, -1.0]
 @pytest.fixture(scope="module")
 def log(tmp_path_factory):
     from tdcbim.config import Config
-    from tdcbim.jobs import evolve
+    from tdcbim.experiments.jobs import evolve
 
-    return evolve(Config.from_dict(TINY), "reinforcers", 0, tmp_path_factory.mktemp("logs") / "r0.mcap",
-                  progress=None)
+    return evolve(Config.from_dict(TINY), "reinforcers", 0, tmp_path_factory.mktemp("logs") / "r0.mcap", progress=None)
 
 
 @pytest.fixture(scope="module")
@@ -36,8 +35,9 @@ def raw_log(path, payloads, times=None, schema=None, tamper=None, **writer_optio
     with open(path, "wb") as fh:
         w = Writer(fh, enable_data_crcs=True, **writer_options)
         w.start(profile="tdcbim")
-        sid = w.register_schema("tdcbim.BestGenome", "jsonschema",
-                                json.dumps(schema or SCHEMAS["tdcbim.BestGenome"]).encode())
+        sid = w.register_schema(
+            "tdcbim.BestGenome", "jsonschema", json.dumps(schema or SCHEMAS["tdcbim.BestGenome"]).encode()
+        )
         cid = w.register_channel("/evolution/best", "json", sid)
         for data, t in zip(payloads, times or range(len(payloads))):
             w.add_message(cid, log_time=t, publish_time=t, data=data)
@@ -53,7 +53,7 @@ def best_log(path, *payloads):
 
 
 def flip(data: bytes, at: int) -> bytes:
-    return data[:at] + bytes([data[at] ^ 0x10]) + data[at + 1:]
+    return data[:at] + bytes([data[at] ^ 0x10]) + data[at + 1 :]
 
 
 def test_a_sound_log_passes_and_its_counts_agree_with_the_summary(tmp_path):
@@ -91,18 +91,23 @@ def test_damaged_empty_and_foreign_files_are_bad_by_name_without_a_traceback(log
         summary = make_reader(fh).get_summary()
     chunk = summary.chunk_indexes[0]
     attachment = data.index(b"config.yaml")
-    files = {"cut": data[: len(data) // 2],
-             "chunk": flip(data, chunk.chunk_start_offset + chunk.chunk_length - 100),
-             "attachment": flip(data, attachment + 40),
-             "summary": flip(data, data.rindex(b"/evolution/best") + 3),
-             "empty": b"",
-             "foreign": b"this is not an MCAP file at all, but it is long enough to seek in." * 3}
+    files = {
+        "cut": data[: len(data) // 2],
+        "chunk": flip(data, chunk.chunk_start_offset + chunk.chunk_length - 100),
+        "attachment": flip(data, attachment + 40),
+        "summary": flip(data, data.rindex(b"/evolution/best") + 3),
+        "empty": b"",
+        "foreign": b"this is not an MCAP file at all, but it is long enough to seek in." * 3,
+    }
     # a flipped chunk byte is caught by the chunk CRC or, first, by the zstd frame check
-    says = {"cut": "damaged log (EndOfFile", "chunk": ("damaged log (CRCValidationError: crc validation failed in Chunk",
-                                                       "damaged log (ZstdError"),
-            "attachment": "damaged log (CRCValidationError: crc validation failed in DataEnd",
-            "summary": "summary section CRC does not hold", "empty": "empty file",
-            "foreign": "damaged log (InvalidMagic"}
+    says = {
+        "cut": "damaged log (EndOfFile",
+        "chunk": ("damaged log (CRCValidationError: crc validation failed in Chunk", "damaged log (ZstdError"),
+        "attachment": "damaged log (CRCValidationError: crc validation failed in DataEnd",
+        "summary": "summary section CRC does not hold",
+        "empty": "empty file",
+        "foreign": "damaged log (InvalidMagic",
+    }
     paths = []
     for name, content in files.items():
         paths.append(tmp_path / f"{name}.mcap")
@@ -115,11 +120,14 @@ def test_damaged_empty_and_foreign_files_are_bad_by_name_without_a_traceback(log
     assert [line.split(":")[0] for line in lines] == [f"BAD {p}" for p in paths]
 
 
-@pytest.mark.parametrize("payload, says", [
-    ({k: v for k, v in BEST.items() if k != "genome"}, "'genome' is a required property"),
-    (BEST | {"fitness": "0.5"}, "at fitness"),
-    (BEST | {"colour": "red"}, "Additional properties"),
-])
+@pytest.mark.parametrize(
+    "payload, says",
+    [
+        ({k: v for k, v in BEST.items() if k != "genome"}, "'genome' is a required property"),
+        (BEST | {"fitness": "0.5"}, "at fitness"),
+        (BEST | {"colour": "red"}, "Additional properties"),
+    ],
+)
 def test_a_message_that_violates_its_schema_is_bad_naming_the_channel(tmp_path, payload, says):
     path = best_log(tmp_path / "bad.mcap", BEST, payload)
     found = audit.audit_log(path)
@@ -137,13 +145,16 @@ def test_nan_or_infinity_in_a_message_is_bad(tmp_path, number):
 
 def test_not_json_is_bad(tmp_path):
     found = audit.audit_log(raw_log(tmp_path / "x.mcap", [b'{"generation":', b"\xff"]))
-    assert found == ["/evolution/best: message 0 (log time 0) is not strict JSON: "
-                     "Expecting value: line 1 column 15 (char 14) (and 1 more)"]
+    assert found == [
+        "/evolution/best: message 0 (log time 0) is not strict JSON: "
+        "Expecting value: line 1 column 15 (char 14) (and 1 more)"
+    ]
 
 
 def test_the_schema_stored_in_the_file_is_what_counts(tmp_path):
-    strict = SCHEMAS["tdcbim.BestGenome"] | {"properties": {**SCHEMAS["tdcbim.BestGenome"]["properties"],
-                                                            "fitness": {"type": "integer"}}}
+    strict = SCHEMAS["tdcbim.BestGenome"] | {
+        "properties": {**SCHEMAS["tdcbim.BestGenome"]["properties"], "fitness": {"type": "integer"}}
+    }
     good = json.dumps(BEST).encode()
     assert audit.audit_log(raw_log(tmp_path / "a.mcap", [good])) == []
     assert "at fitness" in audit.audit_log(raw_log(tmp_path / "b.mcap", [good], schema=strict))[0]
@@ -162,15 +173,21 @@ def test_wrong_or_missing_statistics_and_time_going_back_are_bad(tmp_path):
 
     assert audit.audit_log(raw_log(tmp_path / "ok.mcap", [good, good], times=[3, 3])) == []
     assert audit.audit_log(raw_log(tmp_path / "n.mcap", [good], tamper=one_more)) == [
-        "statistics say message_count 2, read 1", "statistics say channel_message_counts {1: 2}, read {1: 1}"]
+        "statistics say message_count 2, read 1",
+        "statistics say channel_message_counts {1: 2}, read {1: 1}",
+    ]
     assert audit.audit_log(raw_log(tmp_path / "t.mcap", [good, good], tamper=later_end)) == [
-        "statistics say log times 0..6, read 0..1"]
+        "statistics say log times 0..6, read 0..1"
+    ]
     assert audit.audit_log(raw_log(tmp_path / "s.mcap", [good], use_statistics=False)) == [
-        "no statistics in the summary"]
+        "no statistics in the summary"
+    ]
     assert audit.audit_log(raw_log(tmp_path / "b.mcap", [good, good], times=[5, 4])) == [
-        "/evolution/best: log time goes back from 5 to 4"]
-    assert "no chunk indexes in the summary" in audit.audit_log(raw_log(tmp_path / "u.mcap", [good],
-                                                                        use_chunking=False))
+        "/evolution/best: log time goes back from 5 to 4"
+    ]
+    assert "no chunk indexes in the summary" in audit.audit_log(
+        raw_log(tmp_path / "u.mcap", [good], use_chunking=False)
+    )
 
 
 def test_wrong_encodings_are_bad(tmp_path):
@@ -197,8 +214,9 @@ def test_a_saved_table_must_be_what_the_logs_give(log, table, tmp_path):
     changed.write_text("".join(lines[:2] + [",".join(fields)] + lines[3:]))
     found = audit.audit_table("evolution", changed, [log])
     assert len(found) == 1 and "first at line 3" in found[0]
-    out = tdcbim("audit", log, "--table", f"evolution={table}", "--table", f"evolution={changed}",
-                 "--table", f"elites={table}")
+    out = tdcbim(
+        "audit", log, "--table", f"evolution={table}", "--table", f"evolution={changed}", "--table", f"elites={table}"
+    )
     assert out.returncode == 1 and "Traceback" not in out.stderr
     lines = out.stdout.splitlines()[1:]
     assert lines[0] == f"OK  table evolution = {table}"
@@ -215,13 +233,16 @@ def test_json_output_is_one_line_per_item(tmp_path, log, table):
     assert items[2]["ok"] is False and "cannot compare" in items[2]["problems"][0]
 
 
-@pytest.mark.parametrize("args, says", [
-    ([], "the following arguments are required: logs"),
-    (["nosuch.mcap"], "LOG: no such file: nosuch.mcap"),
-    (["LOG", "--table", "nosuch=x.csv"], "unknown table 'nosuch'"),
-    (["LOG", "--table", "evolution"], "expected NAME=CSV"),
-    (["LOG", "--table", "evolution=missing.csv"], "no such file: missing.csv"),
-])
+@pytest.mark.parametrize(
+    "args, says",
+    [
+        ([], "the following arguments are required: logs"),
+        (["nosuch.mcap"], "LOG: no such file: nosuch.mcap"),
+        (["LOG", "--table", "nosuch=x.csv"], "unknown table 'nosuch'"),
+        (["LOG", "--table", "evolution"], "expected NAME=CSV"),
+        (["LOG", "--table", "evolution=missing.csv"], "no such file: missing.csv"),
+    ],
+)
 def test_bad_arguments_are_usage_errors(tmp_path, args, says):
     path = best_log(tmp_path / "best.mcap", BEST)
     out = tdcbim("audit", *[str(path) if a == "LOG" else a for a in args], cwd=tmp_path)

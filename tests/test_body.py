@@ -5,11 +5,11 @@ import math
 import numpy as np
 import pytest
 
-from tdcbim import kernel
-from tdcbim.arena import BLUE, GREEN, RED, Floor, rasterise
-from tdcbim.body import Body, dominant_colour
 from tdcbim.config import Config
-from tdcbim.life import World
+from tdcbim.model import kernel
+from tdcbim.model.arena import BLUE, GREEN, RED, Floor, rasterise
+from tdcbim.model.body import Body, dominant_colour
+from tdcbim.model.life import World
 
 
 @pytest.fixture(scope="module")

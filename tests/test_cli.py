@@ -22,8 +22,7 @@ def test_life_prints_one_json_line(tmp_path):
     assert data["condition"] == "reinforcers" and data["seed"] == 4
     assert len(data["performance"]) == 6
     assert data["fitness"] == pytest.approx(sum(data["performance"]) / 6)
-    again = json.loads(run("life", "--condition", "reinforcers", "--seed", "4", "--config", str(cfg),
-                           "--json").stdout)
+    again = json.loads(run("life", "--condition", "reinforcers", "--seed", "4", "--config", str(cfg), "--json").stdout)
     assert again["fitness"] == data["fitness"]
 
 
@@ -32,22 +31,24 @@ def test_genome_file_is_used(tmp_path):
     cfg.write_text("life: {adult_steps: 500}\n")
     genome = tmp_path / "g.json"
     genome.write_text(json.dumps([0.0] * 222))
-    out = run("life", "--condition", "experts", "--seed", "1", "--config", str(cfg),
-              "--genome", str(genome), "--json")
+    out = run("life", "--condition", "experts", "--seed", "1", "--config", str(cfg), "--genome", str(genome), "--json")
     assert out.returncode == 0, out.stderr
     genome.write_text(json.dumps([0.0] * 5))
     out = run("life", "--condition", "experts", "--seed", "1", "--genome", str(genome))
     assert out.returncode == 2 and "--genome: a experts genome has 222 genes" in out.stderr
 
 
-@pytest.mark.parametrize("args, needle", [
-    (["life", "--condition", "bogus", "--seed", "1"], "--condition: invalid choice"),
-    (["life", "--condition", "flat", "--seed", "-1"], "--seed must be a non-negative integer"),
-    (["life", "--condition", "flat", "--seed", "1.5"], "--seed must be a non-negative integer"),
-    (["life", "--condition", "flat", "--seed", "1", "--config", "missing.yaml"], "no such file"),
-    (["bench", "--steps", "0"], "--steps must be a positive integer"),
-    (["life", "--seed", "1"], "--condition"),
-])
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["life", "--condition", "bogus", "--seed", "1"], "--condition: invalid choice"),
+        (["life", "--condition", "flat", "--seed", "-1"], "--seed must be a non-negative integer"),
+        (["life", "--condition", "flat", "--seed", "1.5"], "--seed must be a non-negative integer"),
+        (["life", "--condition", "flat", "--seed", "1", "--config", "missing.yaml"], "no such file"),
+        (["bench", "--steps", "0"], "--steps must be a positive integer"),
+        (["life", "--seed", "1"], "--condition"),
+    ],
+)
 def test_bad_arguments_give_one_line_and_exit_2(args, needle):
     out = run(*args)
     assert out.returncode == 2
@@ -77,6 +78,6 @@ def test_bench_json_has_the_promised_keys():
 
 def test_table_names_in_the_help_are_the_tables_that_exist():
     from tdcbim.cli import TABLES
-    from tdcbim.tables import BUILDERS
+    from tdcbim.data.tables import BUILDERS
 
     assert TABLES == tuple(BUILDERS)

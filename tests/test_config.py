@@ -12,16 +12,19 @@ def test_defaults_are_the_documented_starting_values():
     assert c.learning.uniform_mix == 0.1 and c.learning.expert_noise_adult == 0.0
 
 
-@pytest.mark.parametrize("data, message", [
-    ({"life": {"adult_step": 5}}, "life.adult_step: unknown key"),
-    ({"lif": {}}, "lif: unknown key"),
-    ({"life": {"adult_steps": -3}}, "life.adult_steps: -3 is outside the allowed range [1, "),
-    ({"life": {"adult_steps": 2.5}}, "life.adult_steps: expected an integer"),
-    ({"learning": {"gamma": "high"}}, "learning.gamma: expected a number in [0.0, 0.999]"),
-    ({"learning": {"gamma": 1.5}}, "learning.gamma: 1.5 is outside"),
-    ({"life": {"childhood_signal": "fun"}}, "life.childhood_signal: expected one of td, abs_td"),
-    ({"life": 3}, "life: expected a mapping"),
-])
+@pytest.mark.parametrize(
+    "data, message",
+    [
+        ({"life": {"adult_step": 5}}, "life.adult_step: unknown key"),
+        ({"lif": {}}, "lif: unknown key"),
+        ({"life": {"adult_steps": -3}}, "life.adult_steps: -3 is outside the allowed range [1, "),
+        ({"life": {"adult_steps": 2.5}}, "life.adult_steps: expected an integer"),
+        ({"learning": {"gamma": "high"}}, "learning.gamma: expected a number in [0.0, 0.999]"),
+        ({"learning": {"gamma": 1.5}}, "learning.gamma: 1.5 is outside"),
+        ({"life": {"childhood_signal": "fun"}}, "life.childhood_signal: expected one of td, abs_td"),
+        ({"life": 3}, "life: expected a mapping"),
+    ],
+)
 def test_bad_values_name_the_key_and_range(data, message):
     with pytest.raises(ConfigError) as err:
         Config.from_dict(data)

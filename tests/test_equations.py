@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from tdcbim import actor_critic as ac
-from tdcbim import selector as sel
+from tdcbim.model import actor_critic as ac
+from tdcbim.model import selector as sel
 
 
 def test_td_error_on_a_two_state_chain():

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from tdcbim import evolution as ga
 from tdcbim.config import Config, ConfigError
-from tdcbim.life import live
+from tdcbim.experiments import evolution as ga
+from tdcbim.model.life import live
 
 
 def test_best_parents_get_the_offspring_and_the_elite_is_an_exact_copy():
@@ -20,8 +20,9 @@ def test_best_parents_get_the_offspring_and_the_elite_is_an_exact_copy():
 
 
 def test_mutation_rate_and_size_follow_the_config():
-    cfg = Config.from_dict({"evolution": {"population": 20, "parents": 5, "elites": 0,
-                                          "mutation_rate": 0.1, "mutation_sd": 1.0}})
+    cfg = Config.from_dict(
+        {"evolution": {"population": 20, "parents": 5, "elites": 0, "mutation_rate": 0.1, "mutation_sd": 1.0}}
+    )
     pop = np.zeros((20, 2000))
     children, _ = ga.next_generation(cfg, "experts", 0, 0, pop, np.zeros(20))
     changed = children != 0

@@ -8,10 +8,10 @@ import sys
 import yaml
 
 from conftest import TINY, kill_after_checkpoint, tdcbim
-from tdcbim import evolution as ga
 from tdcbim.config import Config
-from tdcbim.jobs import checkpoint_path, evolve
-from tdcbim.logs import read_messages, read_metadata
+from tdcbim.data.logs import read_messages, read_metadata
+from tdcbim.experiments import evolution as ga
+from tdcbim.experiments.jobs import checkpoint_path, evolve
 
 
 def test_log_holds_every_generation_the_best_genome_and_the_reevaluation(tiny_cfg, tmp_path):
@@ -46,8 +46,20 @@ def test_killed_and_restarted_run_writes_exactly_the_uninterrupted_log(tmp_path)
     path.write_text(yaml.safe_dump(cfg))
     whole = evolve(Config.from_dict(cfg), "reinforcers", 0, tmp_path / "whole.mcap", progress=None)
     out = tmp_path / "resumed.mcap"
-    cmd = [sys.executable, "-m", "tdcbim", "evolve", "--config", str(path), "--condition", "reinforcers",
-           "--run", "0", "--out", str(out)]
+    cmd = [
+        sys.executable,
+        "-m",
+        "tdcbim",
+        "evolve",
+        "--config",
+        str(path),
+        "--condition",
+        "reinforcers",
+        "--run",
+        "0",
+        "--out",
+        str(out),
+    ]
     for generation in (2, 4):  # killed twice, at different points
         kill_after_checkpoint(cmd, checkpoint_path(out), "generation", generation)
         assert not out.exists(), "a killed run left its log under the final name"
@@ -62,8 +74,11 @@ def test_killed_and_restarted_run_writes_exactly_the_uninterrupted_log(tmp_path)
 def test_checkpoint_of_another_config_is_not_trusted(tiny_cfg, tmp_path):
     out = tmp_path / "e.mcap"
     ckpt = checkpoint_path(out)
-    ckpt.write_text(json.dumps({"fingerprint": "other", "generation": 2, "messages": [],
-                                "population": [], "parent": [], "fitness": None}))
+    ckpt.write_text(
+        json.dumps(
+            {"fingerprint": "other", "generation": 2, "messages": [], "population": [], "parent": [], "fitness": None}
+        )
+    )
     evolve(tiny_cfg, "experts", 0, out, progress=None)
     gens = [m for m in read_messages(out) if m.topic == "/evolution/generation"]
     assert len(gens) == tiny_cfg.evolution.generations

@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 from numba import njit
 
-from tdcbim import kernel, reference
-from tdcbim.brain import AdultRecord, Brain, Carry, ChildParams, ChildRecord
 from tdcbim.config import Config
-from tdcbim.life import World, adult_params
-from tdcbim.selector import SIGNALS
+from tdcbim.model import kernel, reference
+from tdcbim.model.life import World, adult_params
+from tdcbim.model.selector import SIGNALS
+from tdcbim.model.state import AdultRecord, Brain, Carry, ChildParams, ChildRecord
 
 STEPS = 1500
 
@@ -39,9 +39,17 @@ def test_childhood_kernel_equals_reference(world, signal):
     brain, rng = _brain(world, 7)
     u, z = rng.random(STEPS), rng.standard_normal((STEPS, 2))
     L = world.cfg.learning
-    p = ChildParams(L.gamma, L.expert_critic_lr, L.expert_actor_lr, L.expert_noise_child,
-                    L.selector_critic_lr, L.selector_actor_lr_child, L.uniform_mix,
-                    SIGNALS.index(signal), 100)
+    p = ChildParams(
+        L.gamma,
+        L.expert_critic_lr,
+        L.expert_actor_lr,
+        L.expert_noise_child,
+        L.selector_critic_lr,
+        L.selector_actor_lr_child,
+        L.uniform_mix,
+        SIGNALS.index(signal),
+        100,
+    )
     runs = []
     for impl in ("reference", "kernel"):
         b, c = brain.copy(), Carry.start((0.5, 0.22, 0.3), 3)
@@ -52,9 +60,29 @@ def test_childhood_kernel_equals_reference(world, signal):
             if impl == "reference":
                 reference.childhood(world.body, world.geo.floor, b, c, rec, p, u[sl], z[sl], t0)
             else:
-                kernel.childhood(world.geo, world.motion, b.Wa, b.Wc, b.G, b.Ws, b.Vs, c.pose,
-                                 c.x_prev, c.y_prev, c.a_prev, c.s_prev, c.ints, rec.picks,
-                                 rec.td_sum, rec.r_sum, rec.rho_sum, p, u[sl], z[sl], t0)
+                kernel.childhood(
+                    world.geo,
+                    world.motion,
+                    b.Wa,
+                    b.Wc,
+                    b.G,
+                    b.Ws,
+                    b.Vs,
+                    c.pose,
+                    c.x_prev,
+                    c.y_prev,
+                    c.a_prev,
+                    c.s_prev,
+                    c.ints,
+                    rec.picks,
+                    rec.td_sum,
+                    rec.r_sum,
+                    rec.rho_sum,
+                    p,
+                    u[sl],
+                    z[sl],
+                    t0,
+                )
         runs.append((b, c, rec))
     (b1, c1, r1), (b2, c2, r2) = runs
     _assert_same(c1, c2)
@@ -80,9 +108,27 @@ def test_adulthood_kernel_equals_reference(world, k):
         if impl == "reference":
             reference.adulthood(world.body, world.geo.floor, b, c, rec, p, start, u, z, 0)
         else:
-            kernel.adulthood(world.geo, world.motion, b.Wa, b.Ws, b.Vs, c.pose, c.x_prev, c.y_prev,
-                             c.a_prev, c.s_prev, c.ints, rec.rewards, rec.trials, rec.picks, p,
-                             start, u, z, 0)
+            kernel.adulthood(
+                world.geo,
+                world.motion,
+                b.Wa,
+                b.Ws,
+                b.Vs,
+                c.pose,
+                c.x_prev,
+                c.y_prev,
+                c.a_prev,
+                c.s_prev,
+                c.ints,
+                rec.rewards,
+                rec.trials,
+                rec.picks,
+                p,
+                start,
+                u,
+                z,
+                0,
+            )
         runs.append((b, c, rec))
     (b1, c1, r1), (b2, c2, r2) = runs
     _assert_same(c1, c2)
@@ -106,8 +152,24 @@ def test_flat_kernel_equals_reference(world):
         if impl == "reference":
             reference.flat(world.body, world.geo.floor, a, c, carry, rec, p, start, z, 0)
         else:
-            kernel.flat(world.geo, world.motion, a, c, carry.pose, carry.x_prev, carry.y_prev,
-                        carry.a_prev, carry.ints, rec.rewards, rec.trials, rec.picks, p, start, z, 0)
+            kernel.flat(
+                world.geo,
+                world.motion,
+                a,
+                c,
+                carry.pose,
+                carry.x_prev,
+                carry.y_prev,
+                carry.a_prev,
+                carry.ints,
+                rec.rewards,
+                rec.trials,
+                rec.picks,
+                p,
+                start,
+                z,
+                0,
+            )
         out.append((a, c, carry, rec))
     np.testing.assert_allclose(out[0][0], out[1][0], atol=1e-9)
     np.testing.assert_allclose(out[0][1], out[1][1], atol=1e-9)

@@ -4,9 +4,9 @@ expert that is learning."""
 import numpy as np
 import pytest
 
-from tdcbim.brain import Brain
 from tdcbim.config import Config
-from tdcbim.life import World, run_childhood
+from tdcbim.model.life import World, run_childhood
+from tdcbim.model.state import Brain
 
 
 def red_ahead():

@@ -10,12 +10,13 @@ import pytest
 import yaml
 
 from conftest import TINY, kill_after_checkpoint
-from tdcbim import learning, stats
+from tdcbim.analysis import stats
 from tdcbim.config import Config
-from tdcbim.jobs import checkpoint_path, evolve, learn
-from tdcbim.life import World
-from tdcbim.logs import read_messages
-from tdcbim.tables import learning_table
+from tdcbim.data.logs import read_messages
+from tdcbim.data.tables import learning_table
+from tdcbim.experiments import learning_tests as learning
+from tdcbim.experiments.jobs import checkpoint_path, evolve, learn
+from tdcbim.model.life import World
 
 
 @pytest.fixture(scope="module")
@@ -54,8 +55,22 @@ def test_killed_learning_job_resumes_to_the_same_log(tmp_path):
     ev = evolve(cfg, "reinforcers", 0, tmp_path / "ev.mcap", progress=None)
     whole = learn(cfg, "reinforcers", 0, tmp_path / "whole.mcap", ev, progress=None)
     out = tmp_path / "resumed.mcap"
-    cmd = [sys.executable, "-m", "tdcbim", "learn", "--config", str(path), "--condition", "reinforcers",
-           "--run", "0", "--evolution", str(ev), "--out", str(out)]
+    cmd = [
+        sys.executable,
+        "-m",
+        "tdcbim",
+        "learn",
+        "--config",
+        str(path),
+        "--condition",
+        "reinforcers",
+        "--run",
+        "0",
+        "--evolution",
+        str(ev),
+        "--out",
+        str(out),
+    ]
     kill_after_checkpoint(cmd, checkpoint_path(out), "done", 2)
     assert not out.exists() and checkpoint_path(out).exists()
     done = subprocess.run(cmd, capture_output=True, text=True)
@@ -75,8 +90,9 @@ def _learning(speed: dict, units=5, windows=20, seed=0):
                 for w in range(windows):
                     perf = min(1.0, (w + 1) / top) + rng.normal(0, 0.01)
                     rows.append([c, u, 0, task, w, (w + 1) * 100, perf, 1.0, perf])
-    return pd.DataFrame(rows, columns=["condition", "run", "test", "task", "window", "step_end", "rewards",
-                                       "trials", "performance"])
+    return pd.DataFrame(
+        rows, columns=["condition", "run", "test", "task", "window", "step_end", "rewards", "trials", "performance"]
+    )
 
 
 def test_c2_finds_a_built_in_fourfold_speed_up():
@@ -135,9 +151,20 @@ def test_c2_numbers_do_not_depend_on_the_process_hash_seed(tmp_path):
 
     table = tmp_path / "learning.csv"
     _learning({"reinforcers": 2, "experts": 3, "flat": 8, "flat_tuned": 6}).to_csv(table, index=False)
-    code = ("import sys; from tdcbim import stats; from tdcbim.tables import read_csv\n"
-            "r = stats.c2(read_csv(sys.argv[1]))\n"
-            "print(sorted((k, v.text(6)) for k, v in r['finals'].items()), sorted((k, v.text(6)) for k, v in r['ratios'].items()))")
-    outs = {subprocess.run([sys.executable, "-c", code, str(table)], capture_output=True, text=True, check=True,
-                           env=dict(os.environ, PYTHONHASHSEED=str(h))).stdout for h in (1, 2, 3, 4)}
+    code = (
+        "import sys; from tdcbim.analysis import stats; from tdcbim.data.tables import read_csv\n"
+        "r = stats.c2(read_csv(sys.argv[1]))\n"
+        "print(sorted((k, v.text(6)) for k, v in r['finals'].items()),\n"
+        "      sorted((k, v.text(6)) for k, v in r['ratios'].items()))"
+    )
+    outs = {
+        subprocess.run(
+            [sys.executable, "-c", code, str(table)],
+            capture_output=True,
+            text=True,
+            check=True,
+            env=dict(os.environ, PYTHONHASHSEED=str(h)),
+        ).stdout
+        for h in (1, 2, 3, 4)
+    }
     assert len(outs) == 1

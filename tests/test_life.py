@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from tdcbim.config import Config
-from tdcbim.life import CONDITIONS, genome_size, live, random_genome
+from tdcbim.model.life import CONDITIONS, genome_size, live, random_genome
 
 SMALL = Config().replace(life__childhood_steps=20_000, life__adult_steps=5_000)
 
@@ -72,7 +72,7 @@ def test_one_life_stays_under_200_mb(tmp_path):
     code = (
         "import numpy as np\n"
         "from tdcbim.config import Config\n"
-        "from tdcbim.life import live, random_genome\n"
+        "from tdcbim.model.life import live, random_genome\n"
         "cfg = Config()\n"
         "live('reinforcers', random_genome('reinforcers', cfg, np.random.default_rng(0)), 0, cfg)\n"
         "print([l.split()[1] for l in open('/proc/self/status') if l.startswith('VmHWM')][0])\n"

@@ -11,8 +11,8 @@ import pytest
 
 from conftest import TINY
 from tdcbim.config import Config
-from tdcbim.files import OutputError, write_text
-from tdcbim.jobs import evolve
+from tdcbim.data.files import OutputError, write_text
+from tdcbim.experiments.jobs import evolve
 
 
 @pytest.fixture(scope="module")
@@ -29,8 +29,12 @@ def _small_disk():
 def test_full_disk_fails_with_one_line_and_keeps_the_earlier_table(log, tmp_path):
     table = tmp_path / "evolution.csv"
     table.write_text("earlier table\n")
-    out = subprocess.run([sys.executable, "-m", "tdcbim", "aggregate", str(log), "--out", f"evolution={table}"],
-                         capture_output=True, text=True, preexec_fn=_small_disk)
+    out = subprocess.run(
+        [sys.executable, "-m", "tdcbim", "aggregate", str(log), "--out", f"evolution={table}"],
+        capture_output=True,
+        text=True,
+        preexec_fn=_small_disk,
+    )
     assert out.returncode == 2 and "Traceback" not in out.stderr
     assert f"cannot write {table}: File too large" in out.stderr
     assert table.read_text() == "earlier table\n"
@@ -67,8 +71,11 @@ def test_read_only_folder_fails_with_one_line_and_keeps_the_earlier_log(log, tmp
     with read_only(out_dir):
         with pytest.raises(OutputError, match=f"cannot write {out_dir}"):
             write_text(earlier, "new")
-        out = subprocess.run([sys.executable, "-m", "tdcbim", "evolve", "--condition", "experts", "--run", "0",
-                              "--out", str(earlier)], capture_output=True, text=True)
+        out = subprocess.run(
+            [sys.executable, "-m", "tdcbim", "evolve", "--condition", "experts", "--run", "0", "--out", str(earlier)],
+            capture_output=True,
+            text=True,
+        )
         assert out.returncode == 2 and "Traceback" not in out.stderr
         assert "--out: cannot write" in out.stderr and len(out.stderr.strip().splitlines()) == 1
     assert earlier.read_bytes() == b"earlier log"

@@ -4,8 +4,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from tdcbim import stats
-from tdcbim.claims import markdown, c1_row, c1_details
+from tdcbim.analysis import stats
+from tdcbim.analysis.claims import c1_details, c1_row, markdown
 from tdcbim.config import Config
 
 

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from tdcbim.config import Config
-from tdcbim.life import live, random_genome
-from tdcbim.traces import SEGMENTS, trace_life
+from tdcbim.experiments.traces import SEGMENTS, trace_life
+from tdcbim.model.life import live, random_genome
 
 
 @pytest.fixture(scope="module")
@@ -19,8 +19,14 @@ def test_tracing_does_not_change_the_life(cfg):
     genome = random_genome("reinforcers", cfg, np.random.default_rng(3))
     plain = live("reinforcers", genome, 5, cfg)
     seen = []
-    traced = live("reinforcers", genome, 5, cfg, trace_child=([(0, 200), (2800, 3000)], lambda *a: seen.append(a[0])),
-                  trace_task=lambda k: ([(400, 600)], lambda *a: None))
+    traced = live(
+        "reinforcers",
+        genome,
+        5,
+        cfg,
+        trace_child=([(0, 200), (2800, 3000)], lambda *a: seen.append(a[0])),
+        trace_task=lambda k: ([(400, 600)], lambda *a: None),
+    )
     assert seen == list(range(200)) + list(range(2800, 3000))
     assert traced.fitness == pytest.approx(plain.fitness, abs=1e-12)
     assert np.abs(traced.brain.Wa - plain.brain.Wa).max() < 1e-9
@@ -59,7 +65,7 @@ def test_killed_trace_job_run_again_writes_the_same_log(tmp_path):
     import yaml
 
     from conftest import TINY
-    from tdcbim.jobs import evolve, trace
+    from tdcbim.experiments.jobs import evolve, trace
 
     cfg = Config.from_dict(TINY)
     path = tmp_path / "c.yaml"

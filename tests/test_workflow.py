@@ -15,8 +15,8 @@ import yaml
 
 from conftest import ROOT
 from tdcbim.config import Config, schema_yaml
-from tdcbim.logs import read_messages
-from tdcbim.tables import evolution_tables, read_csv
+from tdcbim.data.logs import read_messages
+from tdcbim.data.tables import evolution_tables, read_csv
 
 
 def snakemake(cwd, *args):
@@ -48,8 +48,13 @@ def tiny_run(tmp_path_factory):
 
 def outputs(folder) -> dict[str, bytes]:
     """Every log, table and summary of a run, and the figures' PNGs, by relative path."""
-    paths = [*folder.glob("results/**/*.mcap"), *folder.glob("results/**/*.csv"), folder / "results/summary.md",
-             folder / "results/audit.txt", *folder.glob("figures/*.png")]
+    paths = [
+        *folder.glob("results/**/*.mcap"),
+        *folder.glob("results/**/*.csv"),
+        folder / "results/summary.md",
+        folder / "results/audit.txt",
+        *folder.glob("figures/*.png"),
+    ]
     return {str(p.relative_to(folder)): p.read_bytes() for p in paths}
 
 
@@ -61,8 +66,11 @@ def test_conda_environment_pins_what_the_lock_pins():
     lock = dict(re.findall(r"^([a-z0-9_.-]+)==(\S+)", (ROOT / "environment.lock").read_text(), re.M))
     env = yaml.safe_load((ROOT / "workflow/envs/tdcbim.yaml").read_text())
     pins = [p for d in env["dependencies"] if isinstance(d, dict) for p in d["pip"] if "==" in p]
-    direct = [re.split(r"[<>=]", line)[0].strip() for line in (ROOT / "requirements.in").read_text().splitlines()
-              if line.strip() and not line.startswith("#")]
+    direct = [
+        re.split(r"[<>=]", line)[0].strip()
+        for line in (ROOT / "requirements.in").read_text().splitlines()
+        if line.strip() and not line.startswith("#")
+    ]
     assert sorted(p.split("==")[0] for p in pins) == sorted(direct)
     for p in pins:
         name, version = p.split("==")
@@ -80,20 +88,24 @@ def test_paper_config_restores_the_full_protocol_over_the_default():
 def test_lint_and_format_are_clean():
     lint = snakemake(ROOT, "--lint")
     assert lint.returncode == 0 and "Congratulations" in lint.stdout + lint.stderr, lint.stdout + lint.stderr
-    fmt = subprocess.run([sys.executable, "-m", "snakefmt", "--check", "Snakefile", "workflow"], cwd=ROOT,
-                         capture_output=True, text=True)
+    fmt = subprocess.run(
+        [sys.executable, "-m", "snakefmt", "--check", "Snakefile", "workflow"], cwd=ROOT, capture_output=True, text=True
+    )
     assert fmt.returncode == 0, fmt.stdout + fmt.stderr
 
 
-@pytest.mark.parametrize("bad, key", [
-    ("evolution: {population: 0}", "evolution.population: 0 is outside the allowed range"),
-    ("evolution: {populaton: 20}", "evolution.populaton: unknown key"),
-    ("life: {adult_steps: many}", "life.adult_steps: expected an integer"),
-    ("evolution: {population: }", "evolution.population: expected an integer in [2, 10000], got None"),
-    ("experiment: {runs: 2.5}", "experiment.runs: expected an integer"),
-    ("evolution: {population: 20, parents: 3}", "evolution.parents: 3 must divide"),
-    ("evolution: {elites: 9, parents: 5}", "evolution.elites: 9 is more than evolution.parents"),
-])
+@pytest.mark.parametrize(
+    "bad, key",
+    [
+        ("evolution: {population: 0}", "evolution.population: 0 is outside the allowed range"),
+        ("evolution: {populaton: 20}", "evolution.populaton: unknown key"),
+        ("life: {adult_steps: many}", "life.adult_steps: expected an integer"),
+        ("evolution: {population: }", "evolution.population: expected an integer in [2, 10000], got None"),
+        ("experiment: {runs: 2.5}", "experiment.runs: expected an integer"),
+        ("evolution: {population: 20, parents: 3}", "evolution.parents: 3 must divide"),
+        ("evolution: {elites: 9, parents: 5}", "evolution.elites: 9 is more than evolution.parents"),
+    ],
+)
 def test_bad_config_is_refused_before_any_job_and_results_stay(workdir, bad, key):
     kept = workdir / "results/tables/evolution.csv"
     kept.parent.mkdir(parents=True)
@@ -117,7 +129,11 @@ def test_tiny_config_end_to_end(tiny_run):
     evo = read_csv(workdir / "results/tables/evolution.csv")
     assert set(evo.condition) == {"reinforcers", "experts", "experts_selector"}
     assert set(read_csv(workdir / "results/tables/learning.csv").condition) == {
-        "reinforcers", "experts", "flat", "flat_tuned"}
+        "reinforcers",
+        "experts",
+        "flat",
+        "flat_tuned",
+    }
     logs = sorted((workdir / "results/evolution").rglob("*.mcap"))
     assert len(logs) == 3 * 2
     assert evo.equals(evolution_tables(logs)[0])
@@ -142,8 +158,9 @@ def test_one_core_killed_twice_and_resumed_gives_the_same_bytes_as_two_cores_who
     folder = copy_workflow(tmp_path)
     cmd = [sys.executable, "-m", "snakemake", "--cores", "1", *TINY_RUN]
     for n_logs in (2, 9):  # inside evolution; inside the learning tests
-        proc = subprocess.Popen(cmd, cwd=folder, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                start_new_session=True)
+        proc = subprocess.Popen(
+            cmd, cwd=folder, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+        )
         deadline = time.time() + 300
         while time.time() < deadline and proc.poll() is None and len(list(folder.glob("results/**/*.mcap"))) < n_logs:
             time.sleep(0.05)
@@ -172,10 +189,13 @@ def test_a_damaged_log_stops_every_job_that_reads_it_naming_the_file(tiny_run, t
     assert not (folder / "results/tables/evolution.csv").exists()  # no table from part of the data
 
 
-@pytest.mark.parametrize("bad, key", [
-    ("learning_test: {steps: 1000, window: 5000}", "learning_test.window: 5000 is more than learning_test.steps"),
-    ("trace: {childhood_steps: 60000}", "trace.childhood_steps: 60000 twice is more than life.childhood_steps"),
-])
+@pytest.mark.parametrize(
+    "bad, key",
+    [
+        ("learning_test: {steps: 1000, window: 5000}", "learning_test.window: 5000 is more than learning_test.steps"),
+        ("trace: {childhood_steps: 60000}", "trace.childhood_steps: 60000 twice is more than life.childhood_steps"),
+    ],
+)
 def test_learning_and_trace_lengths_are_checked_before_any_job(workdir, bad, key):
     (workdir / "bad.yaml").write_text(bad + "\n")
     out = snakemake(workdir, "--cores", "1", "-n", "--configfile", "bad.yaml")
@@ -192,11 +212,14 @@ def _planned(out) -> dict[str, int]:
     return counts
 
 
-@pytest.mark.parametrize("change, reruns, keeps", [
-    ("learning_test={repeats: 2}", "learn", "evolve"),
-    ("trace={adult_steps: 100}", "trace", "learn"),
-    ("evolution={mutation_sd: 0.3}", "evolve", None),
-])
+@pytest.mark.parametrize(
+    "change, reruns, keeps",
+    [
+        ("learning_test={repeats: 2}", "learn", "evolve"),
+        ("trace={adult_steps: 100}", "trace", "learn"),
+        ("evolution={mutation_sd: 0.3}", "evolve", None),
+    ],
+)
 def test_a_change_re_runs_only_the_stages_that_read_it(tiny_run, tmp_path, change, reruns, keeps):
     folder = tmp_path / "copy"
     shutil.copytree(tiny_run[0], folder, symlinks=True)

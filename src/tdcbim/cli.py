@@ -26,7 +26,6 @@ from pathlib import Path
 
 import numpy as np
 
-
 TABLES = ("evolution", "elites", "learning", "childhood", "traces")  # tables.BUILDERS (kept light: no pandas)
 
 
@@ -44,6 +43,7 @@ def _nonneg_int(name):
         if value < 0:
             raise argparse.ArgumentTypeError(f"{name} must be a non-negative integer, got {text!r}")
         return value
+
     return parse
 
 
@@ -53,6 +53,7 @@ def _pos_int(name):
         if value == 0:
             raise argparse.ArgumentTypeError(f"{name} must be a positive integer, got {text!r}")
         return value
+
     return parse
 
 
@@ -61,6 +62,7 @@ def _existing_file(name):
         if not Path(text).is_file():
             raise argparse.ArgumentTypeError(f"{name}: no such file: {text}")
         return Path(text)
+
     return parse
 
 
@@ -74,60 +76,87 @@ def _job_arguments(p, conditions, what: str) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from .config import STAGES
-    from .evolution import EVOLVED
-    from .learning import LEARNERS
-    from .life import CONDITIONS
+    from tdcbim.config import STAGES
+    from tdcbim.experiments.evolution import EVOLVED
+    from tdcbim.experiments.learning_tests import LEARNERS
+    from tdcbim.model.life import CONDITIONS
 
     ap = _Parser(prog="tdcbim", description="TD-CB-IM reproduction: one life, benchmarks, oracle.")
     sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    p = sub.add_parser("life", help="run one whole life and print its fitness",
-                       description="Run one life (childhood, then six adult sub-tasks) and print "
-                                   "its fitness and per-sub-task normalised performance.")
-    p.add_argument("--condition", required=True, choices=CONDITIONS,
-                   help="what the genome holds (flat: the flat-learner baseline, no genome)")
+    p = sub.add_parser(
+        "life",
+        help="run one whole life and print its fitness",
+        description="Run one life (childhood, then six adult sub-tasks) and print "
+        "its fitness and per-sub-task normalised performance.",
+    )
+    p.add_argument(
+        "--condition",
+        required=True,
+        choices=CONDITIONS,
+        help="what the genome holds (flat: the flat-learner baseline, no genome)",
+    )
     p.add_argument("--seed", required=True, type=_nonneg_int("--seed"), help="the life's seed")
     p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
-    p.add_argument("--genome", type=_existing_file("--genome"),
-                   help=".npy or JSON list of genes (default: random genes U[-1, 1] from the seed)")
+    p.add_argument(
+        "--genome",
+        type=_existing_file("--genome"),
+        help=".npy or JSON list of genes (default: random genes U[-1, 1] from the seed)",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON line")
 
     p = sub.add_parser("bench", help="time the numba kernel against the numpy reference")
     p.add_argument("--json", action="store_true", help="print one JSON line")
     p.add_argument("--steps", type=_pos_int("--steps"), default=2_000_000, help="kernel steps per repeat")
-    p.add_argument("--reference-steps", type=_pos_int("--reference-steps"), default=5_000,
-                   help="reference steps")
+    p.add_argument("--reference-steps", type=_pos_int("--reference-steps"), default=5_000, help="reference steps")
 
-    p = sub.add_parser("evolve", help="one GA run of one condition, logged to MCAP (resumable)",
-                       description="Evolve one condition for evolution.generations generations and "
-                                   "write the log PATH.mcap. Progress goes to stderr. Killed and started "
-                                   "again with the same arguments, it resumes from its last checkpoint.")
+    p = sub.add_parser(
+        "evolve",
+        help="one GA run of one condition, logged to MCAP (resumable)",
+        description="Evolve one condition for evolution.generations generations and "
+        "write the log PATH.mcap. Progress goes to stderr. Killed and started "
+        "again with the same arguments, it resumes from its last checkpoint.",
+    )
     _job_arguments(p, EVOLVED, "what the genome holds")
 
-    p = sub.add_parser("learn", help="learning tests (Figure 3b) of one learner and run, logged to MCAP",
-                       description="Run learning_test.repeats learning tests of the final elite of an "
-                                   "evolution log (reinforcers, experts) or of the flat learner (flat, "
-                                   "flat_tuned), and write the log PATH.mcap. Resumable like evolve.")
+    p = sub.add_parser(
+        "learn",
+        help="learning tests (Figure 3b) of one learner and run, logged to MCAP",
+        description="Run learning_test.repeats learning tests of the final elite of an "
+        "evolution log (reinforcers, experts) or of the flat learner (flat, "
+        "flat_tuned), and write the log PATH.mcap. Resumable like evolve.",
+    )
     _job_arguments(p, LEARNERS, "which learner")
-    p.add_argument("--evolution", type=_existing_file("--evolution"),
-                   help="the run's evolution log (reinforcers and experts only)")
+    p.add_argument(
+        "--evolution", type=_existing_file("--evolution"), help="the run's evolution log (reinforcers and experts only)"
+    )
 
-    p = sub.add_parser("trace", help="behaviour traces (Figure 4) of the best reinforcers elite, to MCAP",
-                       description="Trace every step of the start and end of childhood and of the end of "
-                                   "each adult sub-task, for the elite that re-evaluated best among the "
-                                   "given reinforcers evolution logs. The log opens in Foxglove.")
+    p = sub.add_parser(
+        "trace",
+        help="behaviour traces (Figure 4) of the best reinforcers elite, to MCAP",
+        description="Trace every step of the start and end of childhood and of the end of "
+        "each adult sub-task, for the elite that re-evaluated best among the "
+        "given reinforcers evolution logs. The log opens in Foxglove.",
+    )
     p.add_argument("logs", nargs="+", type=_existing_file("LOG"), help="reinforcers evolution logs")
     p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
     p.add_argument("--out", required=True, type=Path, help="the MCAP log to write")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
-    p = sub.add_parser("aggregate", help="build tables from logs",
-                       description="Read logs (only them) into tables. A damaged, incomplete or foreign "
-                                   f"log is refused by name. Tables: {', '.join(TABLES)}.")
+    p = sub.add_parser(
+        "aggregate",
+        help="build tables from logs",
+        description="Read logs (only them) into tables. A damaged, incomplete or foreign "
+        f"log is refused by name. Tables: {', '.join(TABLES)}.",
+    )
     p.add_argument("logs", nargs="+", type=Path, help="MCAP logs")
-    p.add_argument("--out", action="append", required=True, metavar="NAME=CSV",
-                   help="a table to build and where to write it (repeatable)")
+    p.add_argument(
+        "--out",
+        action="append",
+        required=True,
+        metavar="NAME=CSV",
+        help="a table to build and where to write it (repeatable)",
+    )
 
     p = sub.add_parser("figure", help="draw a figure from the saved tables")
     p.add_argument("name", choices=("fig3a", "fig3b", "fig4"), help="which figure")
@@ -137,23 +166,33 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, type=Path, help="output stem: STEM.png and STEM.pdf")
     p.add_argument("--config", type=_existing_file("--config"), help="config, for the scale and the arena")
 
-    p = sub.add_parser("summarize", help="write the claims table from the saved tables",
-                       description="Write the claims table from whichever tables are given: C1 needs "
-                                   "evolution and elites, C2 learning, C3-C4 childhood and traces, C5 "
-                                   "learning and traces.")
+    p = sub.add_parser(
+        "summarize",
+        help="write the claims table from the saved tables",
+        description="Write the claims table from whichever tables are given: C1 needs "
+        "evolution and elites, C2 learning, C3-C4 childhood and traces, C5 "
+        "learning and traces.",
+    )
     p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
     for name in ("evolution", "elites", "learning", "childhood", "traces"):
         p.add_argument(f"--{name}", type=_existing_file(f"--{name}"), help=f"{name}.csv")
     p.add_argument("--md", required=True, type=Path, help="the Markdown summary to write")
     p.add_argument("--csv", required=True, type=Path, help="its CSV twin")
 
-    p = sub.add_parser("config", help="validate a config and write it out whole (every key)",
-                       description="Validate a config (a YAML file and/or JSON text, the latter winning) "
-                                   "and write the complete resolved config as YAML.")
+    p = sub.add_parser(
+        "config",
+        help="validate a config and write it out whole (every key)",
+        description="Validate a config (a YAML file and/or JSON text, the latter winning) "
+        "and write the complete resolved config as YAML.",
+    )
     p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
     p.add_argument("--json", help="config as JSON text, e.g. the workflow's config")
-    p.add_argument("--stage", choices=STAGES, default="report",
-                   help="write only the sections this stage reads (default: all of them)")
+    p.add_argument(
+        "--stage",
+        choices=STAGES,
+        default="report",
+        help="write only the sections this stage reads (default: all of them)",
+    )
     p.add_argument("--out", required=True, type=Path, help="the YAML file to write")
 
     p = sub.add_parser("oracle", help="print the oracle's trial lengths per sub-task")
@@ -162,14 +201,22 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("schema", help="print the config's JSON Schema (from the typed config)")
     p.add_argument("--yaml", action="store_true", help="as YAML, as workflow/schemas/config.schema.yaml holds it")
 
-    p = sub.add_parser("audit", help="check logs (CRCs, index, statistics, schemas) and saved tables",
-                       description="Check each log: whole (CRCs), indexed, statistics equal to what it "
-                                   "holds, log times in order, every message valid against its schema. "
-                                   "Each --table NAME=CSV is rebuilt from all the logs and compared byte "
-                                   "for byte. Exit status 1 if anything is BAD.")
+    p = sub.add_parser(
+        "audit",
+        help="check logs (CRCs, index, statistics, schemas) and saved tables",
+        description="Check each log: whole (CRCs), indexed, statistics equal to what it "
+        "holds, log times in order, every message valid against its schema. "
+        "Each --table NAME=CSV is rebuilt from all the logs and compared byte "
+        "for byte. Exit status 1 if anything is BAD.",
+    )
     p.add_argument("logs", nargs="+", type=_existing_file("LOG"), help="MCAP logs")
-    p.add_argument("--table", action="append", default=[], metavar="NAME=CSV",
-                   help="a saved table to rebuild from the logs and compare (repeatable)")
+    p.add_argument(
+        "--table",
+        action="append",
+        default=[],
+        metavar="NAME=CSV",
+        help="a saved table to rebuild from the logs and compare (repeatable)",
+    )
     p.add_argument("--json", action="store_true", help="one JSON line per log and table")
     return ap
 
@@ -181,7 +228,7 @@ def _fail(message: str):
 
 
 def _load_config(path):
-    from .config import Config, ConfigError
+    from tdcbim.config import Config, ConfigError
 
     try:
         return Config.from_file(path) if path else Config()
@@ -201,7 +248,7 @@ def _load_genome(path: Path | None):
 
 
 def cmd_life(args) -> int:
-    from .life import genome_size, live, random_genome
+    from tdcbim.model.life import genome_size, live, random_genome
 
     cfg = _load_config(args.config)
     genome = _load_genome(args.genome)
@@ -224,7 +271,7 @@ def cmd_life(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    from . import bench
+    from tdcbim.experiments import bench
 
     out = bench.run(kernel_steps=args.steps, reference_steps=args.reference_steps)
     if args.json:
@@ -236,8 +283,8 @@ def cmd_bench(args) -> int:
 
 
 def cmd_evolve(args) -> int:
-    from .files import OutputError
-    from .jobs import evolve
+    from tdcbim.data.files import OutputError
+    from tdcbim.experiments.jobs import evolve
 
     cfg = _load_config(args.config)
     try:
@@ -248,8 +295,8 @@ def cmd_evolve(args) -> int:
 
 
 def cmd_oracle(args) -> int:
-    from . import oracle
-    from .arena import Floor
+    from tdcbim.model import oracle
+    from tdcbim.model.arena import Floor
 
     cfg = _load_config(args.config)
     for task, rate in zip(Floor(cfg.arena).subtasks(), oracle.reward_rates(cfg)):
@@ -258,7 +305,7 @@ def cmd_oracle(args) -> int:
 
 
 def cmd_schema(args) -> int:
-    from .config import schema, schema_yaml
+    from tdcbim.config import schema, schema_yaml
 
     print(schema_yaml() if args.yaml else json.dumps(schema(), indent=2), end="\n" if not args.yaml else "")
     return 0
@@ -267,8 +314,8 @@ def cmd_schema(args) -> int:
 def cmd_config(args) -> int:
     import yaml
 
-    from .config import Config, ConfigError
-    from .files import OutputError, write_text
+    from tdcbim.config import Config, ConfigError
+    from tdcbim.data.files import OutputError, write_text
 
     cfg = _load_config(args.config)
     if args.json:
@@ -289,7 +336,7 @@ def cmd_config(args) -> int:
 
 def _merge(base: dict, extra: dict) -> dict:
     if not isinstance(extra, dict):
-        from .config import ConfigError
+        from tdcbim.config import ConfigError
 
         raise ConfigError(f"config: expected a mapping, got {extra!r}")
     out = dict(base)
@@ -300,19 +347,20 @@ def _merge(base: dict, extra: dict) -> dict:
 
 def _guard(fn):
     """Turn a bad log, a missing table or an unwritable output into one line and exit 2."""
-    from .files import OutputError
-    from .logs import LogError
+    from tdcbim.data.files import OutputError
+    from tdcbim.data.logs import LogError
 
     def run(args):
         try:
             return fn(args)
         except (LogError, OutputError, FileNotFoundError) as exc:
             _fail(str(exc))
+
     return run
 
 
 def _experiment_config(path, stage: str):
-    from .config import ConfigError
+    from tdcbim.config import ConfigError
 
     cfg = _load_config(path)
     try:
@@ -323,7 +371,7 @@ def _experiment_config(path, stage: str):
 
 @_guard
 def cmd_learn(args) -> int:
-    from .jobs import learn
+    from tdcbim.experiments.jobs import learn
 
     cfg = _experiment_config(args.config, "learn")
     try:
@@ -335,7 +383,7 @@ def cmd_learn(args) -> int:
 
 @_guard
 def cmd_trace(args) -> int:
-    from .jobs import trace
+    from tdcbim.experiments.jobs import trace
 
     trace(_experiment_config(args.config, "trace"), args.logs, args.out, progress=None if args.quiet else sys.stderr)
     return 0
@@ -343,7 +391,7 @@ def cmd_trace(args) -> int:
 
 @_guard
 def cmd_aggregate(args) -> int:
-    from .tables import BUILDERS, write_csv
+    from tdcbim.data.tables import BUILDERS, write_csv
 
     outs = []
     for text in args.out:
@@ -360,10 +408,10 @@ def cmd_aggregate(args) -> int:
 
 @_guard
 def cmd_figure(args) -> int:
-    from . import figures
-    from .arena import Floor
-    from .claims import scale_text
-    from .tables import read_csv
+    from tdcbim.analysis import figures
+    from tdcbim.analysis.claims import scale_text
+    from tdcbim.data.tables import read_csv
+    from tdcbim.model.arena import Floor
 
     cfg = _load_config(args.config)
     scale = scale_text(cfg, short=True) if args.config else ""
@@ -380,21 +428,31 @@ def cmd_figure(args) -> int:
         figures.fig3b(df, args.out, scale=scale)
     else:
         floor = Floor(cfg.arena)
-        figures.fig4(df, floor, floor.subtasks(), args.out, mark_every=cfg.trace.mark_every,
-                     line_width=cfg.arena.line_width, side=cfg.arena.side)
+        figures.fig4(
+            df,
+            floor,
+            floor.subtasks(),
+            args.out,
+            mark_every=cfg.trace.mark_every,
+            line_width=cfg.arena.line_width,
+            side=cfg.arena.side,
+        )
     return 0
 
 
 @_guard
 def cmd_summarize(args) -> int:
-    from . import claims
-    from .tables import read_csv
+    from tdcbim.analysis import claims
+    from tdcbim.data.tables import read_csv
 
     cfg = _load_config(args.config)
     if (args.evolution is None) != (args.elites is None):
         _fail("--evolution and --elites go together")
-    tables = {name: read_csv(path) for name in ("evolution", "elites", "learning", "childhood", "traces")
-              if (path := getattr(args, name)) is not None}
+    tables = {
+        name: read_csv(path)
+        for name in ("evolution", "elites", "learning", "childhood", "traces")
+        if (path := getattr(args, name)) is not None
+    }
     rows = claims.write(tables, cfg, args.md, args.csv)
     for r in rows:
         print(f"{r['id']}: reproduced {r['reproduced']}", file=sys.stderr)
@@ -402,7 +460,7 @@ def cmd_summarize(args) -> int:
 
 
 def cmd_audit(args) -> int:
-    from .audit import audit_log, audit_table, parse_table_arg
+    from tdcbim.data.audit import audit_log, audit_table, parse_table_arg
 
     try:
         tables = [parse_table_arg(t) for t in args.table]
@@ -413,11 +471,23 @@ def cmd_audit(args) -> int:
         found = audit_log(path)
         bad |= bool(found)
         if args.json:
-            print(json.dumps({"log": str(path), "ok": not found, "problems": list(found),
-                              "messages": found.messages, "channels": found.channels}))
+            print(
+                json.dumps(
+                    {
+                        "log": str(path),
+                        "ok": not found,
+                        "problems": list(found),
+                        "messages": found.messages,
+                        "channels": found.channels,
+                    }
+                )
+            )
         else:
-            print(f"BAD {path}: {'; '.join(found)}" if found else
-                  f"OK  {path}  ({found.messages} messages on {found.channels} channels)")
+            print(
+                f"BAD {path}: {'; '.join(found)}"
+                if found
+                else f"OK  {path}  ({found.messages} messages on {found.channels} channels)"
+            )
     for name, csv in tables:
         found = audit_table(name, csv, args.logs)
         bad |= bool(found)
@@ -430,10 +500,20 @@ def cmd_audit(args) -> int:
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
-    commands = {"life": cmd_life, "bench": cmd_bench, "evolve": cmd_evolve, "learn": cmd_learn,
-                "trace": cmd_trace, "aggregate": cmd_aggregate,
-                "figure": cmd_figure, "summarize": cmd_summarize, "config": cmd_config,
-                "oracle": cmd_oracle, "schema": cmd_schema, "audit": cmd_audit}
+    commands = {
+        "life": cmd_life,
+        "bench": cmd_bench,
+        "evolve": cmd_evolve,
+        "learn": cmd_learn,
+        "trace": cmd_trace,
+        "aggregate": cmd_aggregate,
+        "figure": cmd_figure,
+        "summarize": cmd_summarize,
+        "config": cmd_config,
+        "oracle": cmd_oracle,
+        "schema": cmd_schema,
+        "audit": cmd_audit,
+    }
     return commands[args.command](args)
 
 

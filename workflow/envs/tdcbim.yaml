@@ -19,4 +19,7 @@ dependencies:
       - scipy==1.17.1
       - snakefmt==2.1.0
       - setuptools==84.2.1
+      - pre-commit==4.7.0
+      - import-linter==2.17
+      - ruff==0.17.7
       - -e ../..

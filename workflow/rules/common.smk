@@ -8,8 +8,8 @@ import sys
 from snakemake.exceptions import WorkflowError
 
 from tdcbim.config import STAGES, Config, ConfigError
-from tdcbim.evolution import EVOLVED, run_steps
-from tdcbim.learning import HIERARCHICAL, LEARNERS
+from tdcbim.experiments.evolution import EVOLVED, run_steps
+from tdcbim.experiments.learning_tests import HIERARCHICAL, LEARNERS
 
 try:
     CFG = Config.from_dict(config).check_experiment()

@@ -19,9 +19,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .config import Config
-from .evolution import life_seed
-from .life import LifeResult, World, live
+from tdcbim.config import Config
+from tdcbim.experiments.evolution import life_seed
+from tdcbim.model.life import LifeResult, World, live
 
 LEARNERS = ("reinforcers", "experts", "flat", "flat_tuned")
 HIERARCHICAL = ("reinforcers", "experts")
@@ -50,7 +50,9 @@ class Curve:
     performance: np.ndarray  # (W,) normalised rewards per window
 
 
-def run_test(cfg: Config, condition: str, genome: np.ndarray | None, run: int, test: int) -> tuple[LifeResult, list[Curve]]:
+def run_test(
+    cfg: Config, condition: str, genome: np.ndarray | None, run: int, test: int
+) -> tuple[LifeResult, list[Curve]]:
     """One learning test: a life of `condition` with learning_test.steps per sub-task."""
     tcfg = learning_config(cfg, condition)
     world = World.build(tcfg)

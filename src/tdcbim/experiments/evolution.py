@@ -24,8 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .config import Config
-from .life import CONDITIONS, genome_size, live
+from tdcbim.config import Config
+from tdcbim.model.life import CONDITIONS, genome_size, live
 
 EVOLVED = ("reinforcers", "experts", "experts_selector")
 MUTATION, LIFE, REEVALUATION = 0, 1, 2
@@ -83,8 +83,9 @@ def rank(fitness: np.ndarray) -> np.ndarray:
     return np.argsort(-np.asarray(fitness), kind="stable")
 
 
-def next_generation(cfg: Config, condition: str, run: int, generation: int,
-                    population: np.ndarray, fitness: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def next_generation(
+    cfg: Config, condition: str, run: int, generation: int, population: np.ndarray, fitness: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """The offspring of generation `generation` and, for each, the index of its parent."""
     ev = cfg.evolution
     rng = np.random.default_rng(_stream(cfg, condition, run, generation + 1, MUTATION))
@@ -101,8 +102,10 @@ def next_generation(cfg: Config, condition: str, run: int, generation: int,
 
 def generation_seeds(cfg: Config, condition: str, run: int, generation: int) -> list[list[int]]:
     n = lives_per_individual(cfg, condition)
-    return [[life_seed(cfg, condition, run, generation, LIFE, i, rep) for rep in range(n)]
-            for i in range(cfg.evolution.population)]
+    return [
+        [life_seed(cfg, condition, run, generation, LIFE, i, rep) for rep in range(n)]
+        for i in range(cfg.evolution.population)
+    ]
 
 
 def reevaluation_seeds(cfg: Config, condition: str, run: int) -> list[int]:

@@ -119,11 +119,18 @@ def c1(evo: pd.DataFrame, elites: pd.DataFrame, seed: int = 0) -> dict:
         }
     tests = {}
     for i, a in enumerate(conds):
-        for b in conds[i + 1:]:
-            tests[(a, b)] = {"g90": mann_whitney(per[a]["run_g90"], per[b]["run_g90"]),
-                             "elite": mann_whitney(per[a]["run_elite"], per[b]["run_elite"])}
-    return {"conditions": conds, "common_level": common, "per": per, "tests": tests,
-            "verdict": c1_verdict(conds, per, tests)}
+        for b in conds[i + 1 :]:
+            tests[(a, b)] = {
+                "g90": mann_whitney(per[a]["run_g90"], per[b]["run_g90"]),
+                "elite": mann_whitney(per[a]["run_elite"], per[b]["run_elite"]),
+            }
+    return {
+        "conditions": conds,
+        "common_level": common,
+        "per": per,
+        "tests": tests,
+        "verdict": c1_verdict(conds, per, tests),
+    }
 
 
 def _in_order(values: list[float]) -> bool:
@@ -170,30 +177,46 @@ def c2(learning: pd.DataFrame, seed: int = 0) -> dict:
     condition resampled on its own. Undefined (NaN) where the hierarchy never gets there;
     a lower bound (listed in "first_window") where it is there in its first window."""
     rng = np.random.default_rng(seed)
-    units = {c: learning_units(learning, c) for c in sorted(set(learning.condition))}  # sorted: the bootstrap draws in a fixed order
+    units = {
+        c: learning_units(learning, c) for c in sorted(set(learning.condition))
+    }  # sorted: the bootstrap draws in a fixed order
     out, at_once = {}, set()
     for flat in (f for f in C2_FLAT if f in units):
         fu, steps = units[flat]
         for hier in (h for h in C2_HIERARCHICAL if h in units):
             hu, hsteps = units[hier]
             for frac in C2_LEVELS:
-                def ratio(f_idx, h_idx):
+
+                def ratio(f_idx, h_idx, fu=fu, hu=hu, steps=steps, hsteps=hsteps, frac=frac):
                     fc, hc = fu[f_idx].mean(axis=0), hu[h_idx].mean(axis=0)
                     level = frac * final_value(fc)
                     s_flat, s_hier = steps_to(fc, steps, level), steps_to(hc, hsteps, level)
                     return s_flat / s_hier if np.isfinite(s_hier) and s_hier > 0 else float("nan")
+
                 value = ratio(np.arange(len(fu)), np.arange(len(hu)))
                 level = frac * final_value(fu.mean(axis=0))
                 if hu.mean(axis=0)[0] >= level:  # there in the first window: the ratio is a lower bound
                     at_once.add((hier, flat, frac))
-                draws = np.array([ratio(rng.integers(0, len(fu), len(fu)), rng.integers(0, len(hu), len(hu)))
-                                  for _ in range(BOOTSTRAP)])
+                draws = np.array(
+                    [
+                        ratio(rng.integers(0, len(fu), len(fu)), rng.integers(0, len(hu), len(hu)))
+                        for _ in range(BOOTSTRAP)
+                    ]
+                )
                 ok = draws[np.isfinite(draws)]
-                lo, hi = (np.percentile(ok, [2.5, 97.5]) if ok.size >= BOOTSTRAP / 2 else (np.nan, np.nan))
+                lo, hi = np.percentile(ok, [2.5, 97.5]) if ok.size >= BOOTSTRAP / 2 else (np.nan, np.nan)
                 out[(hier, flat, frac)] = Estimate(value, float(lo), float(hi), min(len(fu), len(hu)))
-    return {"ratios": out, "verdict": c2_verdict(out), "first_window": at_once,
-            "finals": {c: Estimate(final_value(u.mean(axis=0)), *bootstrap_ci(u, lambda r: final_value(r.mean(axis=0)), rng), len(u))
-                       for c, (u, _) in units.items()}}
+    return {
+        "ratios": out,
+        "verdict": c2_verdict(out),
+        "first_window": at_once,
+        "finals": {
+            c: Estimate(
+                final_value(u.mean(axis=0)), *bootstrap_ci(u, lambda r: final_value(r.mean(axis=0)), rng), len(u)
+            )
+            for c, (u, _) in units.items()
+        },
+    }
 
 
 def _faster(e: Estimate | None) -> bool:
@@ -255,9 +278,17 @@ def c3_c4(childhood: pd.DataFrame, seed: int = 0) -> dict:
 
     def est(v):
         return Estimate(float(np.mean(v)), *bootstrap_ci(v, np.mean, rng), len(v))
-    return {"nmi_start": est(start), "nmi_end": est(end), "nmi_gain": est(end - start),
-            "distinct": float(distinct.mean()), "n": len(arr),
-            "track_start": est(track0), "track_end": est(track1), "track_gain": est(track1 - track0)}
+
+    return {
+        "nmi_start": est(start),
+        "nmi_end": est(end),
+        "nmi_gain": est(end - start),
+        "distinct": float(distinct.mean()),
+        "n": len(arr),
+        "track_start": est(track0),
+        "track_end": est(track1),
+        "track_gain": est(track1 - track0),
+    }
 
 
 def c3_verdict(r: dict) -> str:
@@ -284,7 +315,7 @@ def periodicity(x: np.ndarray, y: np.ndarray) -> tuple[float, int]:
     below = np.flatnonzero(ac < 0)
     if not below.size:
         return 0.0, 0
-    lag = int(below[0] + np.argmax(ac[below[0]:]))
+    lag = int(below[0] + np.argmax(ac[below[0] :]))
     return (float(ac[lag]), lag) if ac[lag] > 0 else (0.0, 0)
 
 

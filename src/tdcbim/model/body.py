@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .config import ArenaConfig, CameraConfig, RobotConfig
+from tdcbim.config import ArenaConfig, CameraConfig, RobotConfig
 
 ROWS, COLS, CHANNELS = 2, 6, 3
 N_PIXELS = ROWS * COLS * CHANNELS  # 36
@@ -80,9 +80,9 @@ class Body:
         n = floor.shape[0]
         scale = n / self.arena.side
         counts = np.zeros(N_INPUTS)
-        for f, l, k in zip(fwd, left, cell):
-            wx = pose[0] + f * ct - l * st
-            wy = pose[1] + f * st + l * ct
+        for f, lt, k in zip(fwd, left, cell):
+            wx = pose[0] + f * ct - lt * st
+            wy = pose[1] + f * st + lt * ct
             colour = floor_colour(floor, wx * scale, wy * scale)
             if colour:
                 counts[3 * k + colour - 1] += 1.0

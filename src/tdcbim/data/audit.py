@@ -27,11 +27,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .logs import LogError, verify
+from tdcbim.data.logs import LogError, verify
 
 
 class Findings(list):
     """The problems found in one log (empty: OK), and what it holds."""
+
     messages = 0
     channels = 0
 
@@ -39,6 +40,7 @@ class Findings(list):
 @dataclass
 class _Contents:
     """What one stream pass over a log reads, in file order."""
+
     schemas: dict[int, Any] = field(default_factory=dict)
     channels: dict[int, Any] = field(default_factory=dict)
     messages: list[Any] = field(default_factory=list)
@@ -50,7 +52,7 @@ class _Contents:
 
 def _reason(exc: Exception, path: Path) -> str:
     text = str(exc)
-    return text[len(f"{path}: "):] if text.startswith(f"{path}: ") else text
+    return text[len(f"{path}: ") :] if text.startswith(f"{path}: ") else text
 
 
 def _read(path: Path) -> _Contents:
@@ -92,7 +94,7 @@ def check_index(path: Path, summary) -> list[str]:
         fh.seek(-(1 + 8 + 8 + 8 + 4 + 8), 2)
         _, _, start, _, crc = struct.unpack("<BQQQI", fh.read(29))
         fh.seek(start)
-        covered = fh.read()[:-(4 + 8)]
+        covered = fh.read()[: -(4 + 8)]
     if crc and zlib.crc32(covered) != crc:
         problems.append("summary section CRC does not hold")
     return problems
@@ -103,10 +105,15 @@ def check_statistics(c: _Contents, summary) -> list[str]:
     if stats is None:
         return ["no statistics in the summary"]
     per_channel = Counter(m.channel_id for m in c.messages)
-    read = {"message_count": len(c.messages), "schema_count": len(c.schemas),
-            "channel_count": len(c.channels), "attachment_count": c.records["Attachment"],
-            "metadata_count": c.records["Metadata"], "chunk_count": len(c.chunk_crcs),
-            "channel_message_counts": dict(per_channel)}
+    read = {
+        "message_count": len(c.messages),
+        "schema_count": len(c.schemas),
+        "channel_count": len(c.channels),
+        "attachment_count": c.records["Attachment"],
+        "metadata_count": c.records["Metadata"],
+        "chunk_count": len(c.chunk_crcs),
+        "channel_message_counts": dict(per_channel),
+    }
     said = {k: getattr(stats, k) for k in read}
     said["channel_message_counts"] = {k: v for k, v in stats.channel_message_counts.items() if v}
     problems = [f"statistics say {k} {said[k]}, read {v}" for k, v in read.items() if said[k] != v]
@@ -127,8 +134,10 @@ def check_times(c: _Contents, summary) -> list[str]:
     if stats is not None and c.messages:
         times = [m.log_time for m in c.messages]
         if (stats.message_start_time, stats.message_end_time) != (min(times), max(times)):
-            problems.append(f"statistics say log times {stats.message_start_time}..{stats.message_end_time}, "
-                            f"read {min(times)}..{max(times)}")
+            problems.append(
+                f"statistics say log times {stats.message_start_time}..{stats.message_end_time}, "
+                f"read {min(times)}..{max(times)}"
+            )
     return problems
 
 
@@ -190,8 +199,9 @@ def check_messages(c: _Contents) -> list[str]:
         error = best_match(v.iter_errors(payload))
         if error is not None:
             where = "/".join(map(str, error.absolute_path)) or "the message"
-            bad[m.channel_id].append(f"message {i} (log time {m.log_time}) violates the schema at "
-                                     f"{where}: {error.message[:120]}")
+            bad[m.channel_id].append(
+                f"message {i} (log time {m.log_time}) violates the schema at {where}: {error.message[:120]}"
+            )
     problems = []
     for cid, found in bad.items():
         topic = c.channels[cid].topic if cid in c.channels else f"channel {cid}"
@@ -234,7 +244,7 @@ def _first_difference(saved: str, rebuilt: str) -> str:
 
 def audit_table(name: str, csv_path: str | Path, logs: list[str | Path]) -> list[str]:
     """The table `name` rebuilt from `logs` against the saved CSV; problems (empty: OK)."""
-    from .tables import BUILDERS, to_csv
+    from tdcbim.data.tables import BUILDERS, to_csv
 
     try:
         saved = Path(csv_path).read_bytes()
@@ -243,13 +253,15 @@ def audit_table(name: str, csv_path: str | Path, logs: list[str | Path]) -> list
         return [f"cannot compare: {exc}"]
     if saved == rebuilt:
         return []
-    return [f"{csv_path} differs from the table the logs give, first at "
-            f"{_first_difference(saved.decode(errors='replace'), rebuilt.decode())}"]
+    return [
+        f"{csv_path} differs from the table the logs give, first at "
+        f"{_first_difference(saved.decode(errors='replace'), rebuilt.decode())}"
+    ]
 
 
 def parse_table_arg(text: str) -> tuple[str, Path]:
     """`NAME=CSV` -> (NAME, Path(CSV)); ValueError with the reason if malformed or unknown."""
-    from .tables import BUILDERS
+    from tdcbim.data.tables import BUILDERS
 
     name, eq, csv = text.partition("=")
     if not eq or not name or not csv:

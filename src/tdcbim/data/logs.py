@@ -29,11 +29,12 @@ from __future__ import annotations
 import json
 import platform
 import subprocess
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any
 
-from .files import OutputError, atomic_path
+from tdcbim.data.files import OutputError, atomic_path
 
 SECOND = 1_000_000_000  # ns
 PROFILE = "tdcbim"
@@ -48,8 +49,14 @@ _opt_nums = {"type": "array", "items": {"type": ["number", "null"]}}
 
 def _record(title: str, description: str, **props) -> dict[str, Any]:
     """A JSON Schema object whose every property is required and no other is allowed."""
-    return {"title": title, "description": description, "type": "object", "properties": props,
-            "required": list(props), "additionalProperties": False}
+    return {
+        "title": title,
+        "description": description,
+        "type": "object",
+        "properties": props,
+        "required": list(props),
+        "additionalProperties": False,
+    }
 
 
 def _obj(**props) -> dict[str, Any]:
@@ -64,53 +71,122 @@ _colour = _obj(r=_num, g=_num, b=_num, a=_num)
 
 def _foxglove_pose() -> dict[str, Any]:
     """Foxglove's well-known PoseInFrame (the fields we write), so Foxglove shows the robot."""
-    return {"title": "foxglove.PoseInFrame", "description": "A timestamped pose in a reference frame",
-            **_obj(timestamp=_time, frame_id={"type": "string"}, pose=_pose)}
+    return {
+        "title": "foxglove.PoseInFrame",
+        "description": "A timestamped pose in a reference frame",
+        **_obj(timestamp=_time, frame_id={"type": "string"}, pose=_pose),
+    }
 
 
 def _foxglove_scene() -> dict[str, Any]:
     """Foxglove's well-known SceneUpdate, restricted to the primitives we draw (line
     lists for the track, cylinders for the targets)."""
-    line = _obj(type={"type": "integer"}, pose=_pose, thickness=_num, scale_invariant={"type": "boolean"},
-                points={"type": "array", "items": _vec3}, color=_colour,
-                colors={"type": "array", "items": _colour}, indices={"type": "array", "items": {"type": "integer"}})
+    line = _obj(
+        type={"type": "integer"},
+        pose=_pose,
+        thickness=_num,
+        scale_invariant={"type": "boolean"},
+        points={"type": "array", "items": _vec3},
+        color=_colour,
+        colors={"type": "array", "items": _colour},
+        indices={"type": "array", "items": {"type": "integer"}},
+    )
     cylinder = _obj(pose=_pose, size=_vec3, bottom_scale=_num, top_scale=_num, color=_colour)
-    entity = _obj(timestamp=_time, frame_id={"type": "string"}, id={"type": "string"}, lifetime=_time,
-                  frame_locked={"type": "boolean"}, lines={"type": "array", "items": line},
-                  cylinders={"type": "array", "items": cylinder})
-    return {"title": "foxglove.SceneUpdate", "description": "The arena: track lines and target disks",
-            **_obj(deletions={"type": "array", "items": {"type": "object"}},
-                   entities={"type": "array", "items": entity})}
+    entity = _obj(
+        timestamp=_time,
+        frame_id={"type": "string"},
+        id={"type": "string"},
+        lifetime=_time,
+        frame_locked={"type": "boolean"},
+        lines={"type": "array", "items": line},
+        cylinders={"type": "array", "items": cylinder},
+    )
+    return {
+        "title": "foxglove.SceneUpdate",
+        "description": "The arena: track lines and target disks",
+        **_obj(deletions={"type": "array", "items": {"type": "object"}}, entities={"type": "array", "items": entity}),
+    }
 
 
-SCHEMAS: dict[str, dict[str, Any]] = {s["title"]: s for s in (
-    _record("tdcbim.Generation", "One GA generation: every individual's fitness and per-sub-task performance",
-            condition={"type": "string"}, run={"type": "integer"}, generation={"type": "integer"},
-            fitness=_nums, performance={"type": "array", "items": _perf6},
+SCHEMAS: dict[str, dict[str, Any]] = {
+    s["title"]: s
+    for s in (
+        _record(
+            "tdcbim.Generation",
+            "One GA generation: every individual's fitness and per-sub-task performance",
+            condition={"type": "string"},
+            run={"type": "integer"},
+            generation={"type": "integer"},
+            fitness=_nums,
+            performance={"type": "array", "items": _perf6},
             seeds={"type": "array", "items": _ints},
-            parent={**_ints, "description": "index of the parent in the previous generation; -1 in the first"}),
-    _record("tdcbim.BestGenome", "The best individual of a generation and its genes",
-            generation={"type": "integer"}, individual={"type": "integer"}, fitness=_num, genome=_nums),
-    _record("tdcbim.Reevaluation", "The final elite re-evaluated on fresh seeds, one life each",
-            generation={"type": "integer"}, individual={"type": "integer"}, fitness=_nums,
-            performance={"type": "array", "items": _perf6}, seeds=_ints, genome=_nums),
-    _record("tdcbim.LearningCurve", "One sub-task of one learning test: rewards and trials per window",
-            condition={"type": "string"}, run={"type": "integer"}, test={"type": "integer"},
-            task={"type": "integer", "minimum": 1, "maximum": 6}, seed={"type": "integer"},
-            window={"type": "integer"}, steps={"type": "integer"}, rewards=_nums, trials=_nums,
-            performance=_nums),
-    _record("tdcbim.ChildhoodRecord", "Per window of a childhood: picks of each expert by dominant colour in view",
-            condition={"type": "string"}, run={"type": "integer"}, test={"type": "integer"},
-            window={"type": "integer"}, picks={"type": "array", "items": {"type": "array", "items": _nums}},
-            td_sum={"type": "array", "items": _nums}, r_sum={"type": "array", "items": _nums}),
-    _record("tdcbim.TraceChunk", "Consecutive traced steps of one segment (arrays; null where undefined)",
-            segment={"type": "string"}, run={"type": "integer"}, t=_ints, x=_nums, y=_nums, heading=_nums,
-            expert=_ints, floor=_ints, view=_ints, td_expert=_opt_nums, td_selector=_opt_nums,
-            reward=_opt_nums, prob={"type": "array", "items": _nums},
-            reinforcer={"type": "array", "items": _nums}),
-    _foxglove_pose(),
-    _foxglove_scene(),
-)}
+            parent={**_ints, "description": "index of the parent in the previous generation; -1 in the first"},
+        ),
+        _record(
+            "tdcbim.BestGenome",
+            "The best individual of a generation and its genes",
+            generation={"type": "integer"},
+            individual={"type": "integer"},
+            fitness=_num,
+            genome=_nums,
+        ),
+        _record(
+            "tdcbim.Reevaluation",
+            "The final elite re-evaluated on fresh seeds, one life each",
+            generation={"type": "integer"},
+            individual={"type": "integer"},
+            fitness=_nums,
+            performance={"type": "array", "items": _perf6},
+            seeds=_ints,
+            genome=_nums,
+        ),
+        _record(
+            "tdcbim.LearningCurve",
+            "One sub-task of one learning test: rewards and trials per window",
+            condition={"type": "string"},
+            run={"type": "integer"},
+            test={"type": "integer"},
+            task={"type": "integer", "minimum": 1, "maximum": 6},
+            seed={"type": "integer"},
+            window={"type": "integer"},
+            steps={"type": "integer"},
+            rewards=_nums,
+            trials=_nums,
+            performance=_nums,
+        ),
+        _record(
+            "tdcbim.ChildhoodRecord",
+            "Per window of a childhood: picks of each expert by dominant colour in view",
+            condition={"type": "string"},
+            run={"type": "integer"},
+            test={"type": "integer"},
+            window={"type": "integer"},
+            picks={"type": "array", "items": {"type": "array", "items": _nums}},
+            td_sum={"type": "array", "items": _nums},
+            r_sum={"type": "array", "items": _nums},
+        ),
+        _record(
+            "tdcbim.TraceChunk",
+            "Consecutive traced steps of one segment (arrays; null where undefined)",
+            segment={"type": "string"},
+            run={"type": "integer"},
+            t=_ints,
+            x=_nums,
+            y=_nums,
+            heading=_nums,
+            expert=_ints,
+            floor=_ints,
+            view=_ints,
+            td_expert=_opt_nums,
+            td_selector=_opt_nums,
+            reward=_opt_nums,
+            prob={"type": "array", "items": _nums},
+            reinforcer={"type": "array", "items": _nums},
+        ),
+        _foxglove_pose(),
+        _foxglove_scene(),
+    )
+}
 
 TOPICS = {
     "/evolution/generation": "tdcbim.Generation",
@@ -139,19 +215,34 @@ def provenance(seed: int) -> dict[str, str]:
     import numba
     import numpy
 
-    from . import __version__
+    from tdcbim import __version__
 
     here = Path(__file__).resolve().parent
     try:
-        rev = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True,
-                             text=True, timeout=10).stdout.strip() or "unknown"
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=here,
-                               capture_output=True, text=True, timeout=10).stdout.strip()
+        rev = (
+            subprocess.run(
+                ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, timeout=10
+            ).stdout.strip()
+            or "unknown"
+        )
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            cwd=here,
+            capture_output=True,
+            text=True,
+            timeout=10,
+        ).stdout.strip()
     except (OSError, subprocess.SubprocessError):
         rev, dirty = "unknown", ""
-    return {"seed": str(seed), "tdcbim": __version__, "git_revision": rev + ("+dirty" if dirty else ""),
-            "python": platform.python_version(), "numpy": numpy.__version__, "numba": numba.__version__,
-            "mcap": mcap.__version__ if hasattr(mcap, "__version__") else "unknown"}
+    return {
+        "seed": str(seed),
+        "tdcbim": __version__,
+        "git_revision": rev + ("+dirty" if dirty else ""),
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "numba": numba.__version__,
+        "mcap": mcap.__version__ if hasattr(mcap, "__version__") else "unknown",
+    }
 
 
 @dataclass
@@ -161,22 +252,27 @@ class Message:
     payload: dict[str, Any]
 
 
-def write_log(path: str | Path, messages: list[Message], metadata: dict[str, dict[str, str]],
-              attachments: dict[str, tuple[str, bytes]]) -> None:
+def write_log(
+    path: str | Path,
+    messages: list[Message],
+    metadata: dict[str, dict[str, str]],
+    attachments: dict[str, tuple[str, bytes]],
+) -> None:
     """Write a complete log atomically. `attachments`: name -> (media type, bytes)."""
     from mcap.writer import CompressionType, Writer
 
     with atomic_path(path) as tmp, open(tmp, "wb") as fh:
         w = Writer(fh, compression=CompressionType.ZSTD, enable_data_crcs=True)
         w.start(profile=PROFILE)
-        schema_ids = {name: w.register_schema(name, "jsonschema", json.dumps(s, sort_keys=True).encode())
-                      for name, s in SCHEMAS.items()}
+        schema_ids = {
+            name: w.register_schema(name, "jsonschema", json.dumps(s, sort_keys=True).encode())
+            for name, s in SCHEMAS.items()
+        }
         channels: dict[str, int] = {}
         for m in messages:
             if m.topic not in channels:
                 channels[m.topic] = w.register_channel(m.topic, "json", schema_ids[TOPICS[m.topic]])
-            w.add_message(channels[m.topic], log_time=m.log_time, data=encode(m.payload),
-                          publish_time=m.log_time)
+            w.add_message(channels[m.topic], log_time=m.log_time, data=encode(m.payload), publish_time=m.log_time)
         for name, data in metadata.items():
             w.add_metadata(name, data)
         for name, (media, data) in attachments.items():
@@ -237,5 +333,16 @@ def read_metadata(path: str | Path) -> dict[str, dict[str, str]]:
             raise LogError(f"{path}: damaged log ({type(exc).__name__}: {exc})") from None
 
 
-__all__ = ["LogError", "Message", "OutputError", "SCHEMAS", "SECOND", "TOPICS", "provenance",
-           "read_messages", "read_metadata", "verify", "write_log"]
+__all__ = [
+    "LogError",
+    "Message",
+    "OutputError",
+    "SCHEMAS",
+    "SECOND",
+    "TOPICS",
+    "provenance",
+    "read_messages",
+    "read_metadata",
+    "verify",
+    "write_log",
+]

@@ -15,11 +15,11 @@ import time
 
 import numpy as np
 
-from . import kernel, reference
-from .brain import Brain, Carry, ChildParams, ChildRecord
-from .config import Config
-from .life import World, n_windows
-from .selector import SIGNALS
+from tdcbim.config import Config
+from tdcbim.model import kernel, reference
+from tdcbim.model.life import World, n_windows
+from tdcbim.model.selector import SIGNALS
+from tdcbim.model.state import Brain, Carry, ChildParams, ChildRecord
 
 
 def _setup(world: World, steps: int, seed: int):
@@ -30,17 +30,42 @@ def _setup(world: World, steps: int, seed: int):
     carry = Carry.start((0.5, 0.3, 0.0), brain.n_experts)
     rec = ChildRecord.empty(n_windows(steps, cfg.life.window), brain.n_experts)
     L = cfg.learning
-    p = ChildParams(L.gamma, L.expert_critic_lr, L.expert_actor_lr, L.expert_noise_child,
-                    L.selector_critic_lr, L.selector_actor_lr_child, L.uniform_mix,
-                    SIGNALS.index("td"), cfg.life.window)
+    p = ChildParams(
+        L.gamma,
+        L.expert_critic_lr,
+        L.expert_actor_lr,
+        L.expert_noise_child,
+        L.selector_critic_lr,
+        L.selector_actor_lr_child,
+        L.uniform_mix,
+        SIGNALS.index("td"),
+        cfg.life.window,
+    )
     return brain, carry, rec, p, rng.random(steps), rng.standard_normal((steps, 2))
 
 
 def time_kernel(world: World, steps: int, seed: int = 0) -> float:
     brain, carry, rec, p, u, z = _setup(world, steps, seed)
-    args = (world.geo, world.motion, brain.Wa, brain.Wc, brain.G, brain.Ws, brain.Vs, carry.pose,
-            carry.x_prev, carry.y_prev, carry.a_prev, carry.s_prev, carry.ints,
-            rec.picks, rec.td_sum, rec.r_sum, rec.rho_sum, p)
+    args = (
+        world.geo,
+        world.motion,
+        brain.Wa,
+        brain.Wc,
+        brain.G,
+        brain.Ws,
+        brain.Vs,
+        carry.pose,
+        carry.x_prev,
+        carry.y_prev,
+        carry.a_prev,
+        carry.s_prev,
+        carry.ints,
+        rec.picks,
+        rec.td_sum,
+        rec.r_sum,
+        rec.rho_sum,
+        p,
+    )
     kernel.childhood(*args, u[:1000], z[:1000], 0)  # compile or load, and warm the caches
     t = time.perf_counter()
     kernel.childhood(*args, u, z, 0)
@@ -64,8 +89,10 @@ def run(kernel_steps: int = 2_000_000, reference_steps: int = 5_000, repeats: in
         "kernel_runs_steps_per_s": [round(v) for v in runs],  # all runs: how noisy the hour is
         "reference_steps_per_s": round(r),
         "ratio": round(k / r, 1),
-        "workload": (f"childhood, {world.cfg.life.n_experts} experts, TD-CB-IM selector, "
-                     f"random reinforcers; kernel best of {repeats} x {kernel_steps} steps, "
-                     f"reference {reference_steps} steps; one core"),
+        "workload": (
+            f"childhood, {world.cfg.life.n_experts} experts, TD-CB-IM selector, "
+            f"random reinforcers; kernel best of {repeats} x {kernel_steps} steps, "
+            f"reference {reference_steps} steps; one core"
+        ),
         "machine": f"{platform.machine()} {platform.processor() or ''} ({os.cpu_count()} cpus)".strip(),
     }

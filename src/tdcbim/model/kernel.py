@@ -258,8 +258,9 @@ def _restart(pose, start, ints):
 
 
 @_loop
-def childhood(geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
-              picks, td_sum, r_sum, rho_sum, p, u, z, t0):
+def childhood(
+    geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints, picks, td_sum, r_sum, rho_sum, p, u, z, t0
+):
     """len(u) childhood steps (reference.childhood)."""
     gamma, lr_ec, lr_ea, sd, lr_sc, lr_sa, mix, signal, window = p
     x = np.empty(N_IN)
@@ -313,8 +314,9 @@ def childhood(geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, 
 
 
 @_loop
-def adulthood(geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
-              rewards, trials, picks, p, start, u, z, t0):
+def adulthood(
+    geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints, rewards, trials, picks, p, start, u, z, t0
+):
     """len(u) steps of one adult sub-task (reference.adulthood)."""
     gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window = p
     x = np.empty(N_IN)
@@ -357,8 +359,7 @@ def adulthood(geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints,
 
 
 @_loop
-def flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, picks,
-         p, start, z, t0):
+def flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, picks, p, start, z, t0):
     """len(z) steps of the flat learner on one sub-task (reference.flat)."""
     gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window = p
     x = np.empty(N_IN)

@@ -25,8 +25,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .files import write_text
-from .logs import LogError, read_messages
+from tdcbim.data.files import write_text
+from tdcbim.data.logs import LogError, read_messages
 
 N_TASKS = 6
 PERF = [f"perf_{k}" for k in range(1, N_TASKS + 1)]
@@ -54,10 +54,23 @@ def _evolution_rows(path: Path):
         fit = np.asarray(p["fitness"])
         best = int(np.argsort(-fit, kind="stable")[0])
         for i, f in enumerate(p["fitness"]):
-            rows.append([condition, run, p["generation"], i, f, *p["performance"][i], p["parent"][i],
-                         p["seeds"][i][0], i == best])
-    elites = [[condition, run, r, s, f, *perf]
-              for r, (s, f, perf) in enumerate(zip(reeval["seeds"], reeval["fitness"], reeval["performance"]))]
+            rows.append(
+                [
+                    condition,
+                    run,
+                    p["generation"],
+                    i,
+                    f,
+                    *p["performance"][i],
+                    p["parent"][i],
+                    p["seeds"][i][0],
+                    i == best,
+                ]
+            )
+    elites = [
+        [condition, run, r, s, f, *perf]
+        for r, (s, f, perf) in enumerate(zip(reeval["seeds"], reeval["fitness"], reeval["performance"]))
+    ]
     return rows, elites
 
 
@@ -69,9 +82,11 @@ def evolution_tables(paths: list[str | Path]) -> tuple[pd.DataFrame, pd.DataFram
         rows += r
         elites += e
     evo = pd.DataFrame(rows, columns=EVOLUTION_COLUMNS).sort_values(
-        ["condition", "run", "generation", "individual"], kind="stable", ignore_index=True)
+        ["condition", "run", "generation", "individual"], kind="stable", ignore_index=True
+    )
     eli = pd.DataFrame(elites, columns=ELITE_COLUMNS).sort_values(
-        ["condition", "run", "rep"], kind="stable", ignore_index=True)
+        ["condition", "run", "rep"], kind="stable", ignore_index=True
+    )
     return _unique(evo, EVOLUTION_COLUMNS[:4]), eli
 
 
@@ -92,8 +107,9 @@ def learning_table(paths) -> pd.DataFrame:
     rows = []
     for _, p in _payloads(paths, "/learning/curve", "learning-test"):
         for w, (r, n, perf) in enumerate(zip(p["rewards"], p["trials"], p["performance"])):
-            rows.append([p["condition"], p["run"], p["test"], p["task"], w,
-                         min((w + 1) * p["window"], p["steps"]), r, n, perf])
+            rows.append(
+                [p["condition"], p["run"], p["test"], p["task"], w, min((w + 1) * p["window"], p["steps"]), r, n, perf]
+            )
     df = pd.DataFrame(rows, columns=LEARNING_COLUMNS)
     return _unique(df.sort_values(LEARNING_COLUMNS[:5], kind="stable", ignore_index=True), LEARNING_COLUMNS[:5])
 
@@ -132,8 +148,7 @@ def traces_table(paths) -> pd.DataFrame:
 def _unique(df: pd.DataFrame, key: list[str]) -> pd.DataFrame:
     dup = df.duplicated(key)
     if dup.any():
-        raise LogError(f"two logs hold the same rows ({dict(df.loc[dup.idxmax(), key])}); "
-                       "each must come from one log")
+        raise LogError(f"two logs hold the same rows ({dict(df.loc[dup.idxmax(), key])}); each must come from one log")
     return df
 
 

@@ -14,11 +14,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .files import atomic_path
-from .stats import ORDER, best_curves
+from tdcbim.analysis.stats import ORDER, best_curves
+from tdcbim.data.files import atomic_path
 
-LABELS = {"reinforcers": "evolved reinforcers", "experts": "evolved experts",
-          "experts_selector": "evolved experts + selector"}
+LABELS = {
+    "reinforcers": "evolved reinforcers",
+    "experts": "evolved experts",
+    "experts_selector": "evolved experts + selector",
+}
 STYLES = {"reinforcers": ("black", "-"), "experts": ("0.35", "--"), "experts_selector": ("0.6", ":")}
 
 
@@ -28,8 +31,15 @@ def _pyplot():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    plt.rcParams.update({"font.size": 9, "axes.spines.top": False, "axes.spines.right": False,
-                         "svg.hashsalt": "tdcbim", "pdf.compression": 6})
+    plt.rcParams.update(
+        {
+            "font.size": 9,
+            "axes.spines.top": False,
+            "axes.spines.right": False,
+            "svg.hashsalt": "tdcbim",
+            "pdf.compression": 6,
+        }
+    )
     return plt
 
 
@@ -37,8 +47,10 @@ def save(fig, stem: str | Path) -> list[Path]:
     """`stem`.png and `stem`.pdf, without creation dates."""
     stem = Path(stem)
     paths = []
-    for ext, meta in ((".png", {"Software": None}), (".pdf", {"CreationDate": None, "Creator": None,
-                                                               "Producer": None})):
+    for ext, meta in (
+        (".png", {"Software": None}),
+        (".pdf", {"CreationDate": None, "Creator": None, "Producer": None}),
+    ):
         path = stem.with_suffix(ext)
         with atomic_path(path) as tmp:
             fig.savefig(tmp, format=ext[1:], dpi=200, metadata=meta, bbox_inches="tight")
@@ -71,17 +83,24 @@ def fig3a(evo: pd.DataFrame, stem: str | Path, scale: str = "") -> list[Path]:
     return paths
 
 
-LEARNER_LABELS = {"reinforcers": "evolved reinforcers (childhood, then adult)",
-                  "experts": "evolved experts + learning selector",
-                  "flat": "flat learner (rates matched)", "flat_tuned": "flat learner (tuned rates)"}
-LEARNER_STYLES = {"reinforcers": ("black", "-"), "experts": ("0.4", "--"), "flat": ("tab:red", ":"),
-                  "flat_tuned": ("tab:orange", "-.")}
+LEARNER_LABELS = {
+    "reinforcers": "evolved reinforcers (childhood, then adult)",
+    "experts": "evolved experts + learning selector",
+    "flat": "flat learner (rates matched)",
+    "flat_tuned": "flat learner (tuned rates)",
+}
+LEARNER_STYLES = {
+    "reinforcers": ("black", "-"),
+    "experts": ("0.4", "--"),
+    "flat": ("tab:red", ":"),
+    "flat_tuned": ("tab:orange", "-."),
+}
 
 
 def fig3b(learning: pd.DataFrame, stem: str | Path, scale: str = "") -> list[Path]:
     """Mean normalised performance (over the 6 sub-tasks) vs adult learning steps, with a
     band of +/- sd over learning tests."""
-    from .stats import learning_units
+    from tdcbim.analysis.stats import learning_units
 
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(4.6, 3.2))
@@ -105,14 +124,24 @@ def fig3b(learning: pd.DataFrame, stem: str | Path, scale: str = "") -> list[Pat
     return paths
 
 
-PANELS = {"childhood_start": "(a) start of childhood", "childhood_end": "(b) end of childhood",
-          **{f"task_{k}": f"({'cdefgh'[k - 1]}) sub-task {k}" for k in range(1, 7)}}
+PANELS = {
+    "childhood_start": "(a) start of childhood",
+    "childhood_end": "(b) end of childhood",
+    **{f"task_{k}": f"({'cdefgh'[k - 1]}) sub-task {k}" for k in range(1, 7)},
+}
 MARKERS = ("o", "s", "^", "D", "v", "P")
 TRACK = {1: "#d62728", 2: "#2ca02c", 3: "#1f5fd6"}
 
 
-def fig4(traces: pd.DataFrame, floor, tasks, stem: str | Path, mark_every: int = 10,
-         line_width: float = 0.035, side: float = 1.0) -> list[Path]:
+def fig4(
+    traces: pd.DataFrame,
+    floor,
+    tasks,
+    stem: str | Path,
+    mark_every: int = 10,
+    line_width: float = 0.035,
+    side: float = 1.0,
+) -> list[Path]:
     """Eight panels: each traced path on the drawn arena, the selected expert marked every
     `mark_every` steps with one marker style per expert; adult panels show the start
     (triangle) and the target (circle)."""
@@ -121,8 +150,7 @@ def fig4(traces: pd.DataFrame, floor, tasks, stem: str | Path, mark_every: int =
     lw_pt = line_width / side * 5.4 / 2 * 72 * 0.9  # track width in points, roughly to scale
     for ax, (seg, title) in zip(axes.ravel(), PANELS.items()):
         for a, b, colour in floor.segments():
-            ax.plot([a[0], b[0]], [a[1], b[1]], color=TRACK[colour], lw=lw_pt, alpha=0.35,
-                    solid_capstyle="round")
+            ax.plot([a[0], b[0]], [a[1], b[1]], color=TRACK[colour], lw=lw_pt, alpha=0.35, solid_capstyle="round")
         d = traces[traces.segment == seg]
         if len(d):
             x, y = d.x.to_numpy(), d.y.to_numpy()
@@ -132,12 +160,22 @@ def fig4(traces: pd.DataFrame, floor, tasks, stem: str | Path, mark_every: int =
             m = d.iloc[::mark_every]
             for e in sorted(set(d.expert)):
                 pts = m[m.expert == e]
-                ax.scatter(pts.x, pts.y, s=9, marker=MARKERS[e % len(MARKERS)], facecolor="white",
-                           edgecolor="black", lw=0.6, label=f"expert {e + 1}", zorder=3)
+                ax.scatter(
+                    pts.x,
+                    pts.y,
+                    s=9,
+                    marker=MARKERS[e % len(MARKERS)],
+                    facecolor="white",
+                    edgecolor="black",
+                    lw=0.6,
+                    label=f"expert {e + 1}",
+                    zorder=3,
+                )
         if seg.startswith("task_"):
             t = tasks[int(seg[-1]) - 1]
-            ax.scatter([t.start[0]], [t.start[1]], marker=(3, 0, np.degrees(t.start[2]) - 90), s=60,
-                       color="black", zorder=4)
+            ax.scatter(
+                [t.start[0]], [t.start[1]], marker=(3, 0, np.degrees(t.start[2]) - 90), s=60, color="black", zorder=4
+            )
             ax.add_patch(plt.Circle(t.target, 0.04, fill=False, lw=1.2, color="black", zorder=4))
         ax.set_title(title, fontsize=8)
         ax.set_xlim(0, side)

@@ -41,7 +41,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .config import ArenaConfig
+from tdcbim.config import ArenaConfig
 
 BLACK, RED, GREEN, BLUE = 0, 1, 2, 3
 COLOUR_NAMES = ("black", "red", "green", "blue")
@@ -78,7 +78,7 @@ class Floor:
     def Q(self, k):  # outer end of spoke k
         return _polar(self.centre, 2 * self.cfg.hex_side, 30 + 60 * (k % 6))
 
-    def O(self, j, m):
+    def O(self, j, m):  # noqa: E743 (P, Q, O: inner vertex, spoke end, outer vertex)
         """Outer vertex m (0 or 1, counter-clockwise) of outer hexagon j."""
         s = self.cfg.hex_side
         hc = _polar(self.centre, s * math.sqrt(3), 60 * (j % 6))

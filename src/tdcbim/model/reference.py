@@ -17,14 +17,24 @@ import math
 
 import numpy as np
 
-from . import actor_critic as ac
-from . import selector as sel
-from .body import Body, dominant_colour
-from .brain import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRecord
+from tdcbim.model import actor_critic as ac
+from tdcbim.model import selector as sel
+from tdcbim.model.body import Body, dominant_colour
+from tdcbim.model.state import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRecord
 
 
-def childhood(body: Body, floor, brain: Brain, carry: Carry, rec: ChildRecord,
-              p: ChildParams, u: np.ndarray, z: np.ndarray, t0: int, trace=None) -> None:
+def childhood(
+    body: Body,
+    floor,
+    brain: Brain,
+    carry: Carry,
+    rec: ChildRecord,
+    p: ChildParams,
+    u: np.ndarray,
+    z: np.ndarray,
+    t0: int,
+    trace=None,
+) -> None:
     """len(u) childhood steps from global step t0; updates brain, carry and rec in place.
 
     `trace`, if given, is called once a step as trace(t, pose, k, prob, x, td_e, td, rho)
@@ -62,9 +72,19 @@ def childhood(body: Body, floor, brain: Brain, carry: Carry, rec: ChildRecord,
         carry.ints[0], carry.ints[1] = k, 1
 
 
-def adulthood(body: Body, floor, brain: Brain, carry: Carry, rec: AdultRecord,
-              p: AdultParams, start: np.ndarray, u: np.ndarray, z: np.ndarray, t0: int,
-              trace=None) -> None:
+def adulthood(
+    body: Body,
+    floor,
+    brain: Brain,
+    carry: Carry,
+    rec: AdultRecord,
+    p: AdultParams,
+    start: np.ndarray,
+    u: np.ndarray,
+    z: np.ndarray,
+    t0: int,
+    trace=None,
+) -> None:
     """len(u) steps of one adult sub-task: frozen experts, selector learning from eq. 2.
 
     With p.lr_a = p.lr_c = 0 the selector does not learn (the evolved-selector condition).
@@ -102,8 +122,18 @@ def adulthood(body: Body, floor, brain: Brain, carry: Carry, rec: AdultRecord,
         carry.ints[2] += 1
 
 
-def flat(body: Body, floor, Wa: np.ndarray, Wc: np.ndarray, carry: Carry, rec: AdultRecord,
-         p: AdultParams, start: np.ndarray, z: np.ndarray, t0: int) -> None:
+def flat(
+    body: Body,
+    floor,
+    Wa: np.ndarray,
+    Wc: np.ndarray,
+    carry: Carry,
+    rec: AdultRecord,
+    p: AdultParams,
+    start: np.ndarray,
+    z: np.ndarray,
+    t0: int,
+) -> None:
     """len(z) steps of the flat learner: one actor-critic learning a sub-task (eqs. 1, 2)."""
     per_cell = body.camera.samples**2
     for i in range(len(z)):

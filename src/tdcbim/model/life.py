@@ -28,13 +28,13 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import kernel, reference
-from .arena import Floor, SubTask, rasterise
-from .body import N_INPUTS, Body
-from .brain import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRecord, Geometry, Motion
-from .config import Config
-from .oracle import reward_rates
-from .selector import SIGNALS
+from tdcbim.config import Config
+from tdcbim.model import kernel, reference
+from tdcbim.model.arena import Floor, SubTask, rasterise
+from tdcbim.model.body import N_INPUTS, Body
+from tdcbim.model.oracle import reward_rates
+from tdcbim.model.selector import SIGNALS
+from tdcbim.model.state import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRecord, Geometry, Motion
 
 CONDITIONS = ("reinforcers", "experts", "experts_selector", "flat")
 BLOCK = 1 << 16  # steps of random numbers drawn at a time
@@ -54,7 +54,7 @@ class World:
 
     @staticmethod
     @lru_cache(maxsize=8)
-    def build(cfg: Config) -> "World":
+    def build(cfg: Config) -> World:
         body = Body(cfg.arena, cfg.robot, cfg.camera)
         fwd, left, cell = body.sample_points()
         floor = rasterise(cfg.arena)
@@ -62,19 +62,18 @@ class World:
         reach = float(np.max(np.hypot(fwd, left)))  # farthest sample from the robot centre (m)
         pad = int(np.ceil(max(0.0, reach - cfg.arena.wall_margin) * scale)) + 2
         padded = np.pad(floor, pad).ravel()
-        geo = Geometry(floor, scale, fwd, left, cell, cfg.camera.samples**2, padded, pad,
-                       floor.shape[0] + 2 * pad)
+        geo = Geometry(floor, scale, fwd, left, cell, cfg.camera.samples**2, padded, pad, floor.shape[0] + 2 * pad)
         m = cfg.arena.wall_margin
-        motion = Motion(cfg.robot.max_translation, cfg.robot.speed_floor, body.max_rotation,
-                        m, cfg.arena.side - m)
+        motion = Motion(cfg.robot.max_translation, cfg.robot.speed_floor, body.max_rotation, m, cfg.arena.side - m)
         tasks = Floor(cfg.arena).subtasks()
         return World(cfg, body, geo, motion, tasks, reward_rates(cfg))
 
 
 def genome_size(condition: str, n_experts: int) -> int:
     E, n = n_experts, N_INPUTS
-    return {"reinforcers": E * n, "experts": E * 2 * n,
-            "experts_selector": E * 2 * n + N_TASKS * E * n, "flat": 0}[condition]
+    return {"reinforcers": E * n, "experts": E * 2 * n, "experts_selector": E * 2 * n + N_TASKS * E * n, "flat": 0}[
+        condition
+    ]
 
 
 @dataclass
@@ -88,8 +87,12 @@ class LifeResult:
     brain: Brain | None = field(default=None, repr=False)  # weights at the end of childhood
 
     def to_json(self) -> dict:
-        return {"condition": self.condition, "seed": self.seed, "fitness": self.fitness,
-                "performance": [float(v) for v in self.performance]}
+        return {
+            "condition": self.condition,
+            "seed": self.seed,
+            "fitness": self.fitness,
+            "performance": [float(v) for v in self.performance],
+        }
 
 
 def _blocks(rng: np.random.Generator, n: int):
@@ -112,8 +115,9 @@ def n_windows(steps: int, window: int) -> int:
     return max(1, math.ceil(steps / window))
 
 
-def run_childhood(world: World, brain: Brain, rng: np.random.Generator, steps: int,
-                  pose=None, trace=None) -> tuple[ChildRecord, Carry]:
+def run_childhood(
+    world: World, brain: Brain, rng: np.random.Generator, steps: int, pose=None, trace=None
+) -> tuple[ChildRecord, Carry]:
     """A childhood of `steps` steps from a random pose (in place on brain).
 
     `trace` = (spans, callback): the steps in the spans ((lo, hi) pairs) run in the
@@ -126,32 +130,69 @@ def run_childhood(world: World, brain: Brain, rng: np.random.Generator, steps: i
         pose = (rng.uniform(lo, hi), rng.uniform(lo, hi), rng.uniform(-math.pi, math.pi))
     carry = Carry.start(pose, brain.n_experts)
     rec = ChildRecord.empty(n_windows(steps, life.window), brain.n_experts)
-    p = ChildParams(L.gamma, L.expert_critic_lr, L.expert_actor_lr, L.expert_noise_child,
-                    L.selector_critic_lr, L.selector_actor_lr_child, L.uniform_mix,
-                    SIGNALS.index(life.childhood_signal), life.window)
+    p = ChildParams(
+        L.gamma,
+        L.expert_critic_lr,
+        L.expert_actor_lr,
+        L.expert_noise_child,
+        L.selector_critic_lr,
+        L.selector_actor_lr_child,
+        L.uniform_mix,
+        SIGNALS.index(life.childhood_signal),
+        life.window,
+    )
     spans, callback = trace or ((), None)
     for t0, u, z in _blocks(rng, steps):
         for a, b, traced in _pieces(t0, len(u), spans):
             if traced:
-                reference.childhood(world.body, world.geo.floor, brain, carry, rec, p, u[a:b], z[a:b],
-                                    t0 + a, trace=callback)
+                reference.childhood(
+                    world.body, world.geo.floor, brain, carry, rec, p, u[a:b], z[a:b], t0 + a, trace=callback
+                )
                 continue
-            kernel.childhood(world.geo, world.motion, brain.Wa, brain.Wc, brain.G, brain.Ws, brain.Vs,
-                             carry.pose, carry.x_prev, carry.y_prev, carry.a_prev, carry.s_prev,
-                             carry.ints, rec.picks, rec.td_sum, rec.r_sum, rec.rho_sum, p, u[a:b], z[a:b],
-                             t0 + a)
+            kernel.childhood(
+                world.geo,
+                world.motion,
+                brain.Wa,
+                brain.Wc,
+                brain.G,
+                brain.Ws,
+                brain.Vs,
+                carry.pose,
+                carry.x_prev,
+                carry.y_prev,
+                carry.a_prev,
+                carry.s_prev,
+                carry.ints,
+                rec.picks,
+                rec.td_sum,
+                rec.r_sum,
+                rec.rho_sum,
+                p,
+                u[a:b],
+                z[a:b],
+                t0 + a,
+            )
     return rec, carry
 
 
 def adult_params(world: World, k: int, lr_c: float, lr_a: float, sd: float) -> AdultParams:
     cfg = world.cfg
     tx, ty = world.tasks[k].target
-    return AdultParams(cfg.learning.gamma, lr_c, lr_a, sd, tx, ty, cfg.arena.target_radius,
-                       cfg.life.trial_timeout, cfg.life.window)
+    return AdultParams(
+        cfg.learning.gamma, lr_c, lr_a, sd, tx, ty, cfg.arena.target_radius, cfg.life.trial_timeout, cfg.life.window
+    )
 
 
-def run_subtask(world: World, brain: Brain, k: int, rng: np.random.Generator, steps: int,
-                learn: bool = True, selector: np.ndarray | None = None, trace=None) -> AdultRecord:
+def run_subtask(
+    world: World,
+    brain: Brain,
+    k: int,
+    rng: np.random.Generator,
+    steps: int,
+    learn: bool = True,
+    selector: np.ndarray | None = None,
+    trace=None,
+) -> AdultRecord:
     """Adult sub-task k with frozen experts. The selector restarts from random weights
     and learns (eq. 2), or, given `selector` weights, acts without learning.
     `trace`: as for run_childhood."""
@@ -171,12 +212,41 @@ def run_subtask(world: World, brain: Brain, k: int, rng: np.random.Generator, st
     for t0, u, z in _blocks(rng, steps):
         for a, b, traced in _pieces(t0, len(u), spans):
             if traced:
-                reference.adulthood(world.body, world.geo.floor, adult_brain, carry, rec, p, start,
-                                    u[a:b], z[a:b], t0 + a, trace=callback)
+                reference.adulthood(
+                    world.body,
+                    world.geo.floor,
+                    adult_brain,
+                    carry,
+                    rec,
+                    p,
+                    start,
+                    u[a:b],
+                    z[a:b],
+                    t0 + a,
+                    trace=callback,
+                )
                 continue
-            kernel.adulthood(world.geo, world.motion, brain.Wa, Ws, Vs, carry.pose, carry.x_prev,
-                             carry.y_prev, carry.a_prev, carry.s_prev, carry.ints,
-                             rec.rewards, rec.trials, rec.picks, p, start, u[a:b], z[a:b], t0 + a)
+            kernel.adulthood(
+                world.geo,
+                world.motion,
+                brain.Wa,
+                Ws,
+                Vs,
+                carry.pose,
+                carry.x_prev,
+                carry.y_prev,
+                carry.a_prev,
+                carry.s_prev,
+                carry.ints,
+                rec.rewards,
+                rec.trials,
+                rec.picks,
+                p,
+                start,
+                u[a:b],
+                z[a:b],
+                t0 + a,
+            )
     return rec
 
 
@@ -192,8 +262,24 @@ def run_flat(world: World, k: int, rng: np.random.Generator, steps: int) -> Adul
     carry = Carry.start(start, 1)
     rec = AdultRecord.empty(n_windows(steps, cfg.life.window), 1)
     for t0, _, z in _blocks(rng, steps):
-        kernel.flat(world.geo, world.motion, Wa, Wc, carry.pose, carry.x_prev, carry.y_prev,
-                    carry.a_prev, carry.ints, rec.rewards, rec.trials, rec.picks, p, start, z, t0)
+        kernel.flat(
+            world.geo,
+            world.motion,
+            Wa,
+            Wc,
+            carry.pose,
+            carry.x_prev,
+            carry.y_prev,
+            carry.a_prev,
+            carry.ints,
+            rec.rewards,
+            rec.trials,
+            rec.picks,
+            p,
+            start,
+            z,
+            t0,
+        )
     return rec
 
 
@@ -202,8 +288,9 @@ def random_genome(condition: str, cfg: Config, rng: np.random.Generator) -> np.n
     return rng.uniform(-1.0, 1.0, genome_size(condition, cfg.life.n_experts))
 
 
-def live(condition: str, genome: np.ndarray | None, seed: int, cfg: Config,
-         trace_child=None, trace_task=None) -> LifeResult:
+def live(
+    condition: str, genome: np.ndarray | None, seed: int, cfg: Config, trace_child=None, trace_task=None
+) -> LifeResult:
     """One whole life of `condition` with `genome`, from `seed`; returns its fitness.
 
     Tracing (traces.py): trace_child = (spans, callback) for the childhood, trace_task =
@@ -214,8 +301,7 @@ def live(condition: str, genome: np.ndarray | None, seed: int, cfg: Config,
     E = cfg.life.n_experts
     genome = np.zeros(0) if genome is None else np.asarray(genome, dtype=np.float64)
     if genome.shape != (genome_size(condition, E),):
-        raise ValueError(f"a {condition} genome has {genome_size(condition, E)} genes, "
-                         f"got shape {genome.shape}")
+        raise ValueError(f"a {condition} genome has {genome_size(condition, E)} genes, got shape {genome.shape}")
     s_init, s_child, *s_tasks = np.random.SeedSequence(seed).spawn(2 + N_TASKS)
     brain = Brain.random(E, cfg.learning.init_weight, np.random.default_rng(s_init))
     n_actor = E * 2 * N_INPUTS
@@ -223,8 +309,9 @@ def live(condition: str, genome: np.ndarray | None, seed: int, cfg: Config,
     selectors = [None] * N_TASKS
     if condition == "reinforcers":
         brain.G[:] = genome.reshape(E, N_INPUTS)
-        child, _ = run_childhood(world, brain, np.random.default_rng(s_child), cfg.life.childhood_steps,
-                                 trace=trace_child)
+        child, _ = run_childhood(
+            world, brain, np.random.default_rng(s_child), cfg.life.childhood_steps, trace=trace_child
+        )
     elif condition in ("experts", "experts_selector"):
         brain.Wa[:] = genome[:n_actor].reshape(E, 2, N_INPUTS)
         if condition == "experts_selector":
@@ -237,7 +324,17 @@ def live(condition: str, genome: np.ndarray | None, seed: int, cfg: Config,
             adult.append(run_flat(world, k, rng, steps))
         else:
             learn = condition != "experts_selector"
-            adult.append(run_subtask(world, brain, k, rng, steps, learn=learn, selector=selectors[k],
-                                     trace=trace_task(k) if trace_task else None))
+            adult.append(
+                run_subtask(
+                    world,
+                    brain,
+                    k,
+                    rng,
+                    steps,
+                    learn=learn,
+                    selector=selectors[k],
+                    trace=trace_task(k) if trace_task else None,
+                )
+            )
     perf = np.array([rec.rewards.sum() / (world.rates[k] * steps) for k, rec in enumerate(adult)])
     return LifeResult(condition, seed, float(perf.mean()), perf, child, adult, brain)

@@ -22,12 +22,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from .actor_critic import reinforcer_reward
-from .body import dominant_colour
-from .config import Config
-from .evolution import life_seed
-from .learning import learning_config
-from .life import World, live
+from tdcbim.config import Config
+from tdcbim.experiments.evolution import life_seed
+from tdcbim.experiments.learning_tests import learning_config
+from tdcbim.model.actor_critic import reinforcer_reward
+from tdcbim.model.body import dominant_colour
+from tdcbim.model.life import World, live
 
 SEGMENTS = ("childhood_start", "childhood_end", *(f"task_{k}" for k in range(1, 7)))
 FIELDS = ("t", "x", "y", "heading", "expert", "floor", "view", "td_expert", "td_selector", "reward")
@@ -39,7 +39,7 @@ class Tracer:
 
     def __init__(self, world: World, G: np.ndarray):
         self.world, self.G = world, G
-        self.per_cell = world.cfg.camera.samples ** 2
+        self.per_cell = world.cfg.camera.samples**2
         self.rows: list[tuple] = []
         self.prob: list[np.ndarray] = []
         self.reinforcer: list[np.ndarray] = []
@@ -55,8 +55,10 @@ class Tracer:
 
     def arrays(self) -> dict[str, np.ndarray]:
         cols = list(zip(*self.rows)) if self.rows else [[] for _ in FIELDS]
-        out = {name: np.array(col, dtype=np.int64 if name in ("t", "expert", "floor", "view") else float)
-               for name, col in zip(FIELDS, cols)}
+        out = {
+            name: np.array(col, dtype=np.int64 if name in ("t", "expert", "floor", "view") else float)
+            for name, col in zip(FIELDS, cols)
+        }
         out["prob"] = np.array(self.prob)
         out["reinforcer"] = np.array(self.reinforcer)
         return out
@@ -78,7 +80,12 @@ def trace_life(cfg: Config, genome: np.ndarray, run: int) -> dict[str, dict[str,
     def child_trace(t, *rest):
         tracers["childhood_start" if t < n else "childhood_end"](t, *rest)
 
-    live("reinforcers", genome, trace_seed(cfg, run), lcfg,
-         trace_child=([(0, n), (C - n, C)], child_trace),
-         trace_task=lambda k: ([(S - m, S)], tracers[f"task_{k + 1}"]))
+    live(
+        "reinforcers",
+        genome,
+        trace_seed(cfg, run),
+        lcfg,
+        trace_child=([(0, n), (C - n, C)], child_trace),
+        trace_task=lambda k: ([(S - m, S)], tracers[f"task_{k + 1}"]),
+    )
     return {name: tr.arrays() for name, tr in tracers.items()}

@@ -11,7 +11,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .body import N_INPUTS
+from tdcbim.model.body import N_INPUTS
 
 N_COLOURS = 4  # black, red, green, blue: the colour that dominates the view
 
@@ -31,7 +31,7 @@ class Brain:
         return self.Wa.shape[0]
 
     @classmethod
-    def random(cls, n_experts: int, w: float, rng: np.random.Generator) -> "Brain":
+    def random(cls, n_experts: int, w: float, rng: np.random.Generator) -> Brain:
         """Learners from U[-w, w]; reinforcers zero until a genome sets them."""
         E, n = n_experts, N_INPUTS
         return cls(
@@ -42,7 +42,7 @@ class Brain:
             Vs=rng.uniform(-w, w, n),
         )
 
-    def copy(self) -> "Brain":
+    def copy(self) -> Brain:
         return Brain(*(a.copy() for a in (self.Wa, self.Wc, self.G, self.Ws, self.Vs)))
 
 
@@ -58,7 +58,7 @@ class Carry:
     ints: np.ndarray  # (3,) int64: picked expert at t - 1, has a t - 1 (0/1), steps in trial
 
     @classmethod
-    def start(cls, pose, n_experts: int) -> "Carry":
+    def start(cls, pose, n_experts: int) -> Carry:
         return cls(
             pose=np.asarray(pose, dtype=np.float64).copy(),
             x_prev=np.zeros(N_INPUTS),
@@ -68,7 +68,7 @@ class Carry:
             ints=np.zeros(3, dtype=np.int64),
         )
 
-    def copy(self) -> "Carry":
+    def copy(self) -> Carry:
         return Carry(*(a.copy() for a in (self.pose, self.x_prev, self.y_prev, self.a_prev, self.s_prev, self.ints)))
 
 
@@ -82,10 +82,11 @@ class ChildRecord:
     rho_sum: np.ndarray  # (W,) sum of the selector's reward (eq. 3)
 
     @classmethod
-    def empty(cls, n_windows: int, n_experts: int) -> "ChildRecord":
+    def empty(cls, n_windows: int, n_experts: int) -> ChildRecord:
         E = n_experts
-        return cls(np.zeros((n_windows, N_COLOURS, E)), np.zeros((n_windows, E)),
-                   np.zeros((n_windows, E)), np.zeros(n_windows))
+        return cls(
+            np.zeros((n_windows, N_COLOURS, E)), np.zeros((n_windows, E)), np.zeros((n_windows, E)), np.zeros(n_windows)
+        )
 
 
 @dataclass
@@ -97,7 +98,7 @@ class AdultRecord:
     picks: np.ndarray  # (W, 4, E)
 
     @classmethod
-    def empty(cls, n_windows: int, n_experts: int) -> "AdultRecord":
+    def empty(cls, n_windows: int, n_experts: int) -> AdultRecord:
         return cls(np.zeros(n_windows), np.zeros(n_windows), np.zeros((n_windows, N_COLOURS, n_experts)))
 
 

@@ -21,9 +21,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from .arena import Floor, SubTask, rasterise
-from .body import COLS, Body
-from .config import Config
+from tdcbim.config import Config
+from tdcbim.model.arena import Floor, SubTask, rasterise
+from tdcbim.model.body import COLS, Body
 
 CODE = {"R": 1, "G": 2, "B": 3}
 

@@ -27,14 +27,14 @@ from typing import TextIO
 import numpy as np
 import yaml
 
-from . import evolution as ga
-from .config import Config
-from .files import write_text
-from .logs import SECOND, Message, provenance, read_metadata, write_log
+from tdcbim.config import Config
+from tdcbim.data.files import write_text
+from tdcbim.data.logs import SECOND, Message, provenance, read_metadata, write_log
+from tdcbim.experiments import evolution as ga
 
 
 def _fingerprint(cfg: Config, **job) -> str:
-    from . import __version__
+    from tdcbim import __version__
 
     text = json.dumps({"config": cfg.stage_dict(job["kind"]), "job": job, "tdcbim": __version__}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()
@@ -67,12 +67,10 @@ class Progress:
         elapsed = time.perf_counter() - self.t0
         per = elapsed / self.done_here
         speed = steps * self.done_here / elapsed if elapsed > 0 else float("nan")
-        self.say(f"{n}/{self.total}  {text}  {speed / 1e6:.2f} M steps/s  "
-                 f"ETA {_duration(per * (self.total - n))}")
+        self.say(f"{n}/{self.total}  {text}  {speed / 1e6:.2f} M steps/s  ETA {_duration(per * (self.total - n))}")
 
 
-def evolve(cfg: Config, condition: str, run: int, out: str | Path,
-           progress: TextIO | None = sys.stderr) -> Path:
+def evolve(cfg: Config, condition: str, run: int, out: str | Path, progress: TextIO | None = sys.stderr) -> Path:
     """One GA run of `condition`; writes the MCAP log `out` and returns its path."""
     if condition not in ga.EVOLVED:
         raise ValueError(f"unknown condition {condition!r} (allowed: {', '.join(ga.EVOLVED)})")
@@ -84,9 +82,14 @@ def evolve(cfg: Config, condition: str, run: int, out: str | Path,
 
     state = _load_checkpoint(ckpt, fingerprint, bar)
     if state is None:
-        state = {"fingerprint": fingerprint, "generation": 0, "messages": [],
-                 "population": ga.first_generation(cfg, condition, run).tolist(),
-                 "parent": [-1] * ev.population, "fitness": None}
+        state = {
+            "fingerprint": fingerprint,
+            "generation": 0,
+            "messages": [],
+            "population": ga.first_generation(cfg, condition, run).tolist(),
+            "parent": [-1] * ev.population,
+            "fitness": None,
+        }
     else:
         bar.say(f"resuming after generation {state['generation']}/{ev.generations} from {ckpt}")
 
@@ -99,13 +102,29 @@ def evolve(cfg: Config, condition: str, run: int, out: str | Path,
         fitness = np.array([e.fitness for e in evals])
         best = int(ga.rank(fitness)[0])
         state["messages"] += [
-            {"topic": "/evolution/generation", "log_time": g * SECOND, "payload": {
-                "condition": condition, "run": run, "generation": g, "fitness": fitness.tolist(),
-                "performance": [e.performance.tolist() for e in evals],
-                "seeds": [list(e.seeds) for e in evals], "parent": list(state["parent"])}},
-            {"topic": "/evolution/best", "log_time": g * SECOND, "payload": {
-                "generation": g, "individual": best, "fitness": float(fitness[best]),
-                "genome": population[best].tolist()}},
+            {
+                "topic": "/evolution/generation",
+                "log_time": g * SECOND,
+                "payload": {
+                    "condition": condition,
+                    "run": run,
+                    "generation": g,
+                    "fitness": fitness.tolist(),
+                    "performance": [e.performance.tolist() for e in evals],
+                    "seeds": [list(e.seeds) for e in evals],
+                    "parent": list(state["parent"]),
+                },
+            },
+            {
+                "topic": "/evolution/best",
+                "log_time": g * SECOND,
+                "payload": {
+                    "generation": g,
+                    "individual": best,
+                    "fitness": float(fitness[best]),
+                    "genome": population[best].tolist(),
+                },
+            },
         ]
         if g + 1 < ev.generations:
             children, parent = ga.next_generation(cfg, condition, run, g, population, fitness)
@@ -120,16 +139,28 @@ def evolve(cfg: Config, condition: str, run: int, out: str | Path,
     seeds = ga.reevaluation_seeds(cfg, condition, run)
     bar.say(f"re-evaluating the final elite (individual {elite}) on {len(seeds)} fresh seeds")
     lives = [ga.evaluate(cfg, condition, population[elite], [s]) for s in seeds]
-    state["messages"].append({"topic": "/evolution/reevaluation", "log_time": ev.generations * SECOND, "payload": {
-        "generation": ev.generations - 1, "individual": elite, "fitness": [e.fitness for e in lives],
-        "performance": [e.performance.tolist() for e in lives], "seeds": seeds,
-        "genome": population[elite].tolist()}})
+    state["messages"].append(
+        {
+            "topic": "/evolution/reevaluation",
+            "log_time": ev.generations * SECOND,
+            "payload": {
+                "generation": ev.generations - 1,
+                "individual": elite,
+                "fitness": [e.fitness for e in lives],
+                "performance": [e.performance.tolist() for e in lives],
+                "seeds": seeds,
+                "genome": population[elite].tolist(),
+            },
+        }
+    )
 
     _write(out, state["messages"], cfg, kind="evolve", condition=condition, run=str(run))
     ckpt.unlink(missing_ok=True)
     fits = [e.fitness for e in lives]
-    bar.say(f"done: re-evaluated elite {np.mean(fits):.3f} +/- {np.std(fits):.3f}; "
-            f"{_duration(time.perf_counter() - bar.t0)} in this process; wrote {out}")
+    bar.say(
+        f"done: re-evaluated elite {np.mean(fits):.3f} +/- {np.std(fits):.3f}; "
+        f"{_duration(time.perf_counter() - bar.t0)} in this process; wrote {out}"
+    )
     return out
 
 
@@ -157,30 +188,39 @@ def _write(out: Path, messages: list[dict], cfg: Config, **meta: str) -> None:
 
 def elite(log: str | Path) -> tuple[np.ndarray, float]:
     """The final elite's genome of an evolution log and its mean re-evaluated fitness."""
-    from .logs import LogError, read_messages
+    from tdcbim.data.logs import LogError, read_messages
 
     for m in read_messages(log, ["/evolution/reevaluation"]):
         return np.array(m.payload["genome"], dtype=np.float64), float(np.mean(m.payload["fitness"]))
     raise LogError(f"{log}: incomplete evolution log (no /evolution/reevaluation message)")
 
 
-def learn(cfg: Config, condition: str, run: int, out: str | Path, evolution_log: str | Path | None = None,
-          progress: TextIO | None = sys.stderr) -> Path:
+def learn(
+    cfg: Config,
+    condition: str,
+    run: int,
+    out: str | Path,
+    evolution_log: str | Path | None = None,
+    progress: TextIO | None = sys.stderr,
+) -> Path:
     """Learning tests of one run (learning.py): the elite of `evolution_log`, or the flat
     learner. Checkpointed after every test, resumable like `evolve`."""
-    from . import learning
+    from tdcbim.experiments import learning_tests as learning
 
     if condition not in learning.LEARNERS:
         raise ValueError(f"unknown learner {condition!r} (allowed: {', '.join(learning.LEARNERS)})")
     if (condition in learning.HIERARCHICAL) != (evolution_log is not None):
-        raise ValueError(f"{condition}: " + ("needs --evolution (the run's evolution log)"
-                                             if evolution_log is None else "takes no evolution log"))
+        raise ValueError(
+            f"{condition}: "
+            + ("needs --evolution (the run's evolution log)" if evolution_log is None else "takes no evolution log")
+        )
     out = Path(out)
     genome = elite(evolution_log)[0] if evolution_log else None
     lt = cfg.learning_test
     ckpt = checkpoint_path(out)
-    fingerprint = _fingerprint(cfg, kind="learn", condition=condition, run=run,
-                               genome=None if genome is None else genome.tolist())
+    fingerprint = _fingerprint(
+        cfg, kind="learn", condition=condition, run=run, genome=None if genome is None else genome.tolist()
+    )
     bar = Progress(f"learn {condition} run {run}", lt.repeats, progress)
     state = _load_checkpoint(ckpt, fingerprint, bar) or {"fingerprint": fingerprint, "done": 0, "messages": []}
     if state["done"]:
@@ -191,15 +231,41 @@ def learn(cfg: Config, condition: str, run: int, out: str | Path, evolution_log:
         result, curves = learning.run_test(cfg, condition, genome, run, test)
         seed = learning.learning_seed(cfg, condition, run, test)
         for c in curves:
-            state["messages"].append({"topic": "/learning/curve", "log_time": (test * 6 + c.task) * SECOND, "payload": {
-                "condition": condition, "run": run, "test": test, "task": c.task + 1, "seed": seed,
-                "window": lt.window, "steps": lt.steps, "rewards": c.rewards.tolist(),
-                "trials": c.trials.tolist(), "performance": c.performance.tolist()}})
+            state["messages"].append(
+                {
+                    "topic": "/learning/curve",
+                    "log_time": (test * 6 + c.task) * SECOND,
+                    "payload": {
+                        "condition": condition,
+                        "run": run,
+                        "test": test,
+                        "task": c.task + 1,
+                        "seed": seed,
+                        "window": lt.window,
+                        "steps": lt.steps,
+                        "rewards": c.rewards.tolist(),
+                        "trials": c.trials.tolist(),
+                        "performance": c.performance.tolist(),
+                    },
+                }
+            )
         if result.child is not None:
             ch = result.child
-            state["messages"].append({"topic": "/learning/childhood", "log_time": test * 6 * SECOND, "payload": {
-                "condition": condition, "run": run, "test": test, "window": cfg.life.window,
-                "picks": ch.picks.tolist(), "td_sum": ch.td_sum.tolist(), "r_sum": ch.r_sum.tolist()}})
+            state["messages"].append(
+                {
+                    "topic": "/learning/childhood",
+                    "log_time": test * 6 * SECOND,
+                    "payload": {
+                        "condition": condition,
+                        "run": run,
+                        "test": test,
+                        "window": cfg.life.window,
+                        "picks": ch.picks.tolist(),
+                        "td_sum": ch.td_sum.tolist(),
+                        "r_sum": ch.r_sum.tolist(),
+                    },
+                }
+            )
         state["messages"].sort(key=lambda m: m["log_time"])
         state["done"] = test + 1
         write_text(ckpt, json.dumps(state))
@@ -214,11 +280,10 @@ def learn(cfg: Config, condition: str, run: int, out: str | Path, evolution_log:
 STEP_NS = 100_000_000  # a traced step lasts 0.1 s of log time
 
 
-def trace(cfg: Config, evolution_logs: list[str | Path], out: str | Path,
-          progress: TextIO | None = sys.stderr) -> Path:
+def trace(cfg: Config, evolution_logs: list[str | Path], out: str | Path, progress: TextIO | None = sys.stderr) -> Path:
     """Behaviour traces (traces.py) of the best final elite among reinforcers runs."""
-    from . import traces
-    from .arena import Floor
+    from tdcbim.experiments import traces
+    from tdcbim.model.arena import Floor
 
     logs = sorted(Path(p) for p in evolution_logs)
     if not logs:
@@ -236,22 +301,35 @@ def trace(cfg: Config, evolution_logs: list[str | Path], out: str | Path,
         for i, t in enumerate(arr["t"]):
             ns = (offset + int(t)) * STEP_NS
             h = float(arr["heading"][i])
-            messages.append({"topic": "/robot/pose", "log_time": ns, "payload": {
-                "timestamp": {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}, "frame_id": "arena",
-                "pose": {"position": {"x": float(arr["x"][i]), "y": float(arr["y"][i]), "z": 0.0},
-                         "orientation": {"x": 0.0, "y": 0.0, "z": float(np.sin(h / 2)), "w": float(np.cos(h / 2))}}}})
+            messages.append(
+                {
+                    "topic": "/robot/pose",
+                    "log_time": ns,
+                    "payload": {
+                        "timestamp": {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000},
+                        "frame_id": "arena",
+                        "pose": {
+                            "position": {"x": float(arr["x"][i]), "y": float(arr["y"][i]), "z": 0.0},
+                            "orientation": {"x": 0.0, "y": 0.0, "z": float(np.sin(h / 2)), "w": float(np.cos(h / 2))},
+                        },
+                    },
+                }
+            )
         for lo in range(0, len(arr["t"]), 1000):
             sl = slice(lo, lo + 1000)
             payload = {"segment": name, "run": run}
             for key, col in arr.items():
                 vals = col[sl].tolist()
-                payload[key] = [None if isinstance(v, float) and not np.isfinite(v) else v for v in vals] \
-                    if col.ndim == 1 else vals
-            messages.append({"topic": "/trace/steps", "log_time": (offset + int(arr["t"][lo])) * STEP_NS,
-                             "payload": payload})
+                payload[key] = (
+                    [None if isinstance(v, float) and not np.isfinite(v) else v for v in vals]
+                    if col.ndim == 1
+                    else vals
+                )
+            messages.append(
+                {"topic": "/trace/steps", "log_time": (offset + int(arr["t"][lo])) * STEP_NS, "payload": payload}
+            )
     messages.sort(key=lambda m: m["log_time"])
-    _write(out, messages, cfg, kind="trace", condition="reinforcers", run=str(run),
-           evolution_log=logs[best].name)
+    _write(out, messages, cfg, kind="trace", condition="reinforcers", run=str(run), evolution_log=logs[best].name)
     bar.say(f"done: {len(messages)} messages; wrote {out}")
     return Path(out)
 
@@ -263,14 +341,42 @@ def _scene(floor, cfg: Config) -> dict:
     zero = {"sec": 0, "nsec": 0}
     lines = []
     for colour, (r, g, b) in rgb.items():
-        pts = [{"x": float(p[0]), "y": float(p[1]), "z": 0.0}
-               for a, b_, c in floor.segments() if c == colour for p in (a, b_)]
-        lines.append({"type": 2, "pose": ident, "thickness": cfg.arena.line_width, "scale_invariant": False,
-                      "points": pts, "color": {"r": r, "g": g, "b": b, "a": 1.0}, "colors": [], "indices": []})
+        pts = [
+            {"x": float(p[0]), "y": float(p[1]), "z": 0.0}
+            for a, b_, c in floor.segments()
+            if c == colour
+            for p in (a, b_)
+        ]
+        lines.append(
+            {
+                "type": 2,
+                "pose": ident,
+                "thickness": cfg.arena.line_width,
+                "scale_invariant": False,
+                "points": pts,
+                "color": {"r": r, "g": g, "b": b, "a": 1.0},
+                "colors": [],
+                "indices": [],
+            }
+        )
     d = 2 * cfg.arena.target_radius
-    cylinders = [{"pose": {"position": {"x": t.target[0], "y": t.target[1], "z": 0.0}, "orientation": ident["orientation"]},
-                  "size": {"x": d, "y": d, "z": 0.005}, "bottom_scale": 1.0, "top_scale": 1.0,
-                  "color": {"r": 1.0, "g": 0.8, "b": 0.0, "a": 0.6}} for t in floor.subtasks()]
-    entity = {"timestamp": zero, "frame_id": "arena", "id": "arena", "lifetime": zero, "frame_locked": True,
-              "lines": lines, "cylinders": cylinders}
+    cylinders = [
+        {
+            "pose": {"position": {"x": t.target[0], "y": t.target[1], "z": 0.0}, "orientation": ident["orientation"]},
+            "size": {"x": d, "y": d, "z": 0.005},
+            "bottom_scale": 1.0,
+            "top_scale": 1.0,
+            "color": {"r": 1.0, "g": 0.8, "b": 0.0, "a": 0.6},
+        }
+        for t in floor.subtasks()
+    ]
+    entity = {
+        "timestamp": zero,
+        "frame_id": "arena",
+        "id": "arena",
+        "lifetime": zero,
+        "frame_locked": True,
+        "lines": lines,
+        "cylinders": cylinders,
+    }
     return {"deletions": [], "entities": [entity]}

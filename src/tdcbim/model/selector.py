@@ -1,29 +1,29 @@
 """The selector: an actor-critic that picks, every step, the expert that acts (reference).
 
-    actor     s = sigmoid(W_s x)               one sigmoid unit per expert
-              p = s / sum(s)                   normalised into probabilities (FACT)
-              p <- (1 - m) p + m / E           childhood only: a share m of uniform pick
-                                               (RECON, m = 0.1; stops early lock-in)
-              k ~ p                            a new pick every step
-    critic    V = w_s . x
-    reward    childhood, TD-CB-IM:   rho_t = TD^e_t, the signed TD error of the expert
-                                     it picked at t-1                         (eq. 3)
-              (ablations: |TD^e_t|, the expert's reinforcer reward r^e_t, or a random
-              selector that does not learn)
-              adulthood: rho_t = r^k_t, the extrinsic reward of sub-task k    (eq. 2)
-    TD error  TD_t = (rho_t + gamma V(x_t)) - V(x_{t-1})             (eqs. 2 and 3)
-              a trial that reaches its target ends: TD_t = rho_t - V(x_{t-1})
-    critic    w_s <- w_s + lr_c TD_t x_{t-1}
-    actor     W_s <- W_s + lr_a TD_t ((onehot(k) - s) * s * (1 - s)) x_{t-1}^T
-              raises the picked expert's unit and lowers the others when TD_t > 0, and
-              the reverse when TD_t < 0 (RECON: the target vector is the one-hot pick).
+actor     s = sigmoid(W_s x)               one sigmoid unit per expert
+          p = s / sum(s)                   normalised into probabilities (FACT)
+          p <- (1 - m) p + m / E           childhood only: a share m of uniform pick
+                                           (RECON, m = 0.1; stops early lock-in)
+          k ~ p                            a new pick every step
+critic    V = w_s . x
+reward    childhood, TD-CB-IM:   rho_t = TD^e_t, the signed TD error of the expert
+                                 it picked at t-1                         (eq. 3)
+          (ablations: |TD^e_t|, the expert's reinforcer reward r^e_t, or a random
+          selector that does not learn)
+          adulthood: rho_t = r^k_t, the extrinsic reward of sub-task k    (eq. 2)
+TD error  TD_t = (rho_t + gamma V(x_t)) - V(x_{t-1})             (eqs. 2 and 3)
+          a trial that reaches its target ends: TD_t = rho_t - V(x_{t-1})
+critic    w_s <- w_s + lr_c TD_t x_{t-1}
+actor     W_s <- W_s + lr_a TD_t ((onehot(k) - s) * s * (1 - s)) x_{t-1}^T
+          raises the picked expert's unit and lowers the others when TD_t > 0, and
+          the reverse when TD_t < 0 (RECON: the target vector is the one-hot pick).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .actor_critic import sigmoid
+from tdcbim.model.actor_critic import sigmoid
 
 SIGNALS = ("td", "abs_td", "reward", "random")
 

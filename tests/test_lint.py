@@ -1,0 +1,41 @@
+"""Lint, format and layering are kept by tools: the pre-commit hooks pass on the tracked
+files, and the layering contract refuses an import that runs up a layer."""
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+BIN = str(Path(sys.executable).parent)  # ruff, lint-imports, snakefmt, pre-commit
+
+
+def _env(**extra):
+    return {**os.environ, "PATH": BIN + os.pathsep + os.environ.get("PATH", ""), **extra}
+
+
+def test_pre_commit_hooks_pass(tmp_path):
+    """ruff check, ruff format --check, lint-imports and snakefmt --check, as pre-commit runs them."""
+    out = subprocess.run(
+        [sys.executable, "-m", "pre_commit", "run", "--all-files", "--show-diff-on-failure"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        env=_env(PRE_COMMIT_HOME=str(tmp_path / "cache")),
+    )
+    assert out.returncode == 0, out.stdout + out.stderr
+
+
+def test_layering_contract_refuses_an_upward_import(tmp_path):
+    """A model module that imports the data layer breaks the contract."""
+    src = tmp_path / "src"
+    shutil.copytree(ROOT / "src/tdcbim", src / "tdcbim", ignore=shutil.ignore_patterns("__pycache__"))
+    with open(src / "tdcbim/model/arena.py", "a") as f:
+        f.write("\nfrom tdcbim.data import files  # noqa: E402, F401\n")
+    shutil.copy(ROOT / "pyproject.toml", tmp_path)
+    out = subprocess.run(
+        [str(Path(BIN) / "lint-imports")], cwd=tmp_path, capture_output=True, text=True, env=_env(PYTHONPATH=str(src))
+    )
+    assert out.returncode == 1, out.stdout + out.stderr
+    assert "tdcbim.model.arena -> tdcbim.data.files" in out.stdout, out.stdout
