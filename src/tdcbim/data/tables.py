@@ -25,11 +25,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from tdcbim.constants import TASK_IDS
 from tdcbim.data.files import write_text
 from tdcbim.data.logs import LogError, read_messages
 
-N_TASKS = 6
-PERF = [f"perf_{k}" for k in range(1, N_TASKS + 1)]
+PERF = [f"perf_{k}" for k in TASK_IDS]
 EVOLUTION_COLUMNS = ["condition", "run", "generation", "individual", "fitness", *PERF, "parent", "seed", "best"]
 ELITE_COLUMNS = ["condition", "run", "rep", "seed", "fitness", *PERF]
 

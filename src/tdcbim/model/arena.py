@@ -42,9 +42,7 @@ from functools import lru_cache
 import numpy as np
 
 from tdcbim.config import ArenaConfig
-
-BLACK, RED, GREEN, BLUE = 0, 1, 2, 3
-COLOUR_NAMES = ("black", "red", "green", "blue")
+from tdcbim.constants import BLACK, BLUE, GREEN, RED
 
 
 @dataclass(frozen=True)

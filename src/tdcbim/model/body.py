@@ -29,10 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from tdcbim.config import ArenaConfig, CameraConfig, RobotConfig
-
-ROWS, COLS, CHANNELS = 2, 6, 3
-N_PIXELS = ROWS * COLS * CHANNELS  # 36
-N_INPUTS = N_PIXELS + 1  # plus the bias input
+from tdcbim.constants import CHANNELS, COLS, N_INPUTS, N_PIXELS, ROWS
 
 
 @dataclass(frozen=True)

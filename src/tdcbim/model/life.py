@@ -29,9 +29,10 @@ from functools import lru_cache
 import numpy as np
 
 from tdcbim.config import Config
+from tdcbim.constants import N_INPUTS
 from tdcbim.model import kernel, reference
 from tdcbim.model.arena import Floor, SubTask, rasterise
-from tdcbim.model.body import N_INPUTS, Body
+from tdcbim.model.body import Body
 from tdcbim.model.oracle import reward_rates
 from tdcbim.model.selector import SIGNALS
 from tdcbim.model.state import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRecord, Geometry, Motion

@@ -22,8 +22,9 @@ from functools import lru_cache
 import numpy as np
 
 from tdcbim.config import Config
+from tdcbim.constants import COLS
 from tdcbim.model.arena import Floor, SubTask, rasterise
-from tdcbim.model.body import COLS, Body
+from tdcbim.model.body import Body
 
 CODE = {"R": 1, "G": 2, "B": 3}
 

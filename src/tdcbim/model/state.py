@@ -11,9 +11,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from tdcbim.model.body import N_INPUTS
-
-N_COLOURS = 4  # black, red, green, blue: the colour that dominates the view
+from tdcbim.constants import N_COLOURS, N_INPUTS
 
 
 @dataclass

@@ -1,0 +1,20 @@
+"""Facts of the setup that every layer shares, each stated once: the camera's sizes, the
+floor's colour codes, the number of adult sub-tasks, and the colours the track is drawn in.
+
+The lowest layer: it imports nothing from tdcbim, and everything may import it.
+"""
+
+# ---------------------------------------------------------------- camera (FACT: 2 x 6 RGB)
+ROWS, COLS, CHANNELS = 2, 6, 3
+N_PIXELS = ROWS * COLS * CHANNELS  # 36 camera inputs: 12 cells x (red, green, blue)
+N_INPUTS = N_PIXELS + 1  # plus the bias input, x[N_PIXELS] = 1
+
+# ---------------------------------------------------------------- floor colours
+BLACK, RED, GREEN, BLUE = 0, 1, 2, 3  # colour index of a floor pixel
+COLOUR_NAMES = ("black", "red", "green", "blue")
+N_COLOURS = len(COLOUR_NAMES)  # the colour that dominates a view is one of these
+TRACK_RGB = {RED: (0.9, 0.1, 0.1), GREEN: (0.1, 0.7, 0.1), BLUE: (0.1, 0.2, 0.9)}  # drawn track (0-1)
+
+# ---------------------------------------------------------------- adulthood (FACT: six sub-tasks)
+N_TASKS = 6
+TASK_IDS = tuple(range(1, N_TASKS + 1))  # sub-tasks as the paper numbers them, 1..6
