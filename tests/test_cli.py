@@ -76,8 +76,8 @@ def test_bench_json_has_the_promised_keys():
     assert data["kernel_steps_per_s"] == max(data["kernel_runs_steps_per_s"])
 
 
-def test_table_names_in_the_help_are_the_tables_that_exist():
-    from tdcbim.cli import TABLES
+def test_every_named_table_has_a_builder():
+    from tdcbim.data import TABLES
     from tdcbim.data.tables import BUILDERS
 
     assert TABLES == tuple(BUILDERS)

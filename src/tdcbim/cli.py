@@ -26,7 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
-TABLES = ("evolution", "elites", "learning", "childhood", "traces")  # tables.BUILDERS (kept light: no pandas)
+from tdcbim.constants import TASK_IDS
+from tdcbim.data import TABLES
 
 
 class _Parser(argparse.ArgumentParser):
@@ -174,7 +175,7 @@ def build_parser() -> argparse.ArgumentParser:
         "learning and traces.",
     )
     p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
-    for name in ("evolution", "elites", "learning", "childhood", "traces"):
+    for name in TABLES:
         p.add_argument(f"--{name}", type=_existing_file(f"--{name}"), help=f"{name}.csv")
     p.add_argument("--md", required=True, type=Path, help="the Markdown summary to write")
     p.add_argument("--csv", required=True, type=Path, help="its CSV twin")
@@ -248,13 +249,13 @@ def _load_genome(path: Path | None):
 
 
 def cmd_life(args) -> int:
+    from tdcbim.experiments.seeds import genes_of_life
     from tdcbim.model.life import genome_size, live, random_genome
 
     cfg = _load_config(args.config)
     genome = _load_genome(args.genome)
     if genome is None and args.condition != "flat":
-        ss = np.random.SeedSequence([args.seed, 0x6E0])  # genes: a stream apart from the life's
-        genome = random_genome(args.condition, cfg, np.random.default_rng(ss))
+        genome = random_genome(args.condition, cfg, genes_of_life(args.seed))
     n = genome_size(args.condition, cfg.life.n_experts)
     if genome is not None and genome.shape != (n,):
         _fail(f"--genome: a {args.condition} genome has {n} genes, got shape {genome.shape}")
@@ -265,7 +266,7 @@ def cmd_life(args) -> int:
         print(json.dumps(out))
     else:
         print(f"{args.condition} seed {args.seed}: fitness {result.fitness:.4f}")
-        for task, perf in zip(("1", "2", "3", "4", "5", "6"), result.performance):
+        for task, perf in zip(TASK_IDS, result.performance):
             print(f"  sub-task {task}: {perf:.4f}")
     return 0
 
@@ -433,9 +434,8 @@ def cmd_figure(args) -> int:
             floor,
             floor.subtasks(),
             args.out,
+            cfg.arena,
             mark_every=cfg.trace.mark_every,
-            line_width=cfg.arena.line_width,
-            side=cfg.arena.side,
         )
     return 0
 
@@ -448,11 +448,7 @@ def cmd_summarize(args) -> int:
     cfg = _load_config(args.config)
     if (args.evolution is None) != (args.elites is None):
         _fail("--evolution and --elites go together")
-    tables = {
-        name: read_csv(path)
-        for name in ("evolution", "elites", "learning", "childhood", "traces")
-        if (path := getattr(args, name)) is not None
-    }
+    tables = {name: read_csv(path) for name in TABLES if (path := getattr(args, name)) is not None}
     rows = claims.write(tables, cfg, args.md, args.csv)
     for r in rows:
         print(f"{r['id']}: reproduced {r['reproduced']}", file=sys.stderr)

@@ -15,6 +15,8 @@ import numpy as np
 import pandas as pd
 
 from tdcbim.analysis.stats import ORDER, best_curves
+from tdcbim.config import ArenaConfig
+from tdcbim.constants import TASK_IDS, TRACK_RGB
 from tdcbim.data.files import atomic_path
 
 LABELS = {
@@ -127,10 +129,9 @@ def fig3b(learning: pd.DataFrame, stem: str | Path, scale: str = "") -> list[Pat
 PANELS = {
     "childhood_start": "(a) start of childhood",
     "childhood_end": "(b) end of childhood",
-    **{f"task_{k}": f"({'cdefgh'[k - 1]}) sub-task {k}" for k in range(1, 7)},
+    **{f"task_{k}": f"({'cdefgh'[k - 1]}) sub-task {k}" for k in TASK_IDS},
 }
 MARKERS = ("o", "s", "^", "D", "v", "P")
-TRACK = {1: "#d62728", 2: "#2ca02c", 3: "#1f5fd6"}
 
 
 def fig4(
@@ -138,19 +139,19 @@ def fig4(
     floor,
     tasks,
     stem: str | Path,
-    mark_every: int = 10,
-    line_width: float = 0.035,
-    side: float = 1.0,
+    arena: ArenaConfig,
+    mark_every: int,
 ) -> list[Path]:
     """Eight panels: each traced path on the drawn arena, the selected expert marked every
     `mark_every` steps with one marker style per expert; adult panels show the start
-    (triangle) and the target (circle)."""
+    (triangle) and the target (circle of the target radius)."""
+    line_width, side, target_radius = arena.line_width, arena.side, arena.target_radius
     plt = _pyplot()
     fig, axes = plt.subplots(2, 4, figsize=(10, 5.4))
     lw_pt = line_width / side * 5.4 / 2 * 72 * 0.9  # track width in points, roughly to scale
     for ax, (seg, title) in zip(axes.ravel(), PANELS.items()):
         for a, b, colour in floor.segments():
-            ax.plot([a[0], b[0]], [a[1], b[1]], color=TRACK[colour], lw=lw_pt, alpha=0.35, solid_capstyle="round")
+            ax.plot([a[0], b[0]], [a[1], b[1]], color=TRACK_RGB[colour], lw=lw_pt, alpha=0.35, solid_capstyle="round")
         d = traces[traces.segment == seg]
         if len(d):
             x, y = d.x.to_numpy(), d.y.to_numpy()
@@ -176,7 +177,7 @@ def fig4(
             ax.scatter(
                 [t.start[0]], [t.start[1]], marker=(3, 0, np.degrees(t.start[2]) - 90), s=60, color="black", zorder=4
             )
-            ax.add_patch(plt.Circle(t.target, 0.04, fill=False, lw=1.2, color="black", zorder=4))
+            ax.add_patch(plt.Circle(t.target, target_radius, fill=False, lw=1.2, color="black", zorder=4))
         ax.set_title(title, fontsize=8)
         ax.set_xlim(0, side)
         ax.set_ylim(0, side)

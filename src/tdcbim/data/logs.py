@@ -20,8 +20,9 @@ Channels so far (schema name: fields):
                              expert, selector probabilities, colours, rewards, TD errors)
     /robot/pose              foxglove.PoseInFrame: the robot, one message per traced step
     /arena                   foxglove.SceneUpdate: the coloured track and the targets
-Foxglove's well-known schemas are written as JSON Schema with the fields we use, so
-Foxglove draws the arena and the robot from a trace log.
+Foxglove's well-known schemas are written as JSON Schema with the fields we use, and
+their messages are made here (pose_in_frame, scene_update), so Foxglove draws the arena
+and the robot from a trace log.
 """
 
 from __future__ import annotations
@@ -34,6 +35,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
+from tdcbim.constants import TRACK_RGB
 from tdcbim.data.files import OutputError, atomic_path
 
 SECOND = 1_000_000_000  # ns
@@ -106,6 +110,62 @@ def _foxglove_scene() -> dict[str, Any]:
         "description": "The arena: track lines and target disks",
         **_obj(deletions={"type": "array", "items": {"type": "object"}}, entities={"type": "array", "items": entity}),
     }
+
+
+def pose_in_frame(ns: int, x: float, y: float, heading: float) -> dict[str, Any]:
+    """A foxglove.PoseInFrame of the robot at log time `ns`: position (m), heading (rad)
+    as a rotation about z."""
+    return {
+        "timestamp": {"sec": ns // SECOND, "nsec": ns % SECOND},
+        "frame_id": "arena",
+        "pose": {
+            "position": {"x": x, "y": y, "z": 0.0},
+            "orientation": {"x": 0.0, "y": 0.0, "z": float(np.sin(heading / 2)), "w": float(np.cos(heading / 2))},
+        },
+    }
+
+
+def scene_update(segments, targets, line_width: float, target_radius: float) -> dict[str, Any]:
+    """The arena as a foxglove.SceneUpdate: one line list per track colour (segments:
+    (a, b, colour) with a, b points in m), a cylinder per target (targets: centres in m)."""
+    ident = {"position": {"x": 0.0, "y": 0.0, "z": 0.0}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}}
+    zero = {"sec": 0, "nsec": 0}
+    lines = []
+    for colour, (r, g, b) in TRACK_RGB.items():
+        pts = [{"x": float(p[0]), "y": float(p[1]), "z": 0.0} for a, b_, c in segments if c == colour for p in (a, b_)]
+        lines.append(
+            {
+                "type": 2,
+                "pose": ident,
+                "thickness": line_width,
+                "scale_invariant": False,
+                "points": pts,
+                "color": {"r": r, "g": g, "b": b, "a": 1.0},
+                "colors": [],
+                "indices": [],
+            }
+        )
+    d = 2 * target_radius
+    cylinders = [
+        {
+            "pose": {"position": {"x": tx, "y": ty, "z": 0.0}, "orientation": ident["orientation"]},
+            "size": {"x": d, "y": d, "z": 0.005},
+            "bottom_scale": 1.0,
+            "top_scale": 1.0,
+            "color": {"r": 1.0, "g": 0.8, "b": 0.0, "a": 0.6},
+        }
+        for tx, ty in targets
+    ]
+    entity = {
+        "timestamp": zero,
+        "frame_id": "arena",
+        "id": "arena",
+        "lifetime": zero,
+        "frame_locked": True,
+        "lines": lines,
+        "cylinders": cylinders,
+    }
+    return {"deletions": [], "entities": [entity]}
 
 
 SCHEMAS: dict[str, dict[str, Any]] = {
@@ -340,9 +400,11 @@ __all__ = [
     "SCHEMAS",
     "SECOND",
     "TOPICS",
+    "pose_in_frame",
     "provenance",
     "read_messages",
     "read_metadata",
+    "scene_update",
     "verify",
     "write_log",
 ]

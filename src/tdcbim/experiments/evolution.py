@@ -9,13 +9,10 @@ population / parents offspring; every gene of an offspring is mutated with proba
 parents are unmutated copies instead. No crossover. After the last generation the best
 individual of that generation is re-evaluated on `reevaluations` fresh seeds.
 
-Seeds: every random number of a run comes from SeedSequence(experiment.seed) with a
-spawn key naming what it is for, so any one life can be re-run by hand from its logged
-seed (`tdcbim life --seed S --genome G`), and a run resumed after an interruption draws
-exactly what an uninterrupted run draws:
-    (condition, run, generation, 0)                    mutation (generation 0: the genes)
-    (condition, run, generation, 1, individual, rep)   the seed of a life
-    (condition, run, generations, 2, rep)              the seed of a re-evaluation life
+Seeds: every random number of a run comes from experiment.seed through the spawn keys
+of experiments/seeds.py, so any one life can be re-run by hand from its logged seed
+(`tdcbim life --seed S --genome G`), and a run resumed after an interruption draws
+exactly what an uninterrupted run draws.
 """
 
 from __future__ import annotations
@@ -25,19 +22,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from tdcbim.config import Config
-from tdcbim.model.life import CONDITIONS, genome_size, live
+from tdcbim.experiments.seeds import LIFE, REEVALUATION, genes_rng, life_seed
+from tdcbim.model.life import genome_size, live
 
 EVOLVED = ("reinforcers", "experts", "experts_selector")
-MUTATION, LIFE, REEVALUATION = 0, 1, 2
-
-
-def _stream(cfg: Config, condition: str, run: int, *key: int) -> np.random.SeedSequence:
-    return np.random.SeedSequence(cfg.experiment.seed, spawn_key=(CONDITIONS.index(condition), run, *key))
-
-
-def life_seed(cfg: Config, condition: str, run: int, *key: int) -> int:
-    """A 63-bit integer seed for one life, as `tdcbim life --seed` takes it."""
-    return int(_stream(cfg, condition, run, *key).generate_state(1, np.uint64)[0] >> np.uint64(1))
 
 
 def lives_per_individual(cfg: Config, condition: str) -> int:
@@ -73,7 +61,7 @@ def evaluate(cfg: Config, condition: str, genome: np.ndarray, seeds) -> Evaluati
 
 def first_generation(cfg: Config, condition: str, run: int) -> np.ndarray:
     ev = cfg.evolution
-    rng = np.random.default_rng(_stream(cfg, condition, run, 0, MUTATION))
+    rng = genes_rng(cfg, condition, run, 0)
     n = genome_size(condition, cfg.life.n_experts)
     return rng.uniform(-ev.gene_range, ev.gene_range, (ev.population, n))
 
@@ -88,7 +76,7 @@ def next_generation(
 ) -> tuple[np.ndarray, np.ndarray]:
     """The offspring of generation `generation` and, for each, the index of its parent."""
     ev = cfg.evolution
-    rng = np.random.default_rng(_stream(cfg, condition, run, generation + 1, MUTATION))
+    rng = genes_rng(cfg, condition, run, generation + 1)
     parents = rank(fitness)[: ev.parents]
     parent_of = np.repeat(parents, ev.population // ev.parents)
     children = population[parent_of].copy()

@@ -29,8 +29,9 @@ import yaml
 
 from tdcbim.config import Config
 from tdcbim.data.files import write_text
-from tdcbim.data.logs import SECOND, Message, provenance, read_metadata, write_log
+from tdcbim.data.logs import SECOND, Message, pose_in_frame, provenance, read_metadata, scene_update, write_log
 from tdcbim.experiments import evolution as ga
+from tdcbim.experiments.seeds import learning_seed
 
 
 def _fingerprint(cfg: Config, **job) -> str:
@@ -229,7 +230,7 @@ def learn(
     while state["done"] < lt.repeats:
         test = state["done"]
         result, curves = learning.run_test(cfg, condition, genome, run, test)
-        seed = learning.learning_seed(cfg, condition, run, test)
+        seed = learning_seed(cfg, condition, run, test)
         for c in curves:
             state["messages"].append(
                 {
@@ -295,26 +296,18 @@ def trace(cfg: Config, evolution_logs: list[str | Path], out: str | Path, progre
     bar.say(f"tracing the elite of {logs[best]} (re-evaluated fitness {elites[best][1]:.3f})")
     segments = traces.trace_life(cfg, elites[best][0], run)
     C, S = cfg.life.childhood_steps, cfg.learning_test.steps
-    messages = [{"topic": "/arena", "log_time": 0, "payload": _scene(Floor(cfg.arena), cfg)}]
+    floor = Floor(cfg.arena)
+    scene = scene_update(
+        floor.segments(), [t.target for t in floor.subtasks()], cfg.arena.line_width, cfg.arena.target_radius
+    )
+    messages = [{"topic": "/arena", "log_time": 0, "payload": scene}]
     for name, arr in segments.items():
         offset = 0 if name.startswith("childhood") else C + (int(name[-1]) - 1) * S
         for i, t in enumerate(arr["t"]):
             ns = (offset + int(t)) * STEP_NS
             h = float(arr["heading"][i])
-            messages.append(
-                {
-                    "topic": "/robot/pose",
-                    "log_time": ns,
-                    "payload": {
-                        "timestamp": {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000},
-                        "frame_id": "arena",
-                        "pose": {
-                            "position": {"x": float(arr["x"][i]), "y": float(arr["y"][i]), "z": 0.0},
-                            "orientation": {"x": 0.0, "y": 0.0, "z": float(np.sin(h / 2)), "w": float(np.cos(h / 2))},
-                        },
-                    },
-                }
-            )
+            payload = pose_in_frame(ns, float(arr["x"][i]), float(arr["y"][i]), h)
+            messages.append({"topic": "/robot/pose", "log_time": ns, "payload": payload})
         for lo in range(0, len(arr["t"]), 1000):
             sl = slice(lo, lo + 1000)
             payload = {"segment": name, "run": run}
@@ -332,51 +325,3 @@ def trace(cfg: Config, evolution_logs: list[str | Path], out: str | Path, progre
     _write(out, messages, cfg, kind="trace", condition="reinforcers", run=str(run), evolution_log=logs[best].name)
     bar.say(f"done: {len(messages)} messages; wrote {out}")
     return Path(out)
-
-
-def _scene(floor, cfg: Config) -> dict:
-    """The arena as a foxglove.SceneUpdate: one line list per colour, a cylinder per target."""
-    rgb = {1: (0.9, 0.1, 0.1), 2: (0.1, 0.7, 0.1), 3: (0.1, 0.2, 0.9)}
-    ident = {"position": {"x": 0.0, "y": 0.0, "z": 0.0}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}}
-    zero = {"sec": 0, "nsec": 0}
-    lines = []
-    for colour, (r, g, b) in rgb.items():
-        pts = [
-            {"x": float(p[0]), "y": float(p[1]), "z": 0.0}
-            for a, b_, c in floor.segments()
-            if c == colour
-            for p in (a, b_)
-        ]
-        lines.append(
-            {
-                "type": 2,
-                "pose": ident,
-                "thickness": cfg.arena.line_width,
-                "scale_invariant": False,
-                "points": pts,
-                "color": {"r": r, "g": g, "b": b, "a": 1.0},
-                "colors": [],
-                "indices": [],
-            }
-        )
-    d = 2 * cfg.arena.target_radius
-    cylinders = [
-        {
-            "pose": {"position": {"x": t.target[0], "y": t.target[1], "z": 0.0}, "orientation": ident["orientation"]},
-            "size": {"x": d, "y": d, "z": 0.005},
-            "bottom_scale": 1.0,
-            "top_scale": 1.0,
-            "color": {"r": 1.0, "g": 0.8, "b": 0.0, "a": 0.6},
-        }
-        for t in floor.subtasks()
-    ]
-    entity = {
-        "timestamp": zero,
-        "frame_id": "arena",
-        "id": "arena",
-        "lifetime": zero,
-        "frame_locked": True,
-        "lines": lines,
-        "cylinders": cylinders,
-    }
-    return {"deletions": [], "entities": [entity]}

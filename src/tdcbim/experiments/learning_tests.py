@@ -20,12 +20,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from tdcbim.config import Config
-from tdcbim.experiments.evolution import life_seed
+from tdcbim.experiments.seeds import learning_seed
 from tdcbim.model.life import LifeResult, World, live
 
 LEARNERS = ("reinforcers", "experts", "flat", "flat_tuned")
 HIERARCHICAL = ("reinforcers", "experts")
-LEARN_KEY = 3
 
 
 def learning_config(cfg: Config, condition: str) -> Config:
@@ -35,11 +34,6 @@ def learning_config(cfg: Config, condition: str) -> Config:
     if condition == "flat_tuned":
         out = out.replace(learning__flat_actor_lr=lt.tuned_actor_lr, learning__flat_critic_lr=lt.tuned_critic_lr)
     return out
-
-
-def learning_seed(cfg: Config, condition: str, run: int, test: int) -> int:
-    seed_condition = "flat" if condition.startswith("flat") else condition
-    return life_seed(cfg, seed_condition, run, cfg.evolution.generations, LEARN_KEY, test)
 
 
 @dataclass

@@ -23,15 +23,15 @@ from __future__ import annotations
 import numpy as np
 
 from tdcbim.config import Config
-from tdcbim.experiments.evolution import life_seed
+from tdcbim.constants import TASK_IDS
 from tdcbim.experiments.learning_tests import learning_config
+from tdcbim.experiments.seeds import trace_seed
 from tdcbim.model.actor_critic import reinforcer_reward
 from tdcbim.model.body import dominant_colour
 from tdcbim.model.life import World, live
 
-SEGMENTS = ("childhood_start", "childhood_end", *(f"task_{k}" for k in range(1, 7)))
+SEGMENTS = ("childhood_start", "childhood_end", *(f"task_{k}" for k in TASK_IDS))
 FIELDS = ("t", "x", "y", "heading", "expert", "floor", "view", "td_expert", "td_selector", "reward")
-TRACE_KEY = 4
 
 
 class Tracer:
@@ -62,10 +62,6 @@ class Tracer:
         out["prob"] = np.array(self.prob)
         out["reinforcer"] = np.array(self.reinforcer)
         return out
-
-
-def trace_seed(cfg: Config, run: int) -> int:
-    return life_seed(cfg, "reinforcers", run, cfg.evolution.generations, TRACE_KEY, 0)
 
 
 def trace_life(cfg: Config, genome: np.ndarray, run: int) -> dict[str, dict[str, np.ndarray]]:
