@@ -1,16 +1,14 @@
-"""Learning tests (Figure 3b) and the statistics of claims C2-C5, on cases whose answer
-is known by construction."""
+"""Learning tests (Figure 3b): curves, seeds, the learn job. Claims C2-C5 on their
+tables: test_claims.py."""
 
 import subprocess
 import sys
 
 import numpy as np
-import pandas as pd
 import pytest
 import yaml
 
 from conftest import TINY, kill_after_checkpoint
-from tdcbim.analysis import stats
 from tdcbim.config import Config
 from tdcbim.data.logs import read_messages
 from tdcbim.data.tables import learning_table
@@ -78,93 +76,3 @@ def test_killed_learning_job_resumes_to_the_same_log(tmp_path):
     assert out.read_bytes() == whole.read_bytes()
     table = learning_table([out])
     assert sorted(set(table.test)) == [0, 1, 2, 3] and len(list(read_messages(out, ["/learning/childhood"]))) == 4
-
-
-def _learning(speed: dict, units=5, windows=20, seed=0):
-    """Performance of learner c rises linearly to 1.0 at window speed[c], then stays."""
-    rng = np.random.default_rng(seed)
-    rows = []
-    for c, top in speed.items():
-        for u in range(units):
-            for task in range(1, 7):
-                for w in range(windows):
-                    perf = min(1.0, (w + 1) / top) + rng.normal(0, 0.01)
-                    rows.append([c, u, 0, task, w, (w + 1) * 100, perf, 1.0, perf])
-    return pd.DataFrame(
-        rows, columns=["condition", "run", "test", "task", "window", "step_end", "rewards", "trials", "performance"]
-    )
-
-
-def test_c2_finds_a_built_in_fourfold_speed_up():
-    result = stats.c2(_learning({"reinforcers": 2, "experts": 2, "flat": 8, "flat_tuned": 8}))
-    r = result["ratios"][("reinforcers", "flat", 0.9)]
-    assert r.value == pytest.approx(8 * 0.9 / (2 * 0.9), rel=0.35) and r.lo > 1
-    assert result["verdict"] == "yes"
-    same = stats.c2(_learning({"reinforcers": 8, "experts": 8, "flat": 8, "flat_tuned": 8}))
-    assert same["verdict"] == "no"
-
-
-def _childhood(end_map: bool, units=4, windows=20):
-    """Picks by colour in view; at the end each colour goes to its own expert if end_map."""
-    rows = []
-    for u in range(units):
-        for w in range(windows):
-            for colour in range(4):
-                for e in range(3):
-                    mapped = end_map and w >= windows - 2 and colour > 0
-                    n = (30 if e == colour - 1 else 0) if mapped else 10
-                    rows.append(["reinforcers", u, 0, w, colour, e, float(n if colour else (5 if w > 10 else 20))])
-    return pd.DataFrame(rows, columns=["condition", "run", "test", "window", "colour", "expert", "picks"])
-
-
-def test_nmi_by_hand_and_c3_c4_verdicts():
-    assert stats.nmi(np.eye(3) * 10) == pytest.approx(1.0)
-    assert stats.nmi(np.ones((3, 3))) == pytest.approx(0.0)
-    mapped = stats.c3_c4(_childhood(True))
-    assert mapped["nmi_end"].value == pytest.approx(1.0) and mapped["distinct"] == 1.0
-    assert stats.c3_verdict(mapped) == "yes"
-    assert mapped["track_gain"].value > 0 and stats.c4_verdict(mapped, 0.1, 0.9) == "yes"
-    assert stats.c4_verdict(mapped, 0.9, 0.1) == "partly"
-    assert stats.c3_verdict(stats.c3_c4(_childhood(False))) == "no"
-
-
-def test_periodicity_and_junction_switching_by_hand():
-    t = np.arange(1200)
-    value, lag = stats.periodicity(np.cos(2 * np.pi * t / 150), np.sin(2 * np.pi * t / 150))
-    assert value == pytest.approx(1 - 150 / 1200, abs=0.01) and abs(lag - 150) <= 1  # biased: (n - lag) / n
-    view = np.repeat([1, 2, 3, 1, 2, 3], 50)
-    expert = view - 1  # switches exactly where the colour changes
-    tr = pd.DataFrame({"segment": "task_1", "t": np.arange(300), "view": view, "expert": expert})
-    assert stats.junction_switching(tr)["task_1"] == float("inf")
-    rng = np.random.default_rng(0)
-    tr["expert"] = rng.integers(0, 3, 300)  # switches everywhere
-    assert stats.junction_switching(tr)["task_1"] == pytest.approx(1.0, abs=0.5)
-    rates = np.ones((3, 6))
-    assert stats.c5_verdict(rates, {f"task_{k}": float("inf") for k in range(1, 7)}) == "yes"
-    assert stats.c5_verdict(rates * 0, {}) == "no"
-
-
-def test_c2_numbers_do_not_depend_on_the_process_hash_seed(tmp_path):
-    """The bootstrap draws in a fixed order: two processes with different PYTHONHASHSEED
-    give the same CIs (set iteration order must not leak into the numbers)."""
-    import os
-
-    table = tmp_path / "learning.csv"
-    _learning({"reinforcers": 2, "experts": 3, "flat": 8, "flat_tuned": 6}).to_csv(table, index=False)
-    code = (
-        "import sys; from tdcbim.analysis import stats; from tdcbim.data.tables import read_csv\n"
-        "r = stats.c2(read_csv(sys.argv[1]))\n"
-        "print(sorted((k, v.text(6)) for k, v in r['finals'].items()),\n"
-        "      sorted((k, v.text(6)) for k, v in r['ratios'].items()))"
-    )
-    outs = {
-        subprocess.run(
-            [sys.executable, "-c", code, str(table)],
-            capture_output=True,
-            text=True,
-            check=True,
-            env=dict(os.environ, PYTHONHASHSEED=str(h)),
-        ).stdout
-        for h in (1, 2, 3, 4)
-    }
-    assert len(outs) == 1

@@ -1,0 +1,24 @@
+"""The paper's claims C1-C5, each in one module that owns its paper value, its
+computation, its verdict rule (fixed before any result was seen; documented in
+docs/model.md, "Claims and how each verdict is decided") and its rows:
+
+    c1      C1 evolution speed
+    c2      C2 adult learning speed
+    c3_c4   C3 one expert per colour, C4 structured exploration (one computation)
+    c5      C5 sub-tasks solved at junctions
+
+Each module exposes the same small interface:
+    NEEDS                   the tables it reads (names as `tdcbim summarize` takes them)
+    PAPER, paper_text()     the paper's value as data, and the paper column formatted from it
+    compute(tables, seed)   every number of the claim (a dict), bootstraps seeded by `seed`
+    verdict(result)         yes / partly / no (c3_c4: verdict_c3, verdict_c4)
+    rows(result)            its rows of the claims table (a list of dicts, COLUMNS as keys)
+    details(result)         its section under "## Details" of summary.md
+
+`table` holds the registry (CLAIMS), the columns, the Markdown and CSV writers and
+`write`, which `tdcbim summarize` calls.
+"""
+
+from tdcbim.analysis.claims.table import CLAIMS, COLUMNS, markdown, scale_text, write
+
+__all__ = ["CLAIMS", "COLUMNS", "markdown", "scale_text", "write"]

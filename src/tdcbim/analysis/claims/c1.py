@@ -1,0 +1,160 @@
+"""C1, evolution speed: evolved reinforcers reach high fitness in fewer generations than
+evolved experts, which need fewer than experts + selector.
+
+For each condition, the best fitness of each generation is averaged over runs (the curve
+of Figure 3a). Its *final value* is the mean of that curve over the last tenth of the
+generations (at least one), which smooths the noise of a single generation's best.
+Reported per condition:
+    g90_own     first generation where the mean curve reaches 90% of its own final value
+    g_common    first generation where it reaches a common absolute level: 90% of the
+                lowest of the three final values (so every condition can reach it)
+    final       the final value
+    elite       the mean fitness of the final elites re-evaluated on fresh seeds
+Each with a 95% percentile bootstrap CI over runs (runs resampled with replacement, the
+curve and the statistic recomputed; a seeded Generator, so the CI is reproducible).
+Pairwise two-sided Mann-Whitney U tests compare the conditions on per-run values (the
+generation at which each run's own best curve reaches 90% of that run's final value,
+and each run's re-evaluated elite).
+
+Verdict (fixed before any result was seen; documented in docs/model.md, "Claims and how
+each verdict is decided"): the paper orders the conditions reinforcers < experts <
+experts_selector in generations to high fitness.
+    yes     the g90_own and the g_common point estimates are both in that order, and
+            both adjacent pairs differ with p < 0.05 (Mann-Whitney U on per-run g90)
+    partly  at least one of g90_own and g_common is in that order, but not all of the
+            above holds
+    no      neither g90_own nor g_common is in that order
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import pandas as pd
+
+from tdcbim.analysis.claims.common import SHORT, command
+from tdcbim.analysis.stats import ORDER, Estimate, best_curves, bootstrap_ci, final_value, first_reaching, mann_whitney
+
+NEEDS = ("evolution", "elites")
+PAPER = {"reinforcers": 5, "experts": 40, "experts_selector": 80}  # generations to high fitness, Figure 3a
+PAPER_GENERATIONS, PAPER_RUNS = 100, 10  # the paper's evolution: generations per run, runs per condition
+ALPHA = 0.05  # adjacent conditions must differ with p below this
+
+
+def paper_text() -> str:
+    """The table's paper column."""
+    values = ", ".join(f"{SHORT[c]} ~{g}" for c, g in PAPER.items())
+    return f"{values} generations (of {PAPER_GENERATIONS})"
+
+
+def compute(tables: Mapping[str, pd.DataFrame], seed: int = 0) -> dict:
+    """Every number of C1 (see the module docstring), from the evolution and elites tables."""
+    evo, elites = tables["evolution"], tables["elites"]
+    conds = [c for c in ORDER if c in set(evo.condition)]
+    curves = {c: best_curves(evo, c) for c in conds}
+    finals = {c: final_value(curves[c].mean(axis=0)) for c in conds}
+    common = 0.9 * min(finals.values())
+    rng = np.random.default_rng(seed)
+    per = {}
+    for c in conds:
+        runs = curves[c]
+        n = len(runs)
+        g90 = lambda r: first_reaching(r.mean(axis=0), 0.9 * final_value(r.mean(axis=0)))  # noqa: E731
+        gcom = lambda r: first_reaching(r.mean(axis=0), common)  # noqa: E731
+        fin = lambda r: final_value(r.mean(axis=0))  # noqa: E731
+        el = elites[elites.condition == c].groupby("run").fitness.mean().to_numpy()
+        per[c] = {
+            "g90_own": Estimate(g90(runs), *bootstrap_ci(runs, g90, rng), n),
+            "g_common": Estimate(gcom(runs), *bootstrap_ci(runs, gcom, rng), n),
+            "final": Estimate(fin(runs), *bootstrap_ci(runs, fin, rng), n),
+            "elite": Estimate(float(el.mean()), *bootstrap_ci(el, np.mean, rng), len(el)),
+            "run_g90": [first_reaching(r, 0.9 * final_value(r)) for r in runs],
+            "run_elite": el.tolist(),
+            "generations": runs.shape[1],
+        }
+    tests = {}
+    for i, a in enumerate(conds):
+        for b in conds[i + 1 :]:
+            tests[(a, b)] = {
+                "g90": mann_whitney(per[a]["run_g90"], per[b]["run_g90"]),
+                "elite": mann_whitney(per[a]["run_elite"], per[b]["run_elite"]),
+            }
+    return {"conditions": conds, "common_level": common, "per": per, "tests": tests}
+
+
+def _in_order(values: list[float]) -> bool:
+    return all(np.isfinite(values)) and all(a < b for a, b in zip(values, values[1:]))
+
+
+def verdict(result: dict) -> str:
+    """yes / partly / no by the rule in the module docstring."""
+    conds, per, tests = result["conditions"], result["per"], result["tests"]
+    if tuple(conds) != ORDER:
+        return "no (not all three conditions were run)"
+    own = _in_order([per[c]["g90_own"].value for c in conds])
+    com = _in_order([per[c]["g_common"].value for c in conds])
+    significant = all(tests[(a, b)]["g90"] < ALPHA for a, b in zip(conds, conds[1:]))
+    if own and com and significant:
+        return "yes"
+    if own or com:
+        return "partly"
+    return "no"
+
+
+def rows(result: dict) -> list[dict]:
+    per = result["per"]
+    conds = result["conditions"]
+    own = "; ".join(f"{SHORT[c]} {per[c]['g90_own'].text(0)}" for c in conds)
+    elite = "; ".join(f"{SHORT[c]} {per[c]['elite'].text(2)}" for c in conds)
+    n = ", ".join(f"{SHORT[c]} {per[c]['g90_own'].n}" for c in conds)
+    return [
+        {
+            "id": "C1",
+            "claim": "evolved reinforcers reach high fitness in fewer generations than evolved experts, "
+            "which need fewer than experts + selector",
+            "paper": paper_text(),
+            "ours": f"generation of 90% of own final: {own}. Re-evaluated elites: {elite}",
+            "N": n,
+            "reproduced": verdict(result),
+            "command": command("tdcbim evolve (one job per condition and run)", "tdcbim aggregate", "tdcbim summarize"),
+        }
+    ]
+
+
+def details(result: dict) -> str:
+    per, conds = result["per"], result["conditions"]
+    lines = [
+        "### C1: evolution speed",
+        "",
+        f"Common absolute level: {result['common_level']:.3f} (90% of the lowest final value).",
+        "",
+        "| condition | generations | final value | g90 (own) | g to common level | re-evaluated elite |",
+        "|---|---|---|---|---|---|",
+    ]
+    for c in conds:
+        p = per[c]
+        lines.append(
+            f"| {c} | {p['generations']} | {p['final'].text(3)} | {p['g90_own'].text(0)} | "
+            f"{p['g_common'].text(0)} | {p['elite'].text(3)} |"
+        )
+    lines += [
+        "",
+        "Pairwise two-sided Mann-Whitney U p-values (per-run values):",
+        "",
+        "| pair | g90 of each run's own curve | re-evaluated elite |",
+        "|---|---|---|",
+    ]
+    for (a, b), t in result["tests"].items():
+        lines.append(f"| {a} vs {b} | {_p(t['g90'])} | {_p(t['elite'])} |")
+    lines += [
+        "",
+        "Generations are counted from 0. The paper's numbers are read off its Figure 3a "
+        f"({PAPER_GENERATIONS} generations, {PAPER_RUNS} runs); at a smaller scale only the order and the ratios "
+        "compare.",
+    ]
+    return "\n".join(lines)
+
+
+def _p(p: float) -> str:
+    return "n/a" if not np.isfinite(p) else f"{p:.3g}"

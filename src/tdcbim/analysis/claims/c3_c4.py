@@ -1,0 +1,157 @@
+"""C3 and C4, childhood: one computation, two claims.
+
+C3: at the end of childhood a different expert is selected for each track colour.
+C4: childhood behaviour turns from random to structured, cyclic exploration.
+
+Both compare the first and the last tenth of each childhood's record windows (per
+learning test): C3 by the NMI between the track colour in view (R, G, B; steps with no
+track in view left out) and the picked expert, C4 by the fraction of steps with track in
+view and by the periodicity of one traced life's path at the start and at the end.
+
+Verdicts (fixed before any result was seen; documented in docs/model.md, "Claims and how
+each verdict is decided"):
+    C3  yes: NMI rises (CI of the paired gain above 0) and, at the end, the three colours
+        go to three different experts in at least half of the childhoods; partly: one of
+        the two; no: neither.
+    C4  yes: time on track rises (CI of the paired gain above 0) and the end-of-childhood
+        path is more periodic than the start's; partly: one of the two; no: neither.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import pandas as pd
+
+from tdcbim.analysis.claims.common import command
+from tdcbim.analysis.stats import Estimate, bootstrap_ci, nmi, periodicity
+
+NEEDS = ("childhood", "traces")
+PAPER = {
+    "C3": {"finding": "one expert per colour", "figure": "4b"},
+    "C4": {"finding": "random at the start, cyclic on the track at the end", "figure": "4a, b"},
+}
+SEGMENTS = ("childhood_start", "childhood_end")  # the traced stretches of childhood
+
+
+def paper_text(claim: str) -> str:
+    """The table's paper column for claim "C3" or "C4"."""
+    p = PAPER[claim]
+    return f"{p['finding']} (Figure {p['figure']})"
+
+
+def edge_windows(n_windows: int) -> tuple[slice, slice]:
+    """The first and the last tenth of a childhood's windows (at least one each)."""
+    k = max(1, n_windows // 10)
+    return slice(0, k), slice(n_windows - k, n_windows)
+
+
+def childhood_arrays(childhood: pd.DataFrame) -> np.ndarray:
+    """(units, windows, 4 colours, experts) pick counts."""
+    t = childhood.set_index(["run", "test", "window", "colour", "expert"]).picks.sort_index()
+    shape = [len(t.index.levels[i]) for i in range(5)]
+    units = t.index.droplevel([2, 3, 4]).unique()
+    arr = t.to_numpy().reshape(len(units), shape[2], shape[3], shape[4])
+    return arr
+
+
+def childhood_statistics(childhood: pd.DataFrame, seed: int = 0) -> dict:
+    """C3: NMI between the track colour in view (R, G, B) and the picked expert; C4: the
+    fraction of steps with track in view; each over the first and the last tenth of
+    childhood, per learning test."""
+    rng = np.random.default_rng(seed)
+    arr = childhood_arrays(childhood)
+    first, last = edge_windows(arr.shape[1])
+    start = np.array([nmi(u[first, 1:, :].sum(axis=0)) for u in arr])
+    end = np.array([nmi(u[last, 1:, :].sum(axis=0)) for u in arr])
+    distinct = np.array([len(set(np.argmax(u[last, 1:, :].sum(axis=0), axis=1))) == 3 for u in arr])
+    on = lambda sl: np.array([1 - u[sl, 0, :].sum() / max(1, u[sl].sum()) for u in arr])  # noqa: E731
+    track0, track1 = on(first), on(last)
+
+    def est(v):
+        return Estimate(float(np.mean(v)), *bootstrap_ci(v, np.mean, rng), len(v))
+
+    return {
+        "nmi_start": est(start),
+        "nmi_end": est(end),
+        "nmi_gain": est(end - start),
+        "distinct": float(distinct.mean()),
+        "n": len(arr),
+        "track_start": est(track0),
+        "track_end": est(track1),
+        "track_gain": est(track1 - track0),
+    }
+
+
+def compute(tables: Mapping[str, pd.DataFrame], seed: int = 0) -> dict:
+    """The childhood statistics, and "periods": the traced path's (periodicity, lag) at
+    the start and at the end of childhood."""
+    tr = tables["traces"]
+    periods = {
+        seg: periodicity(tr[tr.segment == seg].x.to_numpy(), tr[tr.segment == seg].y.to_numpy()) for seg in SEGMENTS
+    }
+    return {**childhood_statistics(tables["childhood"], seed=seed), "periods": periods}
+
+
+def verdict_c3(r: dict) -> str:
+    """C3's yes / partly / no by the rule in the module docstring."""
+    rises = r["nmi_gain"].lo > 0
+    split = r["distinct"] >= 0.5
+    return "yes" if rises and split else "partly" if rises or split else "no"
+
+
+def verdict_c4(r: dict) -> str:
+    """C4's yes / partly / no by the rule in the module docstring."""
+    period_start, period_end = (r["periods"][seg][0] for seg in SEGMENTS)
+    rises = r["track_gain"].lo > 0
+    cyclic = np.isfinite(period_end) and period_end > period_start
+    return "yes" if rises and cyclic else "partly" if rises or cyclic else "no"
+
+
+def rows(result: dict) -> list[dict]:
+    cmd = command("tdcbim learn --condition reinforcers", "tdcbim aggregate", "tdcbim summarize")
+    n = f"{result['n']} childhoods"
+    (p0, l0), (p1, l1) = (result["periods"][seg] for seg in SEGMENTS)
+    return [
+        {
+            "id": "C3",
+            "claim": "at the end of childhood a different expert is selected for each track colour",
+            "paper": paper_text("C3"),
+            "ours": f"NMI(colour in view; expert) start {result['nmi_start'].text(2)}, "
+            f"end {result['nmi_end'].text(2)}; "
+            f"three colours to three experts at the end in {result['distinct']:.0%} of childhoods",
+            "N": n,
+            "reproduced": verdict_c3(result),
+            "command": cmd,
+        },
+        {
+            "id": "C4",
+            "claim": "childhood behaviour turns from random to structured, cyclic exploration",
+            "paper": paper_text("C4"),
+            "ours": f"time with track in view start {result['track_start'].text(2)}, "
+            f"end {result['track_end'].text(2)}; "
+            f"path periodicity (autocorrelation peak) start {p0:.2f} (lag {l0}), "
+            f"end {p1:.2f} (lag {l1}), one traced life",
+            "N": f"{n}; 1 trace",
+            "reproduced": verdict_c4(result),
+            "command": cmd + "; tdcbim trace",
+        },
+    ]
+
+
+def details(result: dict) -> str:
+    (p0, l0), (p1, l1) = (result["periods"][seg] for seg in SEGMENTS)
+    return "\n".join(
+        [
+            "### C3, C4: childhood",
+            "",
+            "Start and end: the first and the last tenth of each childhood's record windows. NMI: mutual "
+            "information between the dominant track colour in view (R, G, B; steps with no track in view left out) "
+            "and the picked expert, divided by the mean of the two entropies.",
+            "",
+            f"- NMI gain (end - start, paired): {result['nmi_gain'].text(3)}",
+            f"- time with track in view, gain: {result['track_gain'].text(3)}",
+            f"- periodicity of the traced path: start {p0:.3f} at lag {l0}, end {p1:.3f} at lag {l1} steps",
+        ]
+    )

@@ -1,0 +1,60 @@
+"""The claims table: each of the paper's claims beside our number, reproduced or not.
+
+`results/summary.md` (and its CSV twin) has one row per claim: claim, paper value, ours
+(mean, 95% CI, N), reproduced (yes / partly / no), and the commands that made it,
+followed by the details behind each row. Built from the tables only, by the claim
+modules in CLAIMS, in that order (see the package docstring for their interface).
+"""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from tdcbim.analysis.claims import c1, c2, c3_c4, c5
+from tdcbim.config import Config
+from tdcbim.constants import N_TASKS
+from tdcbim.data.files import write_text
+from tdcbim.data.tables import to_csv
+
+CLAIMS = (c1, c2, c3_c4, c5)  # the table's rows come in this order: C1, C2, C3, C4, C5
+COLUMNS = ["id", "claim", "paper", "ours", "N", "reproduced", "command"]
+
+
+def scale_text(cfg: Config, short: bool = False) -> str:
+    ev, life = cfg.evolution, cfg.life
+    text = f"{cfg.experiment.runs} runs x {ev.generations} generations, population {ev.population}"
+    if short:
+        return text
+    return (
+        f"{text}, childhood {life.childhood_steps:,} steps, adult {life.adult_steps:,} steps per sub-task, "
+        f"{ev.reevaluations} elite re-evaluations; learning tests: {cfg.learning_test.repeats} per run x {N_TASKS} "
+        f"sub-tasks x {cfg.learning_test.steps:,} steps; seed {cfg.experiment.seed}"
+    )
+
+
+def markdown(rows: list[dict], details: list[str], cfg: Config) -> str:
+    head = [
+        "# Claims of the paper, reproduced or not",
+        "",
+        f"Scale: {scale_text(cfg)}.",
+        "",
+        "| " + " | ".join(COLUMNS) + " |",
+        "|" + "---|" * len(COLUMNS),
+    ]
+    body = ["| " + " | ".join(str(r[k]).replace("|", "/") for k in COLUMNS) + " |" for r in rows]
+    return "\n".join(head + body + ["", "## Details", ""] + ["\n\n".join(details), ""])
+
+
+def write(tables: dict[str, pd.DataFrame], cfg: Config, md_path, csv_path) -> list[dict]:
+    """The claims table from whichever tables exist: a claim whose tables (its module's
+    NEEDS) are not all given is left out."""
+    rows, details = [], []
+    for claim in CLAIMS:
+        if not all(name in tables for name in claim.NEEDS):
+            continue
+        result = claim.compute(tables, seed=cfg.experiment.seed)
+        rows += claim.rows(result)
+        details.append(claim.details(result))
+    write_text(md_path, markdown(rows, details, cfg))
+    write_text(csv_path, to_csv(pd.DataFrame(rows, columns=COLUMNS)))
+    return rows

@@ -1,0 +1,170 @@
+"""Claims C1-C5 (analysis/claims/): each claim's numbers, verdict and row on made-up
+tables whose answer is known by construction."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from tdcbim.analysis.claims import c1, c2, c3_c4, c5, markdown
+from tdcbim.config import Config
+
+
+# ---------------------------------------------------------------- C1: evolution speed
+def _tables(rise: dict, runs=6, generations=40, pop=3, seed=0):
+    """Best fitness climbs linearly from 0.1 to a plateau of 0.8 at generation rise[c]."""
+    rng = np.random.default_rng(seed)
+    rows, elites = [], []
+    for c, g_top in rise.items():
+        for r in range(runs):
+            top = g_top + rng.integers(-1, 2)
+            for g in range(generations):
+                best = 0.1 + 0.7 * min(1.0, g / top) + rng.normal(0, 0.005)
+                for i in range(pop):
+                    rows.append([c, r, g, i, best - 0.05 * i])
+            elites += [[c, r, k, 0.7 + 0.01 * r] for k in range(2)]
+    evo = pd.DataFrame(rows, columns=["condition", "run", "generation", "individual", "fitness"])
+    return {"evolution": evo, "elites": pd.DataFrame(elites, columns=["condition", "run", "rep", "fitness"])}
+
+
+def test_c1_paper_order_gives_yes_and_the_numbers_sit_where_they_were_built():
+    """C1 finds the built-in generations to 90%, a significant difference, and says yes."""
+    res = c1.compute(_tables({"reinforcers": 4, "experts": 15, "experts_selector": 30}))
+    per = res["per"]
+    # 90% of the plateau, 0.72, is reached where 0.1 + 0.7 g / top = 0.72: g = 0.886 top
+    for c, top in (("reinforcers", 4), ("experts", 15), ("experts_selector", 30)):
+        est = per[c]["g90_own"]
+        assert est.value == pytest.approx((0.72 - 0.1) / 0.7 * top, abs=2)
+        assert est.lo <= est.value <= est.hi and est.n == 6
+        assert per[c]["final"].value == pytest.approx(0.8, abs=0.01)
+    assert res["tests"][("reinforcers", "experts")]["g90"] < 0.05
+    assert c1.verdict(res) == "yes"
+
+
+def test_c1_reversed_order_gives_no_and_equal_speeds_are_not_a_yes():
+    """C1 says no to the reversed order and never yes to equal speeds."""
+    assert c1.verdict(c1.compute(_tables({"reinforcers": 30, "experts": 15, "experts_selector": 4}))) == "no"
+    assert c1.verdict(c1.compute(_tables({"reinforcers": 10, "experts": 10, "experts_selector": 10}))) in (
+        "no",
+        "partly",
+    )
+
+
+def test_c1_bootstrap_is_seeded_and_a_missing_condition_is_a_no():
+    """C1's CIs repeat under one seed, and without all three conditions the verdict is no."""
+    tables = _tables({"reinforcers": 4, "experts": 15, "experts_selector": 30})
+    a = c1.compute(tables, seed=3)["per"]["experts"]["g90_own"]
+    b = c1.compute(tables, seed=3)["per"]["experts"]["g90_own"]
+    assert (a.lo, a.hi) == (b.lo, b.hi)
+    evo = tables["evolution"]
+    sub = dict(tables, evolution=evo[evo.condition != "experts_selector"])
+    assert c1.verdict(c1.compute(sub)).startswith("no")
+
+
+def test_c1_row_has_paper_and_ours_side_by_side():
+    """C1's row in the Markdown table shows the paper's generations beside ours with CI and N."""
+    res = c1.compute(_tables({"reinforcers": 4, "experts": 15, "experts_selector": 30}))
+    rows = c1.rows(res)
+    text = markdown(rows, [c1.details(res)], Config())
+    assert "| C1 |" in text and "R ~5, E ~40, E+S ~80" in text and "| yes |" in text
+    assert "95% CI" in rows[0]["ours"] and "N=6" in rows[0]["ours"]
+
+
+# ---------------------------------------------------------------- C2: adult learning speed
+def _learning(speed: dict, units=5, windows=20, seed=0):
+    """Performance of learner c rises linearly to 1.0 at window speed[c], then stays."""
+    rng = np.random.default_rng(seed)
+    rows = []
+    for c, top in speed.items():
+        for u in range(units):
+            for task in range(1, 7):
+                for w in range(windows):
+                    perf = min(1.0, (w + 1) / top) + rng.normal(0, 0.01)
+                    rows.append([c, u, 0, task, w, (w + 1) * 100, perf, 1.0, perf])
+    return pd.DataFrame(
+        rows, columns=["condition", "run", "test", "task", "window", "step_end", "rewards", "trials", "performance"]
+    )
+
+
+def test_c2_finds_a_built_in_fourfold_speed_up():
+    """C2 measures a built-in fourfold speed-up and says yes; no speed-up is a no."""
+    result = c2.compute({"learning": _learning({"reinforcers": 2, "experts": 2, "flat": 8, "flat_tuned": 8})})
+    r = result["ratios"][("reinforcers", "flat", 0.9)]
+    assert r.value == pytest.approx(8 * 0.9 / (2 * 0.9), rel=0.35) and r.lo > 1
+    assert c2.verdict(result) == "yes"
+    same = c2.compute({"learning": _learning({"reinforcers": 8, "experts": 8, "flat": 8, "flat_tuned": 8})})
+    assert c2.verdict(same) == "no"
+
+
+def test_c2_numbers_do_not_depend_on_the_process_hash_seed(tmp_path):
+    """The bootstrap draws in a fixed order: two processes with different PYTHONHASHSEED
+    give the same CIs (set iteration order must not leak into the numbers)."""
+    import os
+
+    table = tmp_path / "learning.csv"
+    _learning({"reinforcers": 2, "experts": 3, "flat": 8, "flat_tuned": 6}).to_csv(table, index=False)
+    code = (
+        "import sys; from tdcbim.analysis.claims import c2; from tdcbim.data.tables import read_csv\n"
+        "r = c2.compute({'learning': read_csv(sys.argv[1])})\n"
+        "print(sorted((k, v.text(6)) for k, v in r['finals'].items()),\n"
+        "      sorted((k, v.text(6)) for k, v in r['ratios'].items()))"
+    )
+    outs = {
+        subprocess.run(
+            [sys.executable, "-c", code, str(table)],
+            capture_output=True,
+            text=True,
+            check=True,
+            env=dict(os.environ, PYTHONHASHSEED=str(h)),
+        ).stdout
+        for h in (1, 2, 3, 4)
+    }
+    assert len(outs) == 1
+
+
+# ---------------------------------------------------------------- C3, C4: childhood
+def _childhood(end_map: bool, units=4, windows=20):
+    """Picks by colour in view; at the end each colour goes to its own expert if end_map."""
+    rows = []
+    for u in range(units):
+        for w in range(windows):
+            for colour in range(4):
+                for e in range(3):
+                    mapped = end_map and w >= windows - 2 and colour > 0
+                    n = (30 if e == colour - 1 else 0) if mapped else 10
+                    rows.append(["reinforcers", u, 0, w, colour, e, float(n if colour else (5 if w > 10 else 20))])
+    return pd.DataFrame(rows, columns=["condition", "run", "test", "window", "colour", "expert", "picks"])
+
+
+def _periods(start: float, end: float) -> dict:
+    """The traced path's periodicity at the start and at the end of childhood (lags unused)."""
+    return {"periods": {"childhood_start": (start, 0), "childhood_end": (end, 0)}}
+
+
+def test_c3_c4_verdicts_on_a_built_in_colour_to_expert_map():
+    """A built-in colour-to-expert map and rising track time give C3 yes and C4 yes / partly
+    by the path's periodicity; no map gives C3 no."""
+    mapped = c3_c4.childhood_statistics(_childhood(True))
+    assert mapped["nmi_end"].value == pytest.approx(1.0) and mapped["distinct"] == 1.0
+    assert c3_c4.verdict_c3(mapped) == "yes"
+    assert mapped["track_gain"].value > 0 and c3_c4.verdict_c4({**mapped, **_periods(0.1, 0.9)}) == "yes"
+    assert c3_c4.verdict_c4({**mapped, **_periods(0.9, 0.1)}) == "partly"
+    assert c3_c4.verdict_c3(c3_c4.childhood_statistics(_childhood(False))) == "no"
+
+
+# ---------------------------------------------------------------- C5: adult sub-tasks
+def test_c5_junction_switching_by_hand_and_verdicts():
+    """Switches exactly at colour changes give an infinite ratio, random ones about 1; all
+    sub-tasks solved with switches at junctions is a yes, nothing solved nor switched a no."""
+    view = np.repeat([1, 2, 3, 1, 2, 3], 50)
+    expert = view - 1  # switches exactly where the colour changes
+    tr = pd.DataFrame({"segment": "task_1", "t": np.arange(300), "view": view, "expert": expert})
+    assert c5.junction_switching(tr)["task_1"] == float("inf")
+    rng = np.random.default_rng(0)
+    tr["expert"] = rng.integers(0, 3, 300)  # switches everywhere
+    assert c5.junction_switching(tr)["task_1"] == pytest.approx(1.0, abs=0.5)
+    rates = np.ones((3, 6))
+    assert c5.verdict({"rates": rates, "switching": {f"task_{k}": float("inf") for k in range(1, 7)}}) == "yes"
+    assert c5.verdict({"rates": rates * 0, "switching": {}}) == "no"
