@@ -8,8 +8,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from tdcbim.analysis.claims import c1, c2, c3_c4, c5, markdown
+from tdcbim.analysis.claims import c1, c2, c3_c4, c5, markdown, write
 from tdcbim.config import Config
+from tdcbim.data.tables import read_csv
 
 
 # ---------------------------------------------------------------- C1: evolution speed
@@ -168,3 +169,13 @@ def test_c5_junction_switching_by_hand_and_verdicts():
     rates = np.ones((3, 6))
     assert c5.verdict({"rates": rates, "switching": {f"task_{k}": float("inf") for k in range(1, 7)}}) == "yes"
     assert c5.verdict({"rates": rates * 0, "switching": {}}) == "no"
+
+
+# ---------------------------------------------------------------- the table
+def test_a_claim_whose_tables_are_missing_is_left_out(tmp_path):
+    """Given only the learning table, the summary has C2 alone, in both files."""
+    rows = write(
+        {"learning": _learning({"reinforcers": 2, "flat": 8})}, Config(), tmp_path / "s.md", tmp_path / "s.csv"
+    )
+    assert [r["id"] for r in rows] == ["C2"] == list(read_csv(tmp_path / "s.csv").id)
+    assert "| C2 |" in (tmp_path / "s.md").read_text() and "| C1 |" not in (tmp_path / "s.md").read_text()
