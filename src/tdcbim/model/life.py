@@ -24,50 +24,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import lru_cache
 
 import numpy as np
 
 from tdcbim.config import Config
 from tdcbim.constants import N_INPUTS
 from tdcbim.model import kernel, reference
-from tdcbim.model.arena import Floor, SubTask, rasterise
-from tdcbim.model.body import Body
-from tdcbim.model.oracle import reward_rates
 from tdcbim.model.selector import SIGNALS
-from tdcbim.model.state import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRecord, Geometry, Motion
+from tdcbim.model.state import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRecord
+from tdcbim.model.world import World
 
 CONDITIONS = ("reinforcers", "experts", "experts_selector", "flat")
 BLOCK = 1 << 16  # steps of random numbers drawn at a time
 N_TASKS = 6
-
-
-@dataclass(frozen=True)
-class World:
-    """Everything a life needs that does not change: body, floor, sub-tasks, normaliser."""
-
-    cfg: Config
-    body: Body
-    geo: Geometry
-    motion: Motion
-    tasks: tuple[SubTask, ...]
-    rates: tuple[float, ...]  # oracle rewards per step, per sub-task
-
-    @staticmethod
-    @lru_cache(maxsize=8)
-    def build(cfg: Config) -> World:
-        body = Body(cfg.arena, cfg.robot, cfg.camera)
-        fwd, left, cell = body.sample_points()
-        floor = rasterise(cfg.arena)
-        scale = cfg.arena.raster / cfg.arena.side
-        reach = float(np.max(np.hypot(fwd, left)))  # farthest sample from the robot centre (m)
-        pad = int(np.ceil(max(0.0, reach - cfg.arena.wall_margin) * scale)) + 2
-        padded = np.pad(floor, pad).ravel()
-        geo = Geometry(floor, scale, fwd, left, cell, cfg.camera.samples**2, padded, pad, floor.shape[0] + 2 * pad)
-        m = cfg.arena.wall_margin
-        motion = Motion(cfg.robot.max_translation, cfg.robot.speed_floor, body.max_rotation, m, cfg.arena.side - m)
-        tasks = Floor(cfg.arena).subtasks()
-        return World(cfg, body, geo, motion, tasks, reward_rates(cfg))
 
 
 def genome_size(condition: str, n_experts: int) -> int:

@@ -1,0 +1,46 @@
+"""The world a life runs in: what does not change from step to step, built once per config.
+
+Both step implementations take it: the reference reads the body (camera, kinematics) and
+the floor raster, the kernel the same facts as plain arrays (geo, motion).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from tdcbim.config import Config
+from tdcbim.model.arena import Floor, SubTask, rasterise
+from tdcbim.model.body import Body
+from tdcbim.model.oracle import reward_rates
+from tdcbim.model.state import Geometry, Motion
+
+
+@dataclass(frozen=True)
+class World:
+    """Everything a life needs that does not change: body, floor, sub-tasks, normaliser."""
+
+    cfg: Config
+    body: Body
+    geo: Geometry
+    motion: Motion
+    tasks: tuple[SubTask, ...]
+    rates: tuple[float, ...]  # oracle rewards per step, per sub-task
+
+    @staticmethod
+    @lru_cache(maxsize=8)
+    def build(cfg: Config) -> World:
+        body = Body(cfg.arena, cfg.robot, cfg.camera)
+        fwd, left, cell = body.sample_points()
+        floor = rasterise(cfg.arena)
+        scale = cfg.arena.raster / cfg.arena.side
+        reach = float(np.max(np.hypot(fwd, left)))  # farthest sample from the robot centre (m)
+        pad = int(np.ceil(max(0.0, reach - cfg.arena.wall_margin) * scale)) + 2
+        padded = np.pad(floor, pad).ravel()
+        geo = Geometry(floor, scale, fwd, left, cell, cfg.camera.samples**2, padded, pad, floor.shape[0] + 2 * pad)
+        m = cfg.arena.wall_margin
+        motion = Motion(cfg.robot.max_translation, cfg.robot.speed_floor, body.max_rotation, m, cfg.arena.side - m)
+        tasks = Floor(cfg.arena).subtasks()
+        return World(cfg, body, geo, motion, tasks, reward_rates(cfg))
