@@ -7,6 +7,7 @@ import pytest
 from numba import njit
 
 from tdcbim.config import Config
+from tdcbim.constants import N_INPUTS
 from tdcbim.model import kernel, reference
 from tdcbim.model.life import World, adult_params
 from tdcbim.model.selector import SIGNALS
@@ -194,17 +195,17 @@ def test_sparse_inputs_and_dots_are_exact(world):
     product over it gives, bit for bit, the plain left-to-right sum over all 37 inputs."""
     rng = np.random.default_rng(5)
     side, m = world.cfg.arena.side, world.cfg.arena.wall_margin
-    x = np.empty(kernel.N_IN)
-    nz = np.empty(kernel.N_IN + 1, dtype=np.int64)
+    x = np.empty(N_INPUTS)
+    nz = np.empty(N_INPUTS + 1, dtype=np.int64)
     counts = []
     for _ in range(2000):
         pose = np.array([*rng.uniform(m, side - m, 2), rng.uniform(-np.pi, np.pi)])
         n = _see_sparse(world.geo, pose, x, nz)
         np.testing.assert_array_equal(nz[:n], np.flatnonzero(x))
-        w = rng.uniform(-1, 1, kernel.N_IN)
+        w = rng.uniform(-1, 1, N_INPUTS)
         dense = 0.0
-        for j in range(kernel.N_IN):
+        for j in range(N_INPUTS):
             dense += float(w[j]) * float(x[j])
         assert _sparse_dot(w, x, nz, n) == dense
         counts.append(n)
-    assert 1 < np.mean(counts) < kernel.N_IN  # some colour is seen, and the inputs are sparse
+    assert 1 < np.mean(counts) < N_INPUTS  # some colour is seen, and the inputs are sparse

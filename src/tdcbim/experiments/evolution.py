@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from tdcbim.config import Config
+from tdcbim.constants import N_TASKS
 from tdcbim.model.life import CONDITIONS, genome_size, live
 
 EVOLVED = ("reinforcers", "experts", "experts_selector")
@@ -47,7 +48,7 @@ def lives_per_individual(cfg: Config, condition: str) -> int:
 def life_steps(cfg: Config, condition: str) -> int:
     """Agent steps of one life (for progress and speed reports)."""
     child = cfg.life.childhood_steps if condition == "reinforcers" else 0
-    return child + 6 * cfg.life.adult_steps
+    return child + N_TASKS * cfg.life.adult_steps
 
 
 def run_steps(cfg: Config, condition: str) -> int:

@@ -7,6 +7,11 @@ of its non-zero inputs, and every dot product and update loops over that list on
 _dot); and the camera computes every sample's raster offset before it looks any up.
 Compiled with cache=True: the first call in a fresh environment compiles (a few
 seconds), later ones load.
+
+The module-level integers the loops read (sizes, Carry.ints slots, signal codes) are frozen
+into the compiled code, and numba's cache is keyed on this file only: after changing one of
+them where it is defined (constants.py, state.py, selector.py), delete the cache
+(__pycache__/kernel.*.nbi and .nbc) or touch this file.
 """
 
 from __future__ import annotations
@@ -16,9 +21,17 @@ import math
 import numpy as np
 from numba import njit
 
-N_IN = 37
-N_PIX = 36
+from tdcbim.constants import N_INPUTS, N_PIXELS
+from tdcbim.model.selector import SIGNALS
+from tdcbim.model.state import HAS_PREV, PREV_EXPERT, TRIAL_STEPS
+
 INC = np.array([0, 1, 1 << 8, 1 << 16], dtype=np.int64)  # black, red, green, blue
+
+# ChildParams.signal, the selector's childhood reward: an index into selector.SIGNALS
+SIG_TD = SIGNALS.index("td")
+SIG_ABS_TD = SIGNALS.index("abs_td")
+SIG_REWARD = SIGNALS.index("reward")
+SIG_RANDOM = SIGNALS.index("random")
 
 # error_model="numpy": no zero-division checks in the step loops (none of their divisors,
 # 1 + exp(-v), a sum of sigmoids, 2 pi, per_cell, the window, can vanish).
@@ -71,14 +84,14 @@ def _cells(padded, idx, x, nz, n_cells, per_cell):
         n += g > 0
         nz[n] = 3 * c + 2
         n += b > 0
-    nz[n] = N_PIX
+    nz[n] = N_PIXELS
     return tr, tg, tb, n + 1
 
 
 @_helper
 def _see(geo, pose, ct, st, x, nz, idx):
     """Camera inputs from `pose` (heading cosine ct, sine st) into x (37,) and the indices
-    of its non-zero entries into nz (N_IN + 1,); returns the dominant colour in view and
+    of its non-zero entries into nz (N_INPUTS + 1,); returns the dominant colour in view and
     the number of non-zero entries. idx is scratch for the samples' raster offsets.
 
     First every sample's offset in the flattened, bordered raster (a loop the compiler
@@ -99,7 +112,7 @@ def _see(geo, pose, ct, st, x, nz, idx):
         tr, tg, tb, n = _cells(padded, idx, x, nz, n_cells, 9)
     else:
         tr, tg, tb, n = _cells(padded, idx, x, nz, n_cells, per_cell)
-    x[N_PIX] = 1.0
+    x[N_PIXELS] = 1.0
     best = tr
     dom = 1
     if tg > best:
@@ -115,7 +128,7 @@ def _see(geo, pose, ct, st, x, nz, idx):
 def see(geo, pose, x):
     """Camera inputs from `pose` into x (37,); returns the dominant colour in view."""
     idx = np.empty(geo.fwd.shape[0], dtype=np.uint32)
-    nz = np.empty(N_IN + 1, dtype=np.int64)
+    nz = np.empty(N_INPUTS + 1, dtype=np.int64)
     ct, st = _heading(pose)
     return _see(geo, pose, ct, st, x, nz, idx)[0]
 
@@ -250,8 +263,8 @@ def _restart(pose, start, ints):
     pose[0] = start[0]
     pose[1] = start[1]
     pose[2] = start[2]
-    ints[1] = 0
-    ints[2] = 0
+    ints[HAS_PREV] = 0
+    ints[TRIAL_STEPS] = 0
 
 
 # ---------------------------------------------------------------- childhood
@@ -263,35 +276,35 @@ def childhood(
 ):
     """len(u) childhood steps (reference.childhood)."""
     gamma, lr_ec, lr_ea, sd, lr_sc, lr_sa, mix, signal, window = p
-    x = np.empty(N_IN)
-    nz = np.empty(N_IN + 1, dtype=np.int64)
-    nz_prev = np.empty(N_IN + 1, dtype=np.int64)
+    x = np.empty(N_INPUTS)
+    nz = np.empty(N_INPUTS + 1, dtype=np.int64)
+    nz_prev = np.empty(N_INPUTS + 1, dtype=np.int64)
     y = np.empty(2)
     a = np.empty(2)
     s = np.empty(Ws.shape[0])
     idx = np.empty(geo.fwd.shape[0], dtype=np.uint32)
     ct, st = _heading(pose)
     n_prev = _nonzero(x_prev, nz_prev)
-    if signal == 3:  # random selector: uniform picks, no learning
+    if signal == SIG_RANDOM:  # random selector: uniform picks, no learning
         mix = 1.0
     for i in range(u.shape[0]):
         w = (t0 + i) // window
         dom, n = _see(geo, pose, ct, st, x, nz, idx)
-        if ints[1]:
-            e = ints[0]
+        if ints[HAS_PREV]:
+            e = ints[PREV_EXPERT]
             r = math.tanh(_dot(G[e], x, nz, n))
             td_e = (r + gamma * _dot(Wc[e], x, nz, n)) - _dot(Wc[e], x_prev, nz_prev, n_prev)  # eq. 1
             _critic_update(Wc[e], x_prev, nz_prev, n_prev, td_e, lr_ec)
             _actor_update(Wa[e], x_prev, nz_prev, n_prev, y_prev, a_prev, td_e, lr_ea)
-            if signal == 0:
+            if signal == SIG_TD:
                 rho = td_e  # eq. 3: the selector is rewarded by the expert's TD error
-            elif signal == 1:
+            elif signal == SIG_ABS_TD:
                 rho = abs(td_e)
-            elif signal == 2:
+            elif signal == SIG_REWARD:
                 rho = r
             else:
                 rho = 0.0
-            if signal != 3:
+            if signal != SIG_RANDOM:
                 td = (rho + gamma * _dot(Vs, x, nz, n)) - _dot(Vs, x_prev, nz_prev, n_prev)  # eq. 3
                 _critic_update(Vs, x_prev, nz_prev, n_prev, td, lr_sc)
                 _selector_update(Ws, x_prev, nz_prev, n_prev, s_prev, e, td, lr_sa)
@@ -306,8 +319,8 @@ def childhood(
         n_prev = _remember(x, nz, n, y, a, x_prev, nz_prev, y_prev, a_prev)
         for k2 in range(s.shape[0]):
             s_prev[k2] = s[k2]
-        ints[0] = k
-        ints[1] = 1
+        ints[PREV_EXPERT] = k
+        ints[HAS_PREV] = 1
 
 
 # ---------------------------------------------------------------- adulthood
@@ -319,9 +332,9 @@ def adulthood(
 ):
     """len(u) steps of one adult sub-task (reference.adulthood)."""
     gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window = p
-    x = np.empty(N_IN)
-    nz = np.empty(N_IN + 1, dtype=np.int64)
-    nz_prev = np.empty(N_IN + 1, dtype=np.int64)
+    x = np.empty(N_INPUTS)
+    nz = np.empty(N_INPUTS + 1, dtype=np.int64)
+    nz_prev = np.empty(N_INPUTS + 1, dtype=np.int64)
     y = np.empty(2)
     a = np.empty(2)
     s = np.empty(Ws.shape[0])
@@ -331,15 +344,15 @@ def adulthood(
     for i in range(u.shape[0]):
         w = (t0 + i) // window
         dom, n = _see(geo, pose, ct, st, x, nz, idx)
-        if ints[1]:
-            e = ints[0]
+        if ints[HAS_PREV]:
+            e = ints[PREV_EXPERT]
             reached = math.hypot(pose[0] - tx, pose[1] - ty) < radius
             rho = 1.0 if reached else 0.0  # eq. 2
             v_now = 0.0 if reached else _dot(Vs, x, nz, n)
             td = (rho + gamma * v_now) - _dot(Vs, x_prev, nz_prev, n_prev)  # eq. 2
             _critic_update(Vs, x_prev, nz_prev, n_prev, td, lr_c)
             _selector_update(Ws, x_prev, nz_prev, n_prev, s_prev, e, td, lr_a)
-            if reached or ints[2] >= timeout:
+            if reached or ints[TRIAL_STEPS] >= timeout:
                 rewards[w] += rho
                 trials[w] += 1.0
                 _restart(pose, start, ints)
@@ -353,18 +366,18 @@ def adulthood(
         n_prev = _remember(x, nz, n, y, a, x_prev, nz_prev, y_prev, a_prev)
         for k2 in range(s.shape[0]):
             s_prev[k2] = s[k2]
-        ints[0] = k
-        ints[1] = 1
-        ints[2] += 1
+        ints[PREV_EXPERT] = k
+        ints[HAS_PREV] = 1
+        ints[TRIAL_STEPS] += 1
 
 
 @_loop
 def flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, picks, p, start, z, t0):
     """len(z) steps of the flat learner on one sub-task (reference.flat)."""
     gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window = p
-    x = np.empty(N_IN)
-    nz = np.empty(N_IN + 1, dtype=np.int64)
-    nz_prev = np.empty(N_IN + 1, dtype=np.int64)
+    x = np.empty(N_INPUTS)
+    nz = np.empty(N_INPUTS + 1, dtype=np.int64)
+    nz_prev = np.empty(N_INPUTS + 1, dtype=np.int64)
     y = np.empty(2)
     a = np.empty(2)
     idx = np.empty(geo.fwd.shape[0], dtype=np.uint32)
@@ -373,14 +386,14 @@ def flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, p
     for i in range(z.shape[0]):
         w = (t0 + i) // window
         dom, n = _see(geo, pose, ct, st, x, nz, idx)
-        if ints[1]:
+        if ints[HAS_PREV]:
             reached = math.hypot(pose[0] - tx, pose[1] - ty) < radius
             r = 1.0 if reached else 0.0
             v_now = 0.0 if reached else _dot(Wc, x, nz, n)
             td = (r + gamma * v_now) - _dot(Wc, x_prev, nz_prev, n_prev)
             _critic_update(Wc, x_prev, nz_prev, n_prev, td, lr_c)
             _actor_update(Wa, x_prev, nz_prev, n_prev, y_prev, a_prev, td, lr_a)
-            if reached or ints[2] >= timeout:
+            if reached or ints[TRIAL_STEPS] >= timeout:
                 rewards[w] += r
                 trials[w] += 1.0
                 _restart(pose, start, ints)
@@ -390,5 +403,5 @@ def flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, p
         _act(Wa, x, nz, n, sd, z[i, 0], z[i, 1], y, a)
         ct, st = move(mo, pose, a[0], a[1])
         n_prev = _remember(x, nz, n, y, a, x_prev, nz_prev, y_prev, a_prev)
-        ints[1] = 1
-        ints[2] += 1
+        ints[HAS_PREV] = 1
+        ints[TRIAL_STEPS] += 1

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from tdcbim.config import Config
-from tdcbim.constants import N_INPUTS
+from tdcbim.constants import N_INPUTS, N_TASKS
 from tdcbim.model import kernel, reference
 from tdcbim.model.selector import SIGNALS
 from tdcbim.model.state import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRecord
@@ -36,7 +36,6 @@ from tdcbim.model.world import World
 
 CONDITIONS = ("reinforcers", "experts", "experts_selector", "flat")
 BLOCK = 1 << 16  # steps of random numbers drawn at a time
-N_TASKS = 6
 
 
 def genome_size(condition: str, n_experts: int) -> int:

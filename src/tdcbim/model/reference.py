@@ -20,7 +20,17 @@ import numpy as np
 from tdcbim.model import actor_critic as ac
 from tdcbim.model import selector as sel
 from tdcbim.model.body import Body, dominant_colour
-from tdcbim.model.state import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRecord
+from tdcbim.model.state import (
+    HAS_PREV,
+    PREV_EXPERT,
+    TRIAL_STEPS,
+    AdultParams,
+    AdultRecord,
+    Brain,
+    Carry,
+    ChildParams,
+    ChildRecord,
+)
 
 
 def childhood(
@@ -46,8 +56,8 @@ def childhood(
         w = (t0 + i) // p.window
         x = body.see(carry.pose, floor)
         td_e = td = rho = math.nan
-        if carry.ints[1]:
-            e = int(carry.ints[0])
+        if carry.ints[HAS_PREV]:
+            e = int(carry.ints[PREV_EXPERT])
             r = ac.reinforcer_reward(brain.G[e], x)
             td_e = ac.td_error(r, brain.Wc[e] @ x, brain.Wc[e] @ carry.x_prev, p.gamma)  # eq. 1
             ac.critic_update(brain.Wc[e], carry.x_prev, td_e, p.lr_ec)
@@ -69,7 +79,7 @@ def childhood(
         y, a = ac.act(brain.Wa[k], x, p.sd, z[i])
         carry.pose[:] = body.move(carry.pose, a[0], a[1])
         carry.x_prev[:], carry.y_prev[:], carry.a_prev[:], carry.s_prev[:] = x, y, a, s
-        carry.ints[0], carry.ints[1] = k, 1
+        carry.ints[PREV_EXPERT], carry.ints[HAS_PREV] = k, 1
 
 
 def adulthood(
@@ -96,19 +106,19 @@ def adulthood(
         w = (t0 + i) // p.window
         x = body.see(carry.pose, floor)
         td = rho = math.nan
-        if carry.ints[1]:
-            e = int(carry.ints[0])
+        if carry.ints[HAS_PREV]:
+            e = int(carry.ints[PREV_EXPERT])
             reached = math.hypot(carry.pose[0] - p.tx, carry.pose[1] - p.ty) < p.radius
             rho = 1.0 if reached else 0.0  # eq. 2: extrinsic reward of the sub-task
             v_now = 0.0 if reached else brain.Vs @ x  # a reached target ends the trial
             td = ac.td_error(rho, v_now, brain.Vs @ carry.x_prev, p.gamma)  # eq. 2
             ac.critic_update(brain.Vs, carry.x_prev, td, p.lr_c)
             sel.actor_update(brain.Ws, carry.x_prev, carry.s_prev, e, td, p.lr_a)
-            if reached or carry.ints[2] >= p.timeout:
+            if reached or carry.ints[TRIAL_STEPS] >= p.timeout:
                 rec.rewards[w] += rho
                 rec.trials[w] += 1
                 carry.pose[:] = start
-                carry.ints[1], carry.ints[2] = 0, 0
+                carry.ints[HAS_PREV], carry.ints[TRIAL_STEPS] = 0, 0
                 x = body.see(carry.pose, floor)
         s, prob = sel.probabilities(brain.Ws, x, 0.0)
         k = sel.pick(prob, u[i])
@@ -118,8 +128,8 @@ def adulthood(
         y, a = ac.act(brain.Wa[k], x, p.sd, z[i])
         carry.pose[:] = body.move(carry.pose, a[0], a[1])
         carry.x_prev[:], carry.y_prev[:], carry.a_prev[:], carry.s_prev[:] = x, y, a, s
-        carry.ints[0], carry.ints[1] = k, 1
-        carry.ints[2] += 1
+        carry.ints[PREV_EXPERT], carry.ints[HAS_PREV] = k, 1
+        carry.ints[TRIAL_STEPS] += 1
 
 
 def flat(
@@ -139,22 +149,22 @@ def flat(
     for i in range(len(z)):
         w = (t0 + i) // p.window
         x = body.see(carry.pose, floor)
-        if carry.ints[1]:
+        if carry.ints[HAS_PREV]:
             reached = math.hypot(carry.pose[0] - p.tx, carry.pose[1] - p.ty) < p.radius
             r = 1.0 if reached else 0.0
             v_now = 0.0 if reached else Wc @ x
             td = ac.td_error(r, v_now, Wc @ carry.x_prev, p.gamma)
             ac.critic_update(Wc, carry.x_prev, td, p.lr_c)
             ac.actor_update(Wa, carry.x_prev, carry.y_prev, carry.a_prev, td, p.lr_a)
-            if reached or carry.ints[2] >= p.timeout:
+            if reached or carry.ints[TRIAL_STEPS] >= p.timeout:
                 rec.rewards[w] += r
                 rec.trials[w] += 1
                 carry.pose[:] = start
-                carry.ints[1], carry.ints[2] = 0, 0
+                carry.ints[HAS_PREV], carry.ints[TRIAL_STEPS] = 0, 0
                 x = body.see(carry.pose, floor)
         rec.picks[w, dominant_colour(x, per_cell), 0] += 1
         y, a = ac.act(Wa, x, p.sd, z[i])
         carry.pose[:] = body.move(carry.pose, a[0], a[1])
         carry.x_prev[:], carry.y_prev[:], carry.a_prev[:] = x, y, a
-        carry.ints[1] = 1
-        carry.ints[2] += 1
+        carry.ints[HAS_PREV] = 1
+        carry.ints[TRIAL_STEPS] += 1

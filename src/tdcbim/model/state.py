@@ -44,6 +44,14 @@ class Brain:
         return Brain(*(a.copy() for a in (self.Wa, self.Wc, self.G, self.Ws, self.Vs)))
 
 
+# The slots of Carry.ints, named once for both implementations (the kernel's compiled
+# loops read them as constants).
+PREV_EXPERT = 0  # the expert picked at t - 1
+HAS_PREV = 1  # 1 if there is a t - 1 to learn from (0 at a life's or a trial's first step)
+TRIAL_STEPS = 2  # steps in the current trial (adulthood)
+N_INTS = 3
+
+
 @dataclass
 class Carry:
     """The one-step memory: what was seen, picked and done at t - 1."""
@@ -53,7 +61,7 @@ class Carry:
     y_prev: np.ndarray  # (2,) actor outputs at t - 1
     a_prev: np.ndarray  # (2,) executed command at t - 1
     s_prev: np.ndarray  # (E,) selector sigmoid outputs at t - 1
-    ints: np.ndarray  # (3,) int64: picked expert at t - 1, has a t - 1 (0/1), steps in trial
+    ints: np.ndarray  # (N_INTS,) int64: PREV_EXPERT, HAS_PREV (0/1), TRIAL_STEPS
 
     @classmethod
     def start(cls, pose, n_experts: int) -> Carry:
@@ -63,7 +71,7 @@ class Carry:
             y_prev=np.zeros(2),
             a_prev=np.zeros(2),
             s_prev=np.zeros(n_experts),
-            ints=np.zeros(3, dtype=np.int64),
+            ints=np.zeros(N_INTS, dtype=np.int64),
         )
 
     def copy(self) -> Carry:
