@@ -17,9 +17,9 @@ import numpy as np
 
 from tdcbim.config import Config
 from tdcbim.model import kernel, reference
-from tdcbim.model.life import World, n_windows
-from tdcbim.model.selector import SIGNALS
-from tdcbim.model.state import Brain, Carry, ChildParams, ChildRecord
+from tdcbim.model.life import child_params, n_windows
+from tdcbim.model.state import Brain, Carry, ChildRecord
+from tdcbim.model.world import World
 
 
 def _setup(world: World, steps: int, seed: int):
@@ -29,53 +29,22 @@ def _setup(world: World, steps: int, seed: int):
     brain.G[:] = rng.uniform(-1, 1, brain.G.shape)
     carry = Carry.start((0.5, 0.3, 0.0), brain.n_experts)
     rec = ChildRecord.empty(n_windows(steps, cfg.life.window), brain.n_experts)
-    L = cfg.learning
-    p = ChildParams(
-        L.gamma,
-        L.expert_critic_lr,
-        L.expert_actor_lr,
-        L.expert_noise_child,
-        L.selector_critic_lr,
-        L.selector_actor_lr_child,
-        L.uniform_mix,
-        SIGNALS.index("td"),
-        cfg.life.window,
-    )
+    p = child_params(cfg, "td")
     return brain, carry, rec, p, rng.random(steps), rng.standard_normal((steps, 2))
 
 
 def time_kernel(world: World, steps: int, seed: int = 0) -> float:
     brain, carry, rec, p, u, z = _setup(world, steps, seed)
-    args = (
-        world.geo,
-        world.motion,
-        brain.Wa,
-        brain.Wc,
-        brain.G,
-        brain.Ws,
-        brain.Vs,
-        carry.pose,
-        carry.x_prev,
-        carry.y_prev,
-        carry.a_prev,
-        carry.s_prev,
-        carry.ints,
-        rec.picks,
-        rec.td_sum,
-        rec.r_sum,
-        rec.rho_sum,
-        p,
-    )
-    kernel.childhood(*args, u[:1000], z[:1000], 0)  # compile or load, and warm the caches
+    kernel.childhood(world, brain, carry, rec, p, u[:1000], z[:1000], 0)  # compile or load, and warm the caches
     t = time.perf_counter()
-    kernel.childhood(*args, u, z, 0)
+    kernel.childhood(world, brain, carry, rec, p, u, z, 0)
     return steps / (time.perf_counter() - t)
 
 
 def time_reference(world: World, steps: int, seed: int = 0) -> float:
     brain, carry, rec, p, u, z = _setup(world, steps, seed)
     t = time.perf_counter()
-    reference.childhood(world.body, world.geo.floor, brain, carry, rec, p, u, z, 0)
+    reference.childhood(world, brain, carry, rec, p, u, z, 0)
     return steps / (time.perf_counter() - t)
 
 

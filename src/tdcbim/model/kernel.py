@@ -1,12 +1,15 @@
 """The numba step loops: the same steps as reference.py, compiled.
 
-Each function here mirrors its namesake in reference.py (same order of operations, same
-random numbers), with the numpy calls written out as loops so that nothing is allocated
-inside the step loop. Two things differ in form, not in result: the camera keeps a list
-of its non-zero inputs, and every dot product and update loops over that list only (see
-_dot); and the camera computes every sample's raster offset before it looks any up.
-Compiled with cache=True: the first call in a fresh environment compiles (a few
-seconds), later ones load.
+childhood, adulthood and flat take the same arguments as their namesakes in reference.py
+(the world, the state objects of state.py, the parameters, the random numbers), so either
+module can run any piece of a life; they unpack the state into plain arrays once and call
+the compiled loops _childhood, _adulthood and _flat. Each loop mirrors its namesake in
+reference.py (same order of operations, same random numbers), with the numpy calls written
+out as loops so that nothing is allocated inside the step loop. Two things differ in form,
+not in result: the camera keeps a list of its non-zero inputs, and every dot product and
+update loops over that list only (see _dot); and the camera computes every sample's raster
+offset before it looks any up. Compiled with cache=True: the first call in a fresh
+environment compiles (a few seconds), later ones load.
 
 The module-level integers the loops read (sizes, Carry.ints slots, signal codes) are frozen
 into the compiled code, and numba's cache is keyed on this file only: after changing one of
@@ -23,7 +26,18 @@ from numba import njit
 
 from tdcbim.constants import N_INPUTS, N_PIXELS
 from tdcbim.model.selector import SIGNALS
-from tdcbim.model.state import HAS_PREV, PREV_EXPERT, TRIAL_STEPS
+from tdcbim.model.state import (
+    HAS_PREV,
+    PREV_EXPERT,
+    TRIAL_STEPS,
+    AdultParams,
+    AdultRecord,
+    Brain,
+    Carry,
+    ChildParams,
+    ChildRecord,
+)
+from tdcbim.model.world import World
 
 INC = np.array([0, 1, 1 << 8, 1 << 16], dtype=np.int64)  # black, red, green, blue
 
@@ -270,11 +284,40 @@ def _restart(pose, start, ints):
 # ---------------------------------------------------------------- childhood
 
 
-@_loop
 def childhood(
+    world: World, brain: Brain, carry: Carry, rec: ChildRecord, p: ChildParams, u: np.ndarray, z: np.ndarray, t0: int
+) -> None:
+    """len(u) childhood steps from global step t0, in place on brain, carry and rec (reference.childhood)."""
+    _childhood(
+        world.geo,
+        world.motion,
+        brain.Wa,
+        brain.Wc,
+        brain.G,
+        brain.Ws,
+        brain.Vs,
+        carry.pose,
+        carry.x_prev,
+        carry.y_prev,
+        carry.a_prev,
+        carry.s_prev,
+        carry.ints,
+        rec.picks,
+        rec.td_sum,
+        rec.r_sum,
+        rec.rho_sum,
+        p,
+        u,
+        z,
+        t0,
+    )
+
+
+@_loop
+def _childhood(
     geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints, picks, td_sum, r_sum, rho_sum, p, u, z, t0
 ):
-    """len(u) childhood steps (reference.childhood)."""
+    """The childhood loop on the unpacked state (childhood)."""
     gamma, lr_ec, lr_ea, sd, lr_sc, lr_sa, mix, signal, window = p
     x = np.empty(N_INPUTS)
     nz = np.empty(N_INPUTS + 1, dtype=np.int64)
@@ -326,11 +369,46 @@ def childhood(
 # ---------------------------------------------------------------- adulthood
 
 
-@_loop
 def adulthood(
+    world: World,
+    brain: Brain,
+    carry: Carry,
+    rec: AdultRecord,
+    p: AdultParams,
+    start: np.ndarray,
+    u: np.ndarray,
+    z: np.ndarray,
+    t0: int,
+) -> None:
+    """len(u) steps of one adult sub-task, in place on brain.Ws, brain.Vs, carry and rec (reference.adulthood)."""
+    _adulthood(
+        world.geo,
+        world.motion,
+        brain.Wa,
+        brain.Ws,
+        brain.Vs,
+        carry.pose,
+        carry.x_prev,
+        carry.y_prev,
+        carry.a_prev,
+        carry.s_prev,
+        carry.ints,
+        rec.rewards,
+        rec.trials,
+        rec.picks,
+        p,
+        start,
+        u,
+        z,
+        t0,
+    )
+
+
+@_loop
+def _adulthood(
     geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints, rewards, trials, picks, p, start, u, z, t0
 ):
-    """len(u) steps of one adult sub-task (reference.adulthood)."""
+    """The adult sub-task loop on the unpacked state (adulthood)."""
     gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window = p
     x = np.empty(N_INPUTS)
     nz = np.empty(N_INPUTS + 1, dtype=np.int64)
@@ -371,9 +449,41 @@ def adulthood(
         ints[TRIAL_STEPS] += 1
 
 
+def flat(
+    world: World,
+    Wa: np.ndarray,
+    Wc: np.ndarray,
+    carry: Carry,
+    rec: AdultRecord,
+    p: AdultParams,
+    start: np.ndarray,
+    z: np.ndarray,
+    t0: int,
+) -> None:
+    """len(z) steps of the flat learner on one sub-task, in place on Wa, Wc, carry and rec (reference.flat)."""
+    _flat(
+        world.geo,
+        world.motion,
+        Wa,
+        Wc,
+        carry.pose,
+        carry.x_prev,
+        carry.y_prev,
+        carry.a_prev,
+        carry.ints,
+        rec.rewards,
+        rec.trials,
+        rec.picks,
+        p,
+        start,
+        z,
+        t0,
+    )
+
+
 @_loop
-def flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, picks, p, start, z, t0):
-    """len(z) steps of the flat learner on one sub-task (reference.flat)."""
+def _flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, picks, p, start, z, t0):
+    """The flat learner's loop on the unpacked state (flat)."""
     gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window = p
     x = np.empty(N_INPUTS)
     nz = np.empty(N_INPUTS + 1, dtype=np.int64)

@@ -84,6 +84,37 @@ def n_windows(steps: int, window: int) -> int:
     return max(1, math.ceil(steps / window))
 
 
+def _impl(traced: bool, callback):
+    """The implementation and its keywords for a piece of steps: the reference (calling
+    `callback` every step) for traced steps, the kernel for the rest."""
+    return (reference, {"trace": callback}) if traced else (kernel, {})
+
+
+def child_params(cfg: Config, signal: str) -> ChildParams:
+    """Childhood parameters from cfg, with the selector rewarded by `signal` (one of SIGNALS)."""
+    L = cfg.learning
+    return ChildParams(
+        L.gamma,
+        L.expert_critic_lr,
+        L.expert_actor_lr,
+        L.expert_noise_child,
+        L.selector_critic_lr,
+        L.selector_actor_lr_child,
+        L.uniform_mix,
+        SIGNALS.index(signal),
+        cfg.life.window,
+    )
+
+
+def adult_params(world: World, k: int, lr_c: float, lr_a: float, sd: float) -> AdultParams:
+    """Sub-task k's parameters, with the acting learner's rates and exploration noise."""
+    cfg = world.cfg
+    tx, ty = world.tasks[k].target
+    return AdultParams(
+        cfg.learning.gamma, lr_c, lr_a, sd, tx, ty, cfg.arena.target_radius, cfg.life.trial_timeout, cfg.life.window
+    )
+
+
 def run_childhood(
     world: World, brain: Brain, rng: np.random.Generator, steps: int, pose=None, trace=None
 ) -> tuple[ChildRecord, Carry]:
@@ -93,63 +124,18 @@ def run_childhood(
     reference implementation, which calls callback every step (see reference.py); the
     rest run in the kernel. The random numbers are the same either way."""
     cfg = world.cfg
-    L, life = cfg.learning, cfg.life
     if pose is None:
         lo, hi = world.motion.lo, world.motion.hi
         pose = (rng.uniform(lo, hi), rng.uniform(lo, hi), rng.uniform(-math.pi, math.pi))
     carry = Carry.start(pose, brain.n_experts)
-    rec = ChildRecord.empty(n_windows(steps, life.window), brain.n_experts)
-    p = ChildParams(
-        L.gamma,
-        L.expert_critic_lr,
-        L.expert_actor_lr,
-        L.expert_noise_child,
-        L.selector_critic_lr,
-        L.selector_actor_lr_child,
-        L.uniform_mix,
-        SIGNALS.index(life.childhood_signal),
-        life.window,
-    )
+    rec = ChildRecord.empty(n_windows(steps, cfg.life.window), brain.n_experts)
+    p = child_params(cfg, cfg.life.childhood_signal)
     spans, callback = trace or ((), None)
     for t0, u, z in _blocks(rng, steps):
         for a, b, traced in _pieces(t0, len(u), spans):
-            if traced:
-                reference.childhood(
-                    world.body, world.geo.floor, brain, carry, rec, p, u[a:b], z[a:b], t0 + a, trace=callback
-                )
-                continue
-            kernel.childhood(
-                world.geo,
-                world.motion,
-                brain.Wa,
-                brain.Wc,
-                brain.G,
-                brain.Ws,
-                brain.Vs,
-                carry.pose,
-                carry.x_prev,
-                carry.y_prev,
-                carry.a_prev,
-                carry.s_prev,
-                carry.ints,
-                rec.picks,
-                rec.td_sum,
-                rec.r_sum,
-                rec.rho_sum,
-                p,
-                u[a:b],
-                z[a:b],
-                t0 + a,
-            )
+            impl, kw = _impl(traced, callback)
+            impl.childhood(world, brain, carry, rec, p, u[a:b], z[a:b], t0 + a, **kw)
     return rec, carry
-
-
-def adult_params(world: World, k: int, lr_c: float, lr_a: float, sd: float) -> AdultParams:
-    cfg = world.cfg
-    tx, ty = world.tasks[k].target
-    return AdultParams(
-        cfg.learning.gamma, lr_c, lr_a, sd, tx, ty, cfg.arena.target_radius, cfg.life.trial_timeout, cfg.life.window
-    )
 
 
 def run_subtask(
@@ -177,45 +163,11 @@ def run_subtask(
     carry = Carry.start(start, E)
     rec = AdultRecord.empty(n_windows(steps, cfg.life.window), E)
     spans, callback = trace or ((), None)
-    adult_brain = Brain(brain.Wa, brain.Wc, brain.G, Ws, Vs)  # the reference reads Ws, Vs from it
+    adult_brain = Brain(brain.Wa, brain.Wc, brain.G, Ws, Vs)  # this sub-task's selector, the frozen experts
     for t0, u, z in _blocks(rng, steps):
         for a, b, traced in _pieces(t0, len(u), spans):
-            if traced:
-                reference.adulthood(
-                    world.body,
-                    world.geo.floor,
-                    adult_brain,
-                    carry,
-                    rec,
-                    p,
-                    start,
-                    u[a:b],
-                    z[a:b],
-                    t0 + a,
-                    trace=callback,
-                )
-                continue
-            kernel.adulthood(
-                world.geo,
-                world.motion,
-                brain.Wa,
-                Ws,
-                Vs,
-                carry.pose,
-                carry.x_prev,
-                carry.y_prev,
-                carry.a_prev,
-                carry.s_prev,
-                carry.ints,
-                rec.rewards,
-                rec.trials,
-                rec.picks,
-                p,
-                start,
-                u[a:b],
-                z[a:b],
-                t0 + a,
-            )
+            impl, kw = _impl(traced, callback)
+            impl.adulthood(world, adult_brain, carry, rec, p, start, u[a:b], z[a:b], t0 + a, **kw)
     return rec
 
 
@@ -231,24 +183,7 @@ def run_flat(world: World, k: int, rng: np.random.Generator, steps: int) -> Adul
     carry = Carry.start(start, 1)
     rec = AdultRecord.empty(n_windows(steps, cfg.life.window), 1)
     for t0, _, z in _blocks(rng, steps):
-        kernel.flat(
-            world.geo,
-            world.motion,
-            Wa,
-            Wc,
-            carry.pose,
-            carry.x_prev,
-            carry.y_prev,
-            carry.a_prev,
-            carry.ints,
-            rec.rewards,
-            rec.trials,
-            rec.picks,
-            p,
-            start,
-            z,
-            t0,
-        )
+        kernel.flat(world, Wa, Wc, carry, rec, p, start, z, t0)
     return rec
 
 

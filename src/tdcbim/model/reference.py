@@ -1,10 +1,12 @@
 """The plain, readable step loops: childhood, adulthood and the flat learner.
 
 This is the model's truth: every line mirrors an equation of actor_critic.py or
-selector.py. The numba kernels in kernel.py compute the same steps, fast; tests run
-both from the same state and random numbers and compare. Random numbers are drawn
-outside (u: a uniform per step for the pick, z: two normals per step for exploration),
-so the two consume the very same stream.
+selector.py. The numba kernels in kernel.py compute the same steps, fast, and take the
+same arguments (the world, the state objects of state.py, the parameters, the random
+numbers), so either module can run any piece of a life; tests run both from the same
+state and random numbers and compare. Random numbers are drawn outside (u: a uniform per
+step for the pick, z: two normals per step for exploration), so the two consume the very
+same stream. Only the reference takes a `trace` callback.
 
 Step t (childhood):  see x_t; learn from the transition (x_{t-1}, a_{t-1}) -> x_t for
 the expert e picked at t-1 (eq. 1) and for the selector (eq. 3); pick e_t from x_t;
@@ -19,7 +21,7 @@ import numpy as np
 
 from tdcbim.model import actor_critic as ac
 from tdcbim.model import selector as sel
-from tdcbim.model.body import Body, dominant_colour
+from tdcbim.model.body import dominant_colour
 from tdcbim.model.state import (
     HAS_PREV,
     PREV_EXPERT,
@@ -31,11 +33,11 @@ from tdcbim.model.state import (
     ChildParams,
     ChildRecord,
 )
+from tdcbim.model.world import World
 
 
 def childhood(
-    body: Body,
-    floor,
+    world: World,
     brain: Brain,
     carry: Carry,
     rec: ChildRecord,
@@ -50,6 +52,7 @@ def childhood(
     `trace`, if given, is called once a step as trace(t, pose, k, prob, x, td_e, td, rho)
     before the body moves (td_e, td, rho: NaN at the very first step, which has no t - 1).
     """
+    body, floor = world.body, world.geo.floor
     per_cell = body.camera.samples**2
     signal = sel.SIGNALS[p.signal]
     for i in range(len(u)):
@@ -83,8 +86,7 @@ def childhood(
 
 
 def adulthood(
-    body: Body,
-    floor,
+    world: World,
     brain: Brain,
     carry: Carry,
     rec: AdultRecord,
@@ -101,6 +103,7 @@ def adulthood(
     `trace`: as for childhood, with td_e NaN (experts do not learn) and rho the extrinsic
     reward received at this step.
     """
+    body, floor = world.body, world.geo.floor
     per_cell = body.camera.samples**2
     for i in range(len(u)):
         w = (t0 + i) // p.window
@@ -133,8 +136,7 @@ def adulthood(
 
 
 def flat(
-    body: Body,
-    floor,
+    world: World,
     Wa: np.ndarray,
     Wc: np.ndarray,
     carry: Carry,
@@ -145,6 +147,7 @@ def flat(
     t0: int,
 ) -> None:
     """len(z) steps of the flat learner: one actor-critic learning a sub-task (eqs. 1, 2)."""
+    body, floor = world.body, world.geo.floor
     per_cell = body.camera.samples**2
     for i in range(len(z)):
         w = (t0 + i) // p.window
