@@ -1,10 +1,12 @@
 """The plain, readable step loops: childhood, adulthood and the flat learner.
 
 This is the model's truth: every line mirrors an equation of actor_critic.py or
-selector.py. The numba kernels in kernel.py compute the same steps, fast; tests run
-both from the same state and random numbers and compare. Random numbers are drawn
-outside (u: a uniform per step for the pick, z: two normals per step for exploration),
-so the two consume the very same stream.
+selector.py. The numba kernels in kernel.py compute the same steps, fast, and take the
+same arguments (the world, the state objects of state.py, the parameters, the random
+numbers), so either module can run any piece of a life; tests run both from the same
+state and random numbers and compare. Random numbers are drawn outside (u: a uniform per
+step for the pick, z: two normals per step for exploration), so the two consume the very
+same stream. Only the reference takes a `trace` callback.
 
 Step t (childhood):  see x_t; learn from the transition (x_{t-1}, a_{t-1}) -> x_t for
 the expert e picked at t-1 (eq. 1) and for the selector (eq. 3); pick e_t from x_t;
@@ -19,13 +21,23 @@ import numpy as np
 
 from tdcbim.model import actor_critic as ac
 from tdcbim.model import selector as sel
-from tdcbim.model.body import Body, dominant_colour
-from tdcbim.model.state import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRecord
+from tdcbim.model.body import dominant_colour
+from tdcbim.model.state import (
+    HAS_PREV,
+    PREV_EXPERT,
+    TRIAL_STEPS,
+    AdultParams,
+    AdultRecord,
+    Brain,
+    Carry,
+    ChildParams,
+    ChildRecord,
+)
+from tdcbim.model.world import World
 
 
 def childhood(
-    body: Body,
-    floor,
+    world: World,
     brain: Brain,
     carry: Carry,
     rec: ChildRecord,
@@ -40,14 +52,15 @@ def childhood(
     `trace`, if given, is called once a step as trace(t, pose, k, prob, x, td_e, td, rho)
     before the body moves (td_e, td, rho: NaN at the very first step, which has no t - 1).
     """
+    body, floor = world.body, world.geo.floor
     per_cell = body.camera.samples**2
     signal = sel.SIGNALS[p.signal]
     for i in range(len(u)):
         w = (t0 + i) // p.window
         x = body.see(carry.pose, floor)
         td_e = td = rho = math.nan
-        if carry.ints[1]:
-            e = int(carry.ints[0])
+        if carry.ints[HAS_PREV]:
+            e = int(carry.ints[PREV_EXPERT])
             r = ac.reinforcer_reward(brain.G[e], x)
             td_e = ac.td_error(r, brain.Wc[e] @ x, brain.Wc[e] @ carry.x_prev, p.gamma)  # eq. 1
             ac.critic_update(brain.Wc[e], carry.x_prev, td_e, p.lr_ec)
@@ -69,12 +82,11 @@ def childhood(
         y, a = ac.act(brain.Wa[k], x, p.sd, z[i])
         carry.pose[:] = body.move(carry.pose, a[0], a[1])
         carry.x_prev[:], carry.y_prev[:], carry.a_prev[:], carry.s_prev[:] = x, y, a, s
-        carry.ints[0], carry.ints[1] = k, 1
+        carry.ints[PREV_EXPERT], carry.ints[HAS_PREV] = k, 1
 
 
 def adulthood(
-    body: Body,
-    floor,
+    world: World,
     brain: Brain,
     carry: Carry,
     rec: AdultRecord,
@@ -91,24 +103,25 @@ def adulthood(
     `trace`: as for childhood, with td_e NaN (experts do not learn) and rho the extrinsic
     reward received at this step.
     """
+    body, floor = world.body, world.geo.floor
     per_cell = body.camera.samples**2
     for i in range(len(u)):
         w = (t0 + i) // p.window
         x = body.see(carry.pose, floor)
         td = rho = math.nan
-        if carry.ints[1]:
-            e = int(carry.ints[0])
+        if carry.ints[HAS_PREV]:
+            e = int(carry.ints[PREV_EXPERT])
             reached = math.hypot(carry.pose[0] - p.tx, carry.pose[1] - p.ty) < p.radius
             rho = 1.0 if reached else 0.0  # eq. 2: extrinsic reward of the sub-task
             v_now = 0.0 if reached else brain.Vs @ x  # a reached target ends the trial
             td = ac.td_error(rho, v_now, brain.Vs @ carry.x_prev, p.gamma)  # eq. 2
             ac.critic_update(brain.Vs, carry.x_prev, td, p.lr_c)
             sel.actor_update(brain.Ws, carry.x_prev, carry.s_prev, e, td, p.lr_a)
-            if reached or carry.ints[2] >= p.timeout:
+            if reached or carry.ints[TRIAL_STEPS] >= p.timeout:
                 rec.rewards[w] += rho
                 rec.trials[w] += 1
                 carry.pose[:] = start
-                carry.ints[1], carry.ints[2] = 0, 0
+                carry.ints[HAS_PREV], carry.ints[TRIAL_STEPS] = 0, 0
                 x = body.see(carry.pose, floor)
         s, prob = sel.probabilities(brain.Ws, x, 0.0)
         k = sel.pick(prob, u[i])
@@ -118,13 +131,12 @@ def adulthood(
         y, a = ac.act(brain.Wa[k], x, p.sd, z[i])
         carry.pose[:] = body.move(carry.pose, a[0], a[1])
         carry.x_prev[:], carry.y_prev[:], carry.a_prev[:], carry.s_prev[:] = x, y, a, s
-        carry.ints[0], carry.ints[1] = k, 1
-        carry.ints[2] += 1
+        carry.ints[PREV_EXPERT], carry.ints[HAS_PREV] = k, 1
+        carry.ints[TRIAL_STEPS] += 1
 
 
 def flat(
-    body: Body,
-    floor,
+    world: World,
     Wa: np.ndarray,
     Wc: np.ndarray,
     carry: Carry,
@@ -135,26 +147,27 @@ def flat(
     t0: int,
 ) -> None:
     """len(z) steps of the flat learner: one actor-critic learning a sub-task (eqs. 1, 2)."""
+    body, floor = world.body, world.geo.floor
     per_cell = body.camera.samples**2
     for i in range(len(z)):
         w = (t0 + i) // p.window
         x = body.see(carry.pose, floor)
-        if carry.ints[1]:
+        if carry.ints[HAS_PREV]:
             reached = math.hypot(carry.pose[0] - p.tx, carry.pose[1] - p.ty) < p.radius
             r = 1.0 if reached else 0.0
             v_now = 0.0 if reached else Wc @ x
             td = ac.td_error(r, v_now, Wc @ carry.x_prev, p.gamma)
             ac.critic_update(Wc, carry.x_prev, td, p.lr_c)
             ac.actor_update(Wa, carry.x_prev, carry.y_prev, carry.a_prev, td, p.lr_a)
-            if reached or carry.ints[2] >= p.timeout:
+            if reached or carry.ints[TRIAL_STEPS] >= p.timeout:
                 rec.rewards[w] += r
                 rec.trials[w] += 1
                 carry.pose[:] = start
-                carry.ints[1], carry.ints[2] = 0, 0
+                carry.ints[HAS_PREV], carry.ints[TRIAL_STEPS] = 0, 0
                 x = body.see(carry.pose, floor)
         rec.picks[w, dominant_colour(x, per_cell), 0] += 1
         y, a = ac.act(Wa, x, p.sd, z[i])
         carry.pose[:] = body.move(carry.pose, a[0], a[1])
         carry.x_prev[:], carry.y_prev[:], carry.a_prev[:] = x, y, a
-        carry.ints[1] = 1
-        carry.ints[2] += 1
+        carry.ints[HAS_PREV] = 1
+        carry.ints[TRIAL_STEPS] += 1
