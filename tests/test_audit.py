@@ -6,7 +6,7 @@ import json
 import pytest
 from mcap.writer import Writer
 
-from conftest import TINY, tdcbim
+from helpers import TINY, tdcbim
 from tdcbim.data import audit
 from tdcbim.data.logs import SCHEMAS, Message, write_log
 from tdcbim.data.tables import evolution_tables, to_csv

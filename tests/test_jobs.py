@@ -1,13 +1,7 @@
-"""A GA run logs to MCAP, resumes after SIGKILL to the very same log, and never leaves a
-half-written log under its final name."""
+"""A GA run logs to MCAP every generation, the best genome and the re-evaluation, the
+same bytes for the same seed, with progress on stderr. Kills and resumes: test_resume.py."""
 
-import json
-import subprocess
-import sys
-
-import yaml
-
-from conftest import TINY, kill_after_checkpoint, tdcbim
+from helpers import TINY, tdcbim
 from tdcbim.config import Config
 from tdcbim.data.logs import read_messages, read_metadata
 from tdcbim.experiments import evolution as ga
@@ -38,50 +32,6 @@ def test_same_seed_same_bytes_other_seed_other_log(tiny_cfg, tmp_path):
     other = tiny_cfg.replace(experiment__seed=12)
     c = evolve(other, "experts_selector", 1, tmp_path / "c.mcap", progress=None).read_bytes()
     assert a == b and a != c
-
-
-def test_killed_and_restarted_run_writes_exactly_the_uninterrupted_log(tmp_path):
-    cfg = dict(TINY, evolution=dict(TINY["evolution"], generations=6))
-    path = tmp_path / "c.yaml"
-    path.write_text(yaml.safe_dump(cfg))
-    whole = evolve(Config.from_dict(cfg), "reinforcers", 0, tmp_path / "whole.mcap", progress=None)
-    out = tmp_path / "resumed.mcap"
-    cmd = [
-        sys.executable,
-        "-m",
-        "tdcbim",
-        "evolve",
-        "--config",
-        str(path),
-        "--condition",
-        "reinforcers",
-        "--run",
-        "0",
-        "--out",
-        str(out),
-    ]
-    for generation in (2, 4):  # killed twice, at different points
-        kill_after_checkpoint(cmd, checkpoint_path(out), "generation", generation)
-        assert not out.exists(), "a killed run left its log under the final name"
-        assert checkpoint_path(out).exists()
-    done = subprocess.run(cmd, capture_output=True, text=True)
-    assert done.returncode == 0, done.stderr
-    assert "resuming after generation" in done.stderr
-    assert out.read_bytes() == whole.read_bytes()
-    assert not checkpoint_path(out).exists()
-
-
-def test_checkpoint_of_another_config_is_not_trusted(tiny_cfg, tmp_path):
-    out = tmp_path / "e.mcap"
-    ckpt = checkpoint_path(out)
-    ckpt.write_text(
-        json.dumps(
-            {"fingerprint": "other", "generation": 2, "messages": [], "population": [], "parent": [], "fitness": None}
-        )
-    )
-    evolve(tiny_cfg, "experts", 0, out, progress=None)
-    gens = [m for m in read_messages(out) if m.topic == "/evolution/generation"]
-    assert len(gens) == tiny_cfg.evolution.generations
 
 
 def test_evolve_command_shows_progress_and_refuses_bad_input(tiny_file, tmp_path):

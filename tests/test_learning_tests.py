@@ -1,19 +1,13 @@
 """Learning tests (Figure 3b): curves, seeds, the learn job. Claims C2-C5 on their
 tables: test_claims.py."""
 
-import subprocess
-import sys
-
 import numpy as np
 import pytest
-import yaml
 
-from conftest import TINY, kill_after_checkpoint
+from helpers import TINY
 from tdcbim.config import Config
-from tdcbim.data.logs import read_messages
-from tdcbim.data.tables import learning_table
 from tdcbim.experiments import learning_tests as learning
-from tdcbim.experiments.jobs import checkpoint_path, evolve, learn
+from tdcbim.experiments.jobs import learn
 from tdcbim.experiments.seeds import learning_seed
 from tdcbim.model.life import World
 
@@ -44,36 +38,3 @@ def test_learn_job_needs_an_evolution_log_exactly_for_evolved_learners(cfg, tmp_
         learn(cfg, "experts", 0, tmp_path / "x.mcap", None, progress=None)
     with pytest.raises(ValueError, match="takes no evolution log"):
         learn(cfg, "flat", 0, tmp_path / "x.mcap", tmp_path / "e.mcap", progress=None)
-
-
-def test_killed_learning_job_resumes_to_the_same_log(tmp_path):
-    raw = dict(TINY, learning_test=dict(TINY["learning_test"], repeats=4))
-    path = tmp_path / "c.yaml"
-    path.write_text(yaml.safe_dump(raw))
-    cfg = Config.from_dict(raw)
-    ev = evolve(cfg, "reinforcers", 0, tmp_path / "ev.mcap", progress=None)
-    whole = learn(cfg, "reinforcers", 0, tmp_path / "whole.mcap", ev, progress=None)
-    out = tmp_path / "resumed.mcap"
-    cmd = [
-        sys.executable,
-        "-m",
-        "tdcbim",
-        "learn",
-        "--config",
-        str(path),
-        "--condition",
-        "reinforcers",
-        "--run",
-        "0",
-        "--evolution",
-        str(ev),
-        "--out",
-        str(out),
-    ]
-    kill_after_checkpoint(cmd, checkpoint_path(out), "done", 2)
-    assert not out.exists() and checkpoint_path(out).exists()
-    done = subprocess.run(cmd, capture_output=True, text=True)
-    assert done.returncode == 0 and "resuming after test" in done.stderr, done.stderr
-    assert out.read_bytes() == whole.read_bytes()
-    table = learning_table([out])
-    assert sorted(set(table.test)) == [0, 1, 2, 3] and len(list(read_messages(out, ["/learning/childhood"]))) == 4

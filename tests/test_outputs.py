@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-from conftest import TINY
+from helpers import TINY
 from tdcbim.config import Config
 from tdcbim.data.files import OutputError, write_text
 from tdcbim.experiments.jobs import evolve

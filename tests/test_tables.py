@@ -3,7 +3,7 @@ incomplete or foreign log is refused by name instead of giving a partial table."
 
 import pytest
 
-from conftest import tdcbim
+from helpers import tdcbim
 from tdcbim.data.logs import LogError, read_messages
 from tdcbim.data.tables import evolution_tables, read_csv, to_csv
 from tdcbim.experiments.jobs import evolve
@@ -11,7 +11,7 @@ from tdcbim.experiments.jobs import evolve
 
 @pytest.fixture(scope="module")
 def logs(tmp_path_factory):
-    from conftest import TINY
+    from helpers import TINY
     from tdcbim.config import Config
 
     cfg = Config.from_dict(TINY)

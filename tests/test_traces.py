@@ -10,7 +10,7 @@ from tdcbim.model.life import live, random_genome
 
 @pytest.fixture(scope="module")
 def cfg():
-    from conftest import TINY
+    from helpers import TINY
 
     return Config.from_dict(TINY)
 
@@ -52,33 +52,3 @@ def test_segments_hold_the_steps_the_config_names(cfg):
     assert np.all(np.abs(start["reinforcer"]) <= 1) and set(np.unique(start["floor"])) <= {0, 1, 2, 3}
     # childhood TD-CB-IM: the selector's reward is the acting expert's TD error (eq. 3)
     assert np.array_equal(start["reward"][1:], start["td_expert"][1:])
-
-
-def test_killed_trace_job_run_again_writes_the_same_log(tmp_path):
-    """The trace job has no checkpoint (it is short); killed and run again it still gives
-    the very log of an uninterrupted run, and nothing under its final name meanwhile."""
-    import signal
-    import subprocess
-    import sys
-    import time
-
-    import yaml
-
-    from conftest import TINY
-    from tdcbim.experiments.jobs import evolve, trace
-
-    cfg = Config.from_dict(TINY)
-    path = tmp_path / "c.yaml"
-    path.write_text(yaml.safe_dump(TINY))
-    ev = evolve(cfg, "reinforcers", 0, tmp_path / "ev.mcap", progress=None)
-    whole = trace(cfg, [ev], tmp_path / "whole.mcap", progress=None)
-    out = tmp_path / "again.mcap"
-    cmd = [sys.executable, "-m", "tdcbim", "trace", "--config", str(path), "--out", str(out), str(ev)]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    proc.stderr.readline()  # "[trace] tracing the elite of ...": the life is being traced
-    time.sleep(0.3)
-    proc.send_signal(signal.SIGKILL)
-    proc.wait()
-    assert not out.exists()
-    assert subprocess.run(cmd, capture_output=True).returncode == 0
-    assert out.read_bytes() == whole.read_bytes()

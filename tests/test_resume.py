@@ -1,0 +1,117 @@
+"""Every long job resumes: killed (SIGKILL), then run again with the same command, it
+writes the very log an uninterrupted run writes, and a killed job never leaves a log under
+its final name. The workflow-level version (Snakemake killed twice, then resumed) is in
+test_workflow.py."""
+
+import json
+import signal
+import subprocess
+import sys
+
+import yaml
+
+from helpers import TINY, kill_after_checkpoint
+from tdcbim.config import Config
+from tdcbim.data.logs import read_messages
+from tdcbim.data.tables import learning_table
+from tdcbim.experiments.jobs import checkpoint_path, evolve, learn, trace
+
+
+def test_killed_evolve_job_resumes_to_exactly_the_uninterrupted_log(tmp_path):
+    """SIGKILL twice, at different generations, then the same command: the same bytes."""
+    cfg = dict(TINY, evolution=dict(TINY["evolution"], generations=6))
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    whole = evolve(Config.from_dict(cfg), "reinforcers", 0, tmp_path / "whole.mcap", progress=None)
+    out = tmp_path / "resumed.mcap"
+    cmd = [
+        sys.executable,
+        "-m",
+        "tdcbim",
+        "evolve",
+        "--config",
+        str(path),
+        "--condition",
+        "reinforcers",
+        "--run",
+        "0",
+        "--out",
+        str(out),
+    ]
+    for generation in (2, 4):  # killed twice, at different points
+        kill_after_checkpoint(cmd, checkpoint_path(out), "generation", generation)
+        assert not out.exists(), "a killed run left its log under the final name"
+        assert checkpoint_path(out).exists()
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert "resuming after generation" in done.stderr
+    assert out.read_bytes() == whole.read_bytes()
+    assert not checkpoint_path(out).exists()
+
+
+def test_checkpoint_of_another_config_is_not_trusted(tiny_cfg, tmp_path):
+    """A checkpoint whose config fingerprint differs is ignored: the run starts over."""
+    out = tmp_path / "e.mcap"
+    ckpt = checkpoint_path(out)
+    ckpt.write_text(
+        json.dumps(
+            {"fingerprint": "other", "generation": 2, "messages": [], "population": [], "parent": [], "fitness": None}
+        )
+    )
+    evolve(tiny_cfg, "experts", 0, out, progress=None)
+    gens = [m for m in read_messages(out) if m.topic == "/evolution/generation"]
+    assert len(gens) == tiny_cfg.evolution.generations
+
+
+def test_killed_learning_job_resumes_to_the_same_log(tmp_path):
+    """SIGKILL after two learning tests, then the same command: the same bytes, every test."""
+    raw = dict(TINY, learning_test=dict(TINY["learning_test"], repeats=4))
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    cfg = Config.from_dict(raw)
+    ev = evolve(cfg, "reinforcers", 0, tmp_path / "ev.mcap", progress=None)
+    whole = learn(cfg, "reinforcers", 0, tmp_path / "whole.mcap", ev, progress=None)
+    out = tmp_path / "resumed.mcap"
+    cmd = [
+        sys.executable,
+        "-m",
+        "tdcbim",
+        "learn",
+        "--config",
+        str(path),
+        "--condition",
+        "reinforcers",
+        "--run",
+        "0",
+        "--evolution",
+        str(ev),
+        "--out",
+        str(out),
+    ]
+    kill_after_checkpoint(cmd, checkpoint_path(out), "done", 2)
+    assert not out.exists() and checkpoint_path(out).exists()
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    assert done.returncode == 0 and "resuming after test" in done.stderr, done.stderr
+    assert out.read_bytes() == whole.read_bytes()
+    table = learning_table([out])
+    assert sorted(set(table.test)) == [0, 1, 2, 3] and len(list(read_messages(out, ["/learning/childhood"]))) == 4
+
+
+def test_killed_trace_job_run_again_writes_the_same_log(tmp_path):
+    """The trace job has no checkpoint (it is short); killed and run again it still gives
+    the very log of an uninterrupted run, and nothing under its final name meanwhile."""
+    cfg = Config.from_dict(TINY)
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(TINY))
+    ev = evolve(cfg, "reinforcers", 0, tmp_path / "ev.mcap", progress=None)
+    whole = trace(cfg, [ev], tmp_path / "whole.mcap", progress=None)
+    out = tmp_path / "again.mcap"
+    cmd = [sys.executable, "-m", "tdcbim", "trace", "--config", str(path), "--out", str(out), str(ev)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    line = proc.stderr.readline()
+    assert line.startswith("[trace] tracing the elite of"), line  # the marker: the traced life has begun
+    proc.send_signal(signal.SIGKILL)
+    assert proc.wait() == -signal.SIGKILL, "the trace job ended before the kill"
+    assert not out.exists()
+    assert subprocess.run(cmd, capture_output=True).returncode == 0
+    assert out.read_bytes() == whole.read_bytes()
