@@ -72,8 +72,8 @@ def test_bench_json_has_the_promised_keys():
     data = json.loads(out.stdout)
     assert {"kernel_steps_per_s", "reference_steps_per_s", "ratio", "workload"} <= set(data)
     assert data["kernel_steps_per_s"] > data["reference_steps_per_s"]
-    assert len(data["kernel_runs_steps_per_s"]) == 3
-    assert data["kernel_steps_per_s"] == max(data["kernel_runs_steps_per_s"])
+    runs = data["kernel_runs_steps_per_s"]
+    assert data["kernel_steps_per_s"] == max(runs) and f"best of {len(runs)} x 20000 steps" in data["workload"]
 
 
 def test_every_named_table_has_a_builder():
