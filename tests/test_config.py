@@ -3,7 +3,7 @@
 import jsonschema
 import pytest
 
-from tdcbim.config import Config, ConfigError, recon_table, schema
+from tdcbim.config import STAGES, Config, ConfigError, recon_table, schema
 
 
 def test_defaults_are_the_documented_starting_values():
@@ -87,3 +87,15 @@ def test_numbers_written_as_text_are_read_as_numbers_and_nothing_else_is():
             Config.from_dict({"evolution": {"generations": bad}})
     with pytest.raises(ConfigError, match="learning.gamma: expected a number"):
         Config.from_dict({"learning": {"gamma": "inf"}})
+
+
+def test_stages_list_the_sections_they_read_in_the_config_order():
+    sections = list(Config().to_dict())
+    for stage, reads in STAGES.items():
+        assert [s for s in sections if s in reads] == list(reads), stage
+    assert list(STAGES["report"]) == list(STAGES["trace"]) == sections
+    assert set(sections) - set(STAGES["evolve"]) == {"learning_test", "trace"}
+    assert set(sections) - set(STAGES["learn"]) == {"trace"}
+    cfg = Config()
+    assert cfg.stage_dict("report") == cfg.to_dict()
+    assert list(cfg.stage_dict("evolve")) == list(STAGES["evolve"])

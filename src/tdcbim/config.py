@@ -189,9 +189,9 @@ class Config:
         them (the workflow runs all of them before any job; `tdcbim learn` and `trace`
         run their own)."""
         lt, tr, life = self.learning_test, self.trace, self.life
-        if "learning_test" not in STAGES[stage] and lt.window > lt.steps:
+        if "learning_test" in STAGES[stage] and lt.window > lt.steps:
             raise ConfigError(f"learning_test.window: {lt.window} is more than learning_test.steps ({lt.steps})")
-        if "trace" in STAGES[stage]:
+        if "trace" not in STAGES[stage]:
             return self
         if 2 * tr.childhood_steps > life.childhood_steps:
             raise ConfigError(
@@ -218,17 +218,18 @@ class Config:
         if stage not in STAGES:
             raise ValueError(f"unknown stage {stage!r} (allowed: {', '.join(STAGES)})")
         full = self.to_dict()
-        return {k: v for k, v in full.items() if k not in STAGES[stage]}
+        return {k: v for k, v in full.items() if k in STAGES[stage]}
 
 
-# Stage -> the sections it does NOT read. Each stage's jobs see (and log, and are
-# re-run by Snakemake for) only the other sections, so that e.g. changing the learning
-# tests does not re-run the evolution.
+# Stage -> the sections it reads. Each stage's jobs see (and log, and are re-run by
+# Snakemake for) only these sections, so that e.g. changing the learning tests does not
+# re-run the evolution. A test checks that they are Config's sections, in its order.
+_MODEL = ("arena", "robot", "camera", "learning", "life")
 STAGES = {
-    "evolve": ("learning_test", "trace"),
-    "learn": ("trace",),
-    "trace": (),
-    "report": (),
+    "evolve": (*_MODEL, "evolution", "experiment"),
+    "learn": (*_MODEL, "evolution", "learning_test", "experiment"),
+    "trace": (*_MODEL, "evolution", "learning_test", "trace", "experiment"),
+    "report": (*_MODEL, "evolution", "learning_test", "trace", "experiment"),
 }
 
 
