@@ -225,7 +225,7 @@ def learn(
     state = _load_checkpoint(ckpt, fingerprint, bar) or {"fingerprint": fingerprint, "done": 0, "messages": []}
     if state["done"]:
         bar.say(f"resuming after test {state['done']}/{lt.repeats} from {ckpt}")
-    steps = 6 * lt.steps + (cfg.life.childhood_steps if condition == "reinforcers" else 0)
+    steps = ga.learning_test_steps(cfg, condition)
     while state["done"] < lt.repeats:
         test = state["done"]
         result, curves = learning.run_test(cfg, condition, genome, run, test)
