@@ -34,6 +34,7 @@ include: "workflow/rules/figures.smk"
 report: "workflow/report/workflow.rst"
 
 
+# ---- the default target: the figures, the claims table and the audit
 rule all:
     default_target: True
     input:

@@ -8,7 +8,7 @@ import sys
 from snakemake.exceptions import WorkflowError
 
 from tdcbim.config import STAGES, Config, ConfigError
-from tdcbim.experiments.evolution import EVOLVED, run_steps
+from tdcbim.experiments.evolution import EVOLVED, learning_test_steps, run_steps
 from tdcbim.experiments.learning_tests import HIERARCHICAL, LEARNERS
 
 try:
@@ -37,24 +37,29 @@ RUNS = list(range(CFG.experiment.runs))
 
 def learn_inputs(wildcards):
     """The resolved config, and for an evolved learner its run's evolution log."""
-    inputs = {"config": "results/config/learn.yaml"}
+    inputs = {"config": expand(rules.settings.output.config, stage="learn")}
     if wildcards.learner in HIERARCHICAL:
-        inputs["evolution"] = (
-            f"results/evolution/{wildcards.learner}/run{wildcards.run}.mcap"
+        inputs["evolution"] = expand(
+            rules.evolve.output.log, condition=wildcards.learner, run=wildcards.run
         )
     return inputs
 
 
-def learn_minutes(wildcards):
-    """Wall-time request of one learner's tests (cluster): as evolve_minutes."""
-    lt = CFG.learning_test
-    child = CFG.life.childhood_steps if wildcards.learner == "reinforcers" else 0
-    return max(10, math.ceil(3 * lt.repeats * (6 * lt.steps + child) / 0.5e6 / 60))
+def minutes(steps):
+    """Wall-time request (cluster) of a job of `steps` agent steps: 3x its steps at
+    0.5 M steps/s, at least 10 min."""
+    return max(10, math.ceil(3 * steps / 0.5e6 / 60))
 
 
 def evolve_minutes(wildcards):
-    """Wall-time request of one GA run (cluster): 3x its steps at 0.5 M steps/s, >= 10 min."""
-    return max(10, math.ceil(3 * run_steps(CFG, wildcards.condition) / 0.5e6 / 60))
+    """Wall-time request of one GA run."""
+    return minutes(run_steps(CFG, wildcards.condition))
+
+
+def learn_minutes(wildcards):
+    """Wall-time request of one learner's tests."""
+    steps = learning_test_steps(CFG, wildcards.learner)
+    return minutes(CFG.learning_test.repeats * steps)
 
 
 wildcard_constraints:

@@ -1,7 +1,7 @@
 # ---- one GA run of one condition: an MCAP log (resumable; see `tdcbim evolve --help`)
 rule evolve:
     input:
-        config=expand(rules.settings.output[0], stage="evolve"),
+        config=expand(rules.settings.output.config, stage="evolve"),
     output:
         log="results/evolution/{condition}/run{run}.mcap",
     log:

@@ -1,7 +1,7 @@
 # ---- Figure 3a: best fitness per generation, mean +/- sd over runs
 rule fig3a:
     input:
-        config=expand(rules.settings.output[0], stage="report"),
+        config=expand(rules.settings.output.config, stage="report"),
         evolution=rules.aggregate_evolution.output.evolution,
     output:
         png=report(
@@ -24,7 +24,7 @@ rule fig3a:
 # ---- Figure 3b: adult learning curves of the hierarchy and the flat learners
 rule fig3b:
     input:
-        config=expand(rules.settings.output[0], stage="report"),
+        config=expand(rules.settings.output.config, stage="report"),
         learning=rules.aggregate_learning.output.learning,
     output:
         png=report(
@@ -47,7 +47,7 @@ rule fig3b:
 # ---- Figure 4: behaviour traces on the drawn arena, the selected expert marked
 rule fig4:
     input:
-        config=expand(rules.settings.output[0], stage="report"),
+        config=expand(rules.settings.output.config, stage="report"),
         traces=rules.aggregate_traces.output.traces,
     output:
         png=report("figures/fig4.png", caption="../report/fig4.rst", category="Figures"),

@@ -26,7 +26,7 @@ rule learn:
 # ---- behaviour traces (Figure 4) of the best reinforcers elite: an MCAP log
 rule trace:
     input:
-        config=expand(rules.settings.output[0], stage="trace"),
+        config=expand(rules.settings.output.config, stage="trace"),
         evolution=expand(rules.evolve.output.log, condition="reinforcers", run=RUNS),
     output:
         log="results/traces/trace.mcap",

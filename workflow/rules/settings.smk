@@ -2,7 +2,7 @@
 #      stage reads), so that a change re-runs only the stages that read it
 rule settings:
     output:
-        "results/config/{stage}.yaml",
+        config="results/config/{stage}.yaml",
     log:
         "results/logs/settings_{stage}.log",
     benchmark:
@@ -14,4 +14,4 @@ rule settings:
             CFG.stage_dict(wildcards.stage), sort_keys=True
         ),
     shell:
-        "tdcbim config --stage {wildcards.stage} --json {params.config:q} --out {output} > {log} 2>&1"
+        "tdcbim config --stage {wildcards.stage} --json {params.config:q} --out {output.config} > {log} 2>&1"

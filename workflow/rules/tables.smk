@@ -57,7 +57,7 @@ rule aggregate_traces:
 # ---- the claims table, from the tables
 rule summary:
     input:
-        config=expand(rules.settings.output[0], stage="report"),
+        config=expand(rules.settings.output.config, stage="report"),
         evolution=rules.aggregate_evolution.output.evolution,
         elites=rules.aggregate_evolution.output.elites,
         learning=rules.aggregate_learning.output.learning,
@@ -92,7 +92,7 @@ rule audit:
         childhood=rules.aggregate_learning.output.childhood,
         traces=rules.aggregate_traces.output.traces,
     output:
-        "results/audit.txt",
+        report="results/audit.txt",
     log:
         "results/logs/audit.log",
     benchmark:
@@ -105,4 +105,4 @@ rule audit:
         " && tdcbim audit {input.learning} --table learning={input.learning_table}"
         " --table childhood={input.childhood}"
         " && tdcbim audit {input.trace} --table traces={input.traces})"
-        " > {output}.tmp 2> {log} && mv {output}.tmp {output}"
+        " > {output.report}.tmp 2> {log} && mv {output.report}.tmp {output.report}"
