@@ -13,10 +13,13 @@ import time
 import pytest
 import yaml
 
-from conftest import ROOT
+from conftest import ROOT, tdcbim
+from tdcbim.cli import TABLES
 from tdcbim.config import Config, schema_yaml
 from tdcbim.data.logs import read_messages
 from tdcbim.data.tables import evolution_tables, read_csv
+from tdcbim.experiments.evolution import EVOLVED
+from tdcbim.experiments.learning_tests import LEARNERS
 
 
 def snakemake(cwd, *args):
@@ -174,6 +177,36 @@ def test_one_core_killed_twice_and_resumed_gives_the_same_bytes_as_two_cores_who
     done = snakemake(folder, *cmd[3:])
     assert done.returncode == 0, done.stderr[-3000:]
     assert outputs(folder) == whole
+
+
+def test_the_audit_rule_writes_what_the_three_audits_print(tiny_run, tmp_path):
+    """One `tdcbim audit` with a --logs group each for the learning tests and the trace,
+    and --out, writes the very text that one audit per group printed (the rule's former
+    three commands); a BAD table: exit 1, the report still written, the BAD line on stderr."""
+    folder, runs = tiny_run[0], range(2)
+    evolution = [f"results/evolution/{c}/run{r}.mcap" for c in EVOLVED for r in runs]
+    learning = [f"results/learning/{c}/run{r}.mcap" for c in LEARNERS for r in runs]
+    tables = {name: f"{name}=results/tables/{name}.csv" for name in TABLES}
+    groups = [
+        [*evolution, "--table", tables["evolution"], "--table", tables["elites"]],
+        [*learning, "--table", tables["learning"], "--table", tables["childhood"]],
+        ["results/traces/trace.mcap", "--table", tables["traces"]],
+    ]
+    printed = ""
+    for group in groups:
+        one = tdcbim("audit", *group, cwd=folder)
+        assert one.returncode == 0, one.stdout + one.stderr
+        printed += one.stdout
+    out = tdcbim(
+        "audit", *groups[0], "--logs", *groups[1], "--logs", *groups[2], "--out", tmp_path / "a.txt", cwd=folder
+    )
+    assert out.returncode == 0 and out.stdout == out.stderr == "", out.stdout + out.stderr
+    assert (tmp_path / "a.txt").read_text() == printed == (folder / "results/audit.txt").read_text()
+    swapped = tables["elites"].replace("elites.csv", "evolution.csv")
+    out = tdcbim("audit", *evolution, "--table", swapped, "--out", tmp_path / "b.txt", cwd=folder)
+    said = (tmp_path / "b.txt").read_text().splitlines()
+    assert out.returncode == 1 and len(said) == 6 + 1 and said[-1].startswith("BAD table elites"), said
+    assert out.stdout == "" and out.stderr.splitlines() == said[-1:]
 
 
 def test_a_damaged_log_stops_every_job_that_reads_it_naming_the_file(tiny_run, tmp_path):

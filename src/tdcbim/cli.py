@@ -12,7 +12,8 @@
     tdcbim config [--config FILE] [--json TEXT] [--stage S] --out FILE
     tdcbim oracle [--config FILE]
     tdcbim schema [--yaml]
-    tdcbim audit LOG.mcap... [--table NAME=CSV ...] [--json]
+    tdcbim audit LOG.mcap... [--table NAME=CSV ...] [--logs LOG.mcap... [--table NAME=CSV ...]]... [--json]
+                 [--out FILE]
 Bad arguments end with one line on stderr naming the argument, and exit status 2.
 """
 
@@ -73,6 +74,18 @@ def _job_arguments(p, conditions, what: str) -> None:
     p.add_argument("--run", required=True, type=_nonneg_int("--run"), help="index of the run")
     p.add_argument("--out", required=True, type=Path, help="the MCAP log to write")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+
+class _AuditGroup(argparse.Action):
+    """`audit`: --logs starts a further group of (logs, tables); --table adds to the latest."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        groups = getattr(namespace, self.dest) or [([], [])]  # the first: the positional logs
+        if option_string == "--logs":
+            groups.append((list(values), []))
+        else:
+            groups[-1][1].append(values)
+        setattr(namespace, self.dest, groups)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -206,18 +219,29 @@ def build_parser() -> argparse.ArgumentParser:
         help="check logs (CRCs, index, statistics, schemas) and saved tables",
         description="Check each log: whole (CRCs), indexed, statistics equal to what it "
         "holds, log times in order, every message valid against its schema. "
-        "Each --table NAME=CSV is rebuilt from all the logs and compared byte "
-        "for byte. Exit status 1 if anything is BAD.",
+        "Each --table NAME=CSV is rebuilt from all the logs of its group and compared "
+        "byte for byte: the positional logs, or those of the --logs before it, which "
+        "starts a further group. Exit status 1 if anything is BAD.",
     )
     p.add_argument("logs", nargs="+", type=_existing_file("LOG"), help="MCAP logs")
     p.add_argument(
         "--table",
-        action="append",
-        default=[],
+        action=_AuditGroup,
+        dest="groups",
         metavar="NAME=CSV",
-        help="a saved table to rebuild from the logs and compare (repeatable)",
+        help="a saved table to rebuild from the logs of its group and compare (repeatable)",
+    )
+    p.add_argument(
+        "--logs",
+        nargs="+",
+        action=_AuditGroup,
+        dest="groups",
+        type=_existing_file("LOG"),
+        metavar="LOG",
+        help="a further group of MCAP logs (repeatable)",
     )
     p.add_argument("--json", action="store_true", help="one JSON line per log and table")
+    p.add_argument("--out", type=Path, help="write the report to this file (atomically), not to stdout")
     return ap
 
 
@@ -461,18 +485,19 @@ def cmd_summarize(args) -> int:
 
 def cmd_audit(args) -> int:
     from tdcbim.data.audit import audit_log, audit_table, parse_table_arg
+    from tdcbim.data.files import OutputError, write_text
 
+    groups = args.groups or [([], [])]  # (logs, tables): the positional logs, then each --logs
     try:
-        tables = [parse_table_arg(t) for t in args.table]
+        groups = [(logs or args.logs, [parse_table_arg(t) for t in tables]) for logs, tables in groups]
     except ValueError as exc:
         _fail(str(exc))
-    bad = False
-    for path in args.logs:
-        found = audit_log(path)
-        bad |= bool(found)
-        if args.json:
-            print(
-                json.dumps(
+    report = []  # (ok, line)
+    for logs, tables in groups:
+        for path in logs:
+            found = audit_log(path)
+            if args.json:
+                line = json.dumps(
                     {
                         "log": str(path),
                         "ok": not found,
@@ -481,21 +506,33 @@ def cmd_audit(args) -> int:
                         "channels": found.channels,
                     }
                 )
-            )
-        else:
-            print(
-                f"BAD {path}: {'; '.join(found)}"
-                if found
-                else f"OK  {path}  ({found.messages} messages on {found.channels} channels)"
-            )
-    for name, csv in tables:
-        found = audit_table(name, csv, args.logs)
-        bad |= bool(found)
-        if args.json:
-            print(json.dumps({"table": name, "csv": str(csv), "ok": not found, "problems": found}))
-        else:
-            print(f"BAD table {name}: {'; '.join(found)}" if found else f"OK  table {name} = {csv}")
-    return 1 if bad else 0
+            else:
+                line = (
+                    f"BAD {path}: {'; '.join(found)}"
+                    if found
+                    else f"OK  {path}  ({found.messages} messages on {found.channels} channels)"
+                )
+            report.append((not found, line))
+            if args.out is None:
+                print(line)
+        for name, csv in tables:
+            found = audit_table(name, csv, logs)
+            if args.json:
+                line = json.dumps({"table": name, "csv": str(csv), "ok": not found, "problems": found})
+            else:
+                line = f"BAD table {name}: {'; '.join(found)}" if found else f"OK  table {name} = {csv}"
+            report.append((not found, line))
+            if args.out is None:
+                print(line)
+    if args.out is not None:  # the report to the file, whole or not at all; what is BAD also on stderr
+        try:
+            write_text(args.out, "".join(f"{line}\n" for _, line in report))
+        except OutputError as exc:
+            _fail(f"--out: {exc}")
+        for ok, line in report:
+            if not ok:
+                print(line, file=sys.stderr)
+    return 0 if all(ok for ok, _ in report) else 1
 
 
 def main(argv=None) -> int:

@@ -100,9 +100,9 @@ rule audit:
     conda:
         ENV
     shell:
-        "(tdcbim audit {input.evolution} --table evolution={input.evolution_table}"
+        "tdcbim audit {input.evolution} --table evolution={input.evolution_table}"
         " --table elites={input.elites}"
-        " && tdcbim audit {input.learning} --table learning={input.learning_table}"
+        " --logs {input.learning} --table learning={input.learning_table}"
         " --table childhood={input.childhood}"
-        " && tdcbim audit {input.trace} --table traces={input.traces})"
-        " > {output.report}.tmp 2> {log} && mv {output.report}.tmp {output.report}"
+        " --logs {input.trace} --table traces={input.traces}"
+        " --out {output.report} 2> {log}"
