@@ -4,11 +4,11 @@
 #   snakemake --cores 2 --configfile config/paper.yaml   the paper's full protocol
 #   snakemake --cores 2 --configfile config/tiny.yaml    a one-minute end-to-end check
 #
-# The config is validated against workflow/schemas/config.schema.yaml, and then by
-# tdcbim itself (cross-key checks), before any job starts. Every rule calls the
+# The config is validated as loaded against workflow/schemas/config.schema.yaml, and
+# then by tdcbim itself (cross-key checks), before any job starts. Every rule calls the
 # `tdcbim` command, so every job also runs by hand.
 
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
 
 min_version("9.0")
 
@@ -16,14 +16,9 @@ min_version("9.0")
 configfile: "config/config.yaml"
 
 
-# tdcbim's own check first (one line naming the key and the allowed values), then the
-# schema, which a test keeps identical to tdcbim's typed config
+# the user's config against the schema, then tdcbim's typed config (one line naming the
+# key and the allowed values); from there on `config` is the typed, complete one
 include: "workflow/rules/common.smk"
-
-
-validate(config, "workflow/schemas/config.schema.yaml")
-
-
 include: "workflow/rules/settings.smk"
 include: "workflow/rules/evolution.smk"
 include: "workflow/rules/learning.smk"

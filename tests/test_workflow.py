@@ -121,6 +121,22 @@ def test_bad_config_is_refused_before_any_job_and_results_stay(workdir, bad, key
     assert sorted(p.name for p in (workdir / "results").rglob("*") if p.is_file()) == ["evolution.csv"]
 
 
+def test_the_schema_sees_the_config_as_loaded_not_the_typed_one(workdir):
+    """The schema is checked before tdcbim completes the config with its defaults: a key
+    that a (test) schema requires and the config leaves out is refused, naming it, though
+    the typed config would fill it in; numbers written as text (--config) still pass."""
+    path = workdir / "workflow/schemas/config.schema.yaml"
+    stricter = yaml.safe_load(path.read_text())
+    stricter["properties"]["life"]["required"] = ["n_experts"]
+    path.write_text(yaml.safe_dump(stricter, sort_keys=False))
+    out = snakemake(workdir, "-n", *TINY_RUN)
+    said = "config: life: 'n_experts' is a required property (workflow/schemas/config.schema.yaml)"
+    assert out.returncode != 0 and said in out.stdout + out.stderr, out.stderr[-2000:]
+    text = ("--config", "life={n_experts: '3'}", "evolution={generations: '3', mutation_sd: 0.3}")
+    out = snakemake(workdir, "-n", *TINY_RUN, *text)
+    assert out.returncode == 0, out.stderr[-2000:]
+
+
 def test_tiny_config_end_to_end(tiny_run):
     workdir, out = tiny_run
     assert out.returncode == 0, out.stderr[-3000:]

@@ -5,16 +5,58 @@ import math
 import os
 import sys
 
+from jsonschema import ValidationError
 from snakemake.exceptions import WorkflowError
+from snakemake.utils import validate
 
-from tdcbim.config import STAGES, Config, ConfigError
+from tdcbim.config import STAGES, Config, ConfigError, _from_text, schema
 from tdcbim.experiments.evolution import EVOLVED, learning_test_steps, run_steps
 from tdcbim.experiments.learning_tests import HIERARCHICAL, LEARNERS
 
-try:
-    CFG = Config.from_dict(config).check_experiment()
-except ConfigError as exc:
-    raise WorkflowError(f"config: {exc}")
+SCHEMA = "../schemas/config.schema.yaml"  # tdcbim's schema(), as a test keeps it
+
+
+def numbers_read(data, props=schema()["properties"]):
+    """The config as loaded, but for numbers written as text (--config gives nested
+    values as text), read as tdcbim's typed config reads them."""
+    if not isinstance(data, dict):
+        return data
+    out = {}
+    for key, value in data.items():
+        sub = props.get(key, {})
+        if "properties" in sub:
+            out[key] = numbers_read(value, sub["properties"])
+        else:
+            out[key] = _from_text(
+                value, {"integer": int, "number": float}.get(sub.get("type"))
+            )
+    return out
+
+
+def checked_config(raw):
+    """The typed, complete config of the user's config `raw` (as loaded): first the
+    schema, then tdcbim's own checks (cross-key ones too), each refusal one line naming
+    the key. A value the schema refuses is worded by tdcbim where it refuses it too."""
+    try:
+        validate(numbers_read(raw), SCHEMA, set_default=False)
+        refused = None
+    except WorkflowError as exc:
+        error = exc.__context__  # validate raises it while handling the ValidationError
+        if not isinstance(error, ValidationError):
+            raise
+        where = ".".join(map(str, error.absolute_path))
+        said = f"{where}: {error.message}" if where else error.message
+        refused = f"{said} (workflow/schemas/config.schema.yaml)"
+    try:
+        cfg = Config.from_dict(raw).check_experiment()
+    except ConfigError as exc:
+        raise WorkflowError(f"config: {exc}")
+    if refused:
+        raise WorkflowError(f"config: {refused}")
+    return cfg
+
+
+CFG = checked_config(config)
 # from here on the config is typed and complete (--config gives nested values as text)
 config.update(CFG.to_dict())
 
