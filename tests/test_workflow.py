@@ -183,9 +183,12 @@ def test_one_core_killed_twice_and_resumed_gives_the_same_bytes_as_two_cores_who
         deadline = time.time() + 300
         while time.time() < deadline and proc.poll() is None and len(list(folder.glob("results/**/*.mcap"))) < n_logs:
             time.sleep(0.05)
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
+        assert proc.poll() is None, f"Snakemake ended (status {proc.returncode}) before it could be killed"
+        os.killpg(proc.pid, signal.SIGKILL)
+        assert proc.wait() == -signal.SIGKILL
+        made = [p for p in whole if (folder / p).exists()]
+        assert len([p for p in made if p.endswith(".mcap")]) >= n_logs, made  # killed where meant
+        assert len(made) < len(whole), "killed after every output was made"
         # a killed Snakemake leaves its lock behind: one --unlock, then the same command
         assert snakemake(folder, "--unlock", *TINY_RUN).returncode == 0
         for log in folder.glob("results/**/*.mcap"):  # whatever exists under a final name is whole
