@@ -57,7 +57,7 @@ rule aggregate_traces:
 # ---- the claims table, from the tables
 rule summary:
     input:
-        config=expand(rules.settings.output[0], stage="report"),
+        config=expand(rules.settings.output.config, stage="report"),
         evolution=rules.aggregate_evolution.output.evolution,
         elites=rules.aggregate_evolution.output.elites,
         learning=rules.aggregate_learning.output.learning,
@@ -92,7 +92,7 @@ rule audit:
         childhood=rules.aggregate_learning.output.childhood,
         traces=rules.aggregate_traces.output.traces,
     output:
-        "results/audit.txt",
+        report="results/audit.txt",
     log:
         "results/logs/audit.log",
     benchmark:
@@ -100,9 +100,9 @@ rule audit:
     conda:
         ENV
     shell:
-        "(tdcbim audit {input.evolution} --table evolution={input.evolution_table}"
+        "tdcbim audit {input.evolution} --table evolution={input.evolution_table}"
         " --table elites={input.elites}"
-        " && tdcbim audit {input.learning} --table learning={input.learning_table}"
+        " --logs {input.learning} --table learning={input.learning_table}"
         " --table childhood={input.childhood}"
-        " && tdcbim audit {input.trace} --table traces={input.traces})"
-        " > {output}.tmp 2> {log} && mv {output}.tmp {output}"
+        " --logs {input.trace} --table traces={input.traces}"
+        " --out {output.report} 2> {log}"
