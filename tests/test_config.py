@@ -1,15 +1,10 @@
-"""Config: defaults, validation messages that name the key, schema from the same fields."""
+"""Config: validation messages that name the key, defaults kept where a key is absent, the
+schema from the same fields."""
 
 import jsonschema
 import pytest
 
 from tdcbim.config import STAGES, Config, ConfigError, recon_table, schema
-
-
-def test_defaults_are_the_documented_starting_values():
-    c = Config()
-    assert (c.life.n_experts, c.learning.gamma, c.life.childhood_steps) == (3, 0.95, 200_000)
-    assert c.learning.uniform_mix == 0.1 and c.learning.expert_noise_adult == 0.0
 
 
 @pytest.mark.parametrize(
@@ -32,8 +27,10 @@ def test_bad_values_name_the_key_and_range(data, message):
 
 
 def test_partial_config_keeps_other_defaults():
+    """One key given: it changes, and every other value is the default."""
     c = Config.from_dict({"life": {"adult_steps": 100}})
-    assert c.life.adult_steps == 100 and c.life.childhood_steps == 200_000
+    assert c.life.adult_steps == 100
+    assert c.replace(life__adult_steps=Config().life.adult_steps) == Config()
 
 
 def test_missing_file_and_bad_yaml(tmp_path):

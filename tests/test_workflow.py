@@ -13,9 +13,9 @@ import time
 import pytest
 import yaml
 
-from conftest import ROOT, tdcbim
-from tdcbim.cli import TABLES
+from helpers import ROOT, tdcbim
 from tdcbim.config import Config, schema_yaml
+from tdcbim.data import TABLES
 from tdcbim.data.logs import read_messages
 from tdcbim.data.tables import evolution_tables, read_csv
 from tdcbim.experiments.evolution import EVOLVED

@@ -237,7 +237,7 @@ _INT = re.compile(r"[+-]?\d+")
 _FLOAT = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
 
 
-def _from_text(value, typ):
+def number_from_text(value, typ):
     """A number written as text (Snakemake's --config passes nested values as strings)."""
     if isinstance(value, str):
         text = value.strip()
@@ -249,7 +249,7 @@ def _from_text(value, typ):
 
 
 def _check_value(key: str, value, typ, meta) -> Any:
-    value = _from_text(value, typ)
+    value = number_from_text(value, typ)
     if typ is bool or typ == "bool":
         if not isinstance(value, bool):
             raise ConfigError(f"{key}: expected true or false, got {value!r}")

@@ -9,7 +9,7 @@ from jsonschema import ValidationError
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-from tdcbim.config import STAGES, Config, ConfigError, _from_text, schema
+from tdcbim.config import STAGES, Config, ConfigError, number_from_text, schema
 from tdcbim.experiments.evolution import EVOLVED, learning_test_steps, run_steps
 from tdcbim.experiments.learning_tests import HIERARCHICAL, LEARNERS
 
@@ -27,7 +27,7 @@ def numbers_read(data, props=schema()["properties"]):
         if "properties" in sub:
             out[key] = numbers_read(value, sub["properties"])
         else:
-            out[key] = _from_text(
+            out[key] = number_from_text(
                 value, {"integer": int, "number": float}.get(sub.get("type"))
             )
     return out

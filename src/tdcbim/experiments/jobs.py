@@ -28,6 +28,7 @@ import numpy as np
 import yaml
 
 from tdcbim.config import Config
+from tdcbim.constants import N_TASKS
 from tdcbim.data.files import write_text
 from tdcbim.data.logs import SECOND, Message, pose_in_frame, provenance, read_metadata, scene_update, write_log
 from tdcbim.experiments import evolution as ga
@@ -235,7 +236,7 @@ def learn(
             state["messages"].append(
                 {
                     "topic": "/learning/curve",
-                    "log_time": (test * 6 + c.task) * SECOND,
+                    "log_time": (test * N_TASKS + c.task) * SECOND,
                     "payload": {
                         "condition": condition,
                         "run": run,
@@ -255,7 +256,7 @@ def learn(
             state["messages"].append(
                 {
                     "topic": "/learning/childhood",
-                    "log_time": test * 6 * SECOND,
+                    "log_time": test * N_TASKS * SECOND,
                     "payload": {
                         "condition": condition,
                         "run": run,
