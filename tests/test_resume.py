@@ -17,6 +17,12 @@ from tdcbim.data.tables import learning_table
 from tdcbim.experiments.jobs import checkpoint_path, evolve, learn, trace
 
 
+def _job(job: str, config, out, *more) -> list[str]:
+    """The command line of reinforcers run 0's `job`."""
+    args = [job, "--config", config, "--condition", "reinforcers", "--run", 0, *more, "--out", out]
+    return [sys.executable, "-m", "tdcbim", *map(str, args)]
+
+
 def test_killed_evolve_job_resumes_to_exactly_the_uninterrupted_log(tmp_path):
     """SIGKILL twice, at different generations, then the same command: the same bytes."""
     cfg = dict(TINY, evolution=dict(TINY["evolution"], generations=6))
@@ -24,20 +30,7 @@ def test_killed_evolve_job_resumes_to_exactly_the_uninterrupted_log(tmp_path):
     path.write_text(yaml.safe_dump(cfg))
     whole = evolve(Config.from_dict(cfg), "reinforcers", 0, tmp_path / "whole.mcap", progress=None)
     out = tmp_path / "resumed.mcap"
-    cmd = [
-        sys.executable,
-        "-m",
-        "tdcbim",
-        "evolve",
-        "--config",
-        str(path),
-        "--condition",
-        "reinforcers",
-        "--run",
-        "0",
-        "--out",
-        str(out),
-    ]
+    cmd = _job("evolve", path, out)
     for generation in (2, 4):  # killed twice, at different points
         kill_after_checkpoint(cmd, checkpoint_path(out), "generation", generation)
         assert not out.exists(), "a killed run left its log under the final name"
@@ -72,22 +65,7 @@ def test_killed_learning_job_resumes_to_the_same_log(tmp_path):
     ev = evolve(cfg, "reinforcers", 0, tmp_path / "ev.mcap", progress=None)
     whole = learn(cfg, "reinforcers", 0, tmp_path / "whole.mcap", ev, progress=None)
     out = tmp_path / "resumed.mcap"
-    cmd = [
-        sys.executable,
-        "-m",
-        "tdcbim",
-        "learn",
-        "--config",
-        str(path),
-        "--condition",
-        "reinforcers",
-        "--run",
-        "0",
-        "--evolution",
-        str(ev),
-        "--out",
-        str(out),
-    ]
+    cmd = _job("learn", path, out, "--evolution", ev)
     kill_after_checkpoint(cmd, checkpoint_path(out), "done", 2)
     assert not out.exists() and checkpoint_path(out).exists()
     done = subprocess.run(cmd, capture_output=True, text=True)

@@ -43,7 +43,7 @@ def learning_test_steps(cfg: Config, condition: str) -> int:
     """Agent steps of one learning test of a learner (the reinforcers live a childhood
     first), for progress reports and the workflow's wall-time requests."""
     child = cfg.life.childhood_steps if condition == "reinforcers" else 0
-    return child + 6 * cfg.learning_test.steps
+    return child + N_TASKS * cfg.learning_test.steps
 
 
 def run_steps(cfg: Config, condition: str) -> int:
