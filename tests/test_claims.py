@@ -155,6 +155,26 @@ def test_c3_c4_verdicts_on_a_built_in_colour_to_expert_map():
     assert c3_c4.verdict_c3(c3_c4.childhood_statistics(_childhood(False))) == "no"
 
 
+def test_childhood_values_by_hand():
+    """The docstring's worked example (10 windows, so start = window 0, end = window 9),
+    then three experts each taking one colour at the end."""
+    picks = np.zeros((10, 4, 2))
+    picks[0] = [[2, 0], [1, 1], [1, 1], [1, 1]]  # black, red, green, blue x experts 0, 1
+    picks[9] = [[0, 0], [2, 0], [0, 2], [2, 0]]
+    v = c3_c4.childhood_values(picks)
+    h = -(2 / 3 * np.log(2 / 3) + 1 / 3 * np.log(1 / 3))  # H(expert) at the end = I(colour; expert)
+    assert v["nmi_start"] == 0.0
+    assert v["nmi_end"] == pytest.approx(h / ((np.log(3) + h) / 2)) and v["nmi_end"] == pytest.approx(0.7337, abs=1e-4)
+    assert v["experts_end"] == [0, 1, 0] and v["distinct_end"] is False
+    assert (v["track_start"], v["track_end"]) == (0.75, 1.0)
+    picks = np.ones((3, 4, 3))  # 3 windows: start window 0, end window 2
+    picks[2, 1:] = 4 * np.eye(3)  # red -> 0, green -> 1, blue -> 2; black 1 each (3 of 15)
+    v = c3_c4.childhood_values(picks)
+    assert v["nmi_start"] == 0.0 and v["nmi_end"] == pytest.approx(1.0)
+    assert v["experts_end"] == [0, 1, 2] and v["distinct_end"] is True
+    assert v["track_start"] == pytest.approx(1 - 3 / 12) and v["track_end"] == pytest.approx(1 - 3 / 15)
+
+
 # ---------------------------------------------------------------- C5: adult sub-tasks
 def test_c5_junction_switching_by_hand_and_verdicts():
     """Switches exactly at colour changes give an infinite ratio, random ones about 1; all

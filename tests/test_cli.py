@@ -26,6 +26,28 @@ def test_life_prints_one_json_line(tmp_path):
     assert again["fitness"] == data["fitness"]
 
 
+def test_life_reports_the_childhood_of_the_reinforcers_only(tmp_path):
+    """The reinforcers' "childhood" holds its C3/C4 values (4 windows: start and end are
+    one window each); the other conditions have none, "childhood": null."""
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("life: {childhood_steps: 20000, window: 5000, adult_steps: 500}\n")
+    out = run("life", "--condition", "reinforcers", "--seed", "1", "--config", str(cfg), "--json")
+    assert out.returncode == 0, out.stderr
+    child = json.loads(out.stdout)["childhood"]
+    assert (child["windows"], child["window_steps"], child["edge_windows"]) == (4, 5000, 1)
+    for key in ("nmi_start", "nmi_end", "track_start", "track_end"):
+        assert 0.0 <= child[key] <= 1.0, key
+    assert len(child["experts_end"]) == 3 and all(0 <= e < 3 for e in child["experts_end"])
+    assert child["distinct_end"] is (len(set(child["experts_end"])) == 3)
+    text = run("life", "--condition", "reinforcers", "--seed", "1", "--config", str(cfg)).stdout
+    assert f"start {child['nmi_start']:.4f}, end {child['nmi_end']:.4f}" in text
+    assert f"start {child['track_start']:.4f}, end {child['track_end']:.4f}" in text
+    out = run("life", "--condition", "experts", "--seed", "1", "--config", str(cfg), "--json")
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout)["childhood"] is None
+    assert "childhood" not in run("life", "--condition", "experts", "--seed", "1", "--config", str(cfg)).stdout
+
+
 def test_genome_file_is_used(tmp_path):
     cfg = tmp_path / "c.yaml"
     cfg.write_text("life: {adult_steps: 500}\n")

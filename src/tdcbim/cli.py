@@ -102,7 +102,11 @@ def build_parser() -> argparse.ArgumentParser:
         "life",
         help="run one whole life and print its fitness",
         description="Run one life (childhood, then six adult sub-tasks) and print "
-        "its fitness and per-sub-task normalised performance.",
+        "its fitness and per-sub-task normalised performance, and for the reinforcers "
+        "its childhood's C3/C4 values (NMI between colour in view and picked expert, "
+        "whether the three colours go to three experts, time with track in view; at the "
+        "start and at the end of childhood). With --json the childhood is null for the "
+        "other conditions.",
     )
     p.add_argument(
         "--condition",
@@ -285,14 +289,44 @@ def cmd_life(args) -> int:
         _fail(f"--genome: a {args.condition} genome has {n} genes, got shape {genome.shape}")
     t = time.perf_counter()
     result = live(args.condition, genome, args.seed, cfg)
-    out = result.to_json() | {"seconds": round(time.perf_counter() - t, 3)}
+    child = None if result.child is None else _childhood_json(result.child.picks, cfg.life.window)
+    out = result.to_json() | {"childhood": child, "seconds": round(time.perf_counter() - t, 3)}
     if args.json:
         print(json.dumps(out))
     else:
         print(f"{args.condition} seed {args.seed}: fitness {result.fitness:.4f}")
         for task, perf in zip(TASK_IDS, result.performance):
             print(f"  sub-task {task}: {perf:.4f}")
+        if child is not None:
+            k = child["edge_windows"]
+            print(
+                f"  childhood: {child['windows']} windows of {child['window_steps']:,} steps; "
+                f"start: the first {k}, end: the last {k} (a tenth, at least one, as claims C3, C4 read it)"
+            )
+            print(
+                f"    NMI(colour in view: R, G, B; expert): start {child['nmi_start']:.4f}, end {child['nmi_end']:.4f}"
+            )
+            experts = ", ".join(str(e) for e in child["experts_end"])
+            print(
+                f"    most-picked expert (from 0) for red, green, blue at the end: {experts} "
+                f"({'three different' if child['distinct_end'] else 'not three different'})"
+            )
+            print(f"    time with track in view: start {child['track_start']:.4f}, end {child['track_end']:.4f}")
     return 0
+
+
+def _childhood_json(picks: np.ndarray, window: int) -> dict:
+    """`life`'s "childhood": the childhood's C3/C4 values (start, end: the first and the
+    last tenth of its windows), computed by the claims' own `childhood_values`."""
+    from tdcbim.analysis.claims.c3_c4 import childhood_values, edge_windows
+
+    first, _ = edge_windows(len(picks))
+    return {
+        "windows": len(picks),
+        "window_steps": window,
+        "edge_windows": first.stop,
+        **childhood_values(picks),
+    }
 
 
 def cmd_bench(args) -> int:

@@ -56,18 +56,51 @@ def childhood_arrays(childhood: pd.DataFrame) -> np.ndarray:
     return arr
 
 
+def childhood_values(picks: np.ndarray) -> dict:
+    """One childhood's C3/C4 values from its picks, (windows, 4 colours [black, red,
+    green, blue], experts) counts; start and end: the first and the last tenth of the
+    windows (`edge_windows`).
+
+        nmi_start, nmi_end    NMI between the track colour in view (R, G, B; black, no
+                              track in view, left out) and the picked expert, over the
+                              picks summed across the start's / the end's windows
+        experts_end           the most-picked expert (index, lowest on ties) for R, G, B
+                              at the end
+        distinct_end          whether those are three different experts
+        track_start, track_end  the share of steps with track (not black) in view
+
+    Worked example, 10 windows of 2 experts (so start = window 0, end = window 9), black
+    picks 2 of expert 0 in window 0 and none in window 9:
+        window 0: black (2, 0), red (1, 1), green (1, 1), blue (1, 1)
+        window 9: black (0, 0), red (2, 0), green (0, 2), blue (2, 0)
+    start: colour and expert independent, nmi_start = 0; track_start = 1 - 2 / 8 = 0.75.
+    end: p(R, 0) = p(B, 0) = 1/3, p(G, 1) = 1/3, so H(colour) = ln 3, H(expert) =
+    H(2/3, 1/3) and I = H(expert) (the colour fixes the expert): nmi_end =
+    H(2/3, 1/3) / ((ln 3 + H(2/3, 1/3)) / 2) = 0.6365 / 0.8675 = 0.7337...;
+    experts_end = (0, 1, 0), so distinct_end is False; track_end = 1 - 0 / 6 = 1.
+    """
+    first, last = edge_windows(picks.shape[0])
+    at_end = np.argmax(picks[last, 1:, :].sum(axis=0), axis=1)
+    on = lambda sl: float(1 - picks[sl, 0, :].sum() / max(1, picks[sl].sum()))  # noqa: E731
+    return {
+        "nmi_start": nmi(picks[first, 1:, :].sum(axis=0)),
+        "nmi_end": nmi(picks[last, 1:, :].sum(axis=0)),
+        "experts_end": [int(e) for e in at_end],
+        "distinct_end": len(set(at_end)) == 3,
+        "track_start": on(first),
+        "track_end": on(last),
+    }
+
+
 def childhood_statistics(childhood: pd.DataFrame, seed: int = 0) -> dict:
     """C3: NMI between the track colour in view (R, G, B) and the picked expert; C4: the
     fraction of steps with track in view; each over the first and the last tenth of
-    childhood, per learning test."""
+    childhood, per learning test (`childhood_values` of each)."""
     rng = np.random.default_rng(seed)
-    arr = childhood_arrays(childhood)
-    first, last = edge_windows(arr.shape[1])
-    start = np.array([nmi(u[first, 1:, :].sum(axis=0)) for u in arr])
-    end = np.array([nmi(u[last, 1:, :].sum(axis=0)) for u in arr])
-    distinct = np.array([len(set(np.argmax(u[last, 1:, :].sum(axis=0), axis=1))) == 3 for u in arr])
-    on = lambda sl: np.array([1 - u[sl, 0, :].sum() / max(1, u[sl].sum()) for u in arr])  # noqa: E731
-    track0, track1 = on(first), on(last)
+    values = [childhood_values(u) for u in childhood_arrays(childhood)]
+    column = lambda key: np.array([v[key] for v in values])  # noqa: E731
+    start, end, distinct = column("nmi_start"), column("nmi_end"), column("distinct_end")
+    track0, track1 = column("track_start"), column("track_end")
 
     def est(v):
         return Estimate(float(np.mean(v)), *bootstrap_ci(v, np.mean, rng), len(v))
@@ -77,7 +110,7 @@ def childhood_statistics(childhood: pd.DataFrame, seed: int = 0) -> dict:
         "nmi_end": est(end),
         "nmi_gain": est(end - start),
         "distinct": float(distinct.mean()),
-        "n": len(arr),
+        "n": len(values),
         "track_start": est(track0),
         "track_end": est(track1),
         "track_gain": est(track1 - track0),
