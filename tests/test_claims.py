@@ -191,6 +191,38 @@ def test_c5_junction_switching_by_hand_and_verdicts():
     assert c5.verdict({"rates": rates * 0, "switching": {}}) == "no"
 
 
+def test_c5_preferred_expert_switches_only_at_colour_changes_while_the_picks_flicker():
+    """40 steps, the colour in view 1 for steps 0-19 and 2 for steps 20-39 (one change,
+    between steps 19 and 20). The selector prefers expert 0 (p = 0.6, 0.3, 0.1) on colour
+    1 and expert 1 (p = 0.3, 0.6, 0.1) on colour 2, but the sampled picks flicker: expert
+    0 / 2 alternating on colour 1, 1 / 2 on colour 2. Step pairs (39 of them) near the
+    change (within 2 steps): those ending at steps 18-22 (diff indices 17-21), 5 pairs;
+    the other 34 are far.
+    Preferred: one switch, at the change: P(near) = 1/5, P(far) = 0, ratio inf.
+    Sampled: every one of the 39 pairs switches: 1 / 1 = 1.0 (picks 19 -> 20: 2 -> 1).
+    A tie in the probabilities goes to the lowest expert."""
+    view = np.repeat([1, 2], 20)
+    prob = np.where(view[:, None] == 1, [0.6, 0.3, 0.1], [0.3, 0.6, 0.1])
+    expert = np.where(np.arange(40) % 2 == 0, np.where(view == 1, 0, 1), 2)
+    tr = pd.DataFrame({"segment": "task_1", "t": np.arange(40), "view": view, "expert": expert})
+    for e in range(3):
+        tr[f"prob_{e + 1}"] = prob[:, e]
+    assert c5.preferred_experts(tr).tolist() == [0] * 20 + [1] * 20
+    assert c5.junction_switching(tr, preferred=True)["task_1"] == float("inf")
+    assert c5.junction_switching(tr)["task_1"] == pytest.approx(1.0)
+    tr.loc[25:, ["prob_1", "prob_2", "prob_3"]] = 1 / 3  # a tie from step 25: expert 0, a far switch
+    assert c5.preferred_experts(tr).tolist() == [0] * 20 + [1] * 5 + [0] * 15
+    assert c5.junction_switching(tr, preferred=True)["task_1"] == pytest.approx((1 / 5) / (1 / 34))
+    result = {"condition": "reinforcers", "rates": np.ones((2, 6)), "switching": {"task_1": 1.0}}
+    result["switching_preferred"] = {"task_1": float("inf")}
+    (row,) = c5.rows(result)
+    assert row["ours"].endswith(
+        "switch ratio at colour changes per traced sub-task 1: 1.0; preferred-expert ratio 1: inf"
+    )
+    assert "| 1 | 1.000 | 1.00 | inf |" in c5.details(result)
+    assert c5.verdict(result) == c5.verdict({**result, "switching_preferred": {}})  # the verdict reads the sampled
+
+
 # ---------------------------------------------------------------- the table
 def test_a_claim_whose_tables_are_missing_is_left_out(tmp_path):
     """Given only the learning table, the summary has C2 alone, in both files."""

@@ -12,10 +12,17 @@ each verdict is decided"):
             at colour changes (ratio > 2) on at least four traced sub-tasks
     partly  either success >= 0.8 on at least three sub-tasks or that switching pattern
     no      neither
+
+The switch ratio of the verdict is read from the sampled picks (the traces' `expert`),
+which the selector draws afresh every step. The same ratio is also read from the
+selector's preferred expert (the argmax of its probabilities prob_1..prob_E; the lowest
+index on ties), which sampling noise does not dilute, and reported beside the sampled one
+in the row and the details: a view, not part of the verdict.
 """
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 
 import numpy as np
@@ -44,13 +51,26 @@ def success_rates(learning: pd.DataFrame, condition: str) -> np.ndarray:
     return rate.unstack("task").to_numpy()
 
 
-def junction_switching(traces: pd.DataFrame, window: int = JUNCTION_WINDOW) -> dict[str, float]:
+def preferred_experts(traces: pd.DataFrame) -> np.ndarray:
+    """The selector's preferred expert at each traced step: the argmax of its
+    probabilities prob_1..prob_E (the lowest index on ties), numbered from 0 as the
+    sampled `expert` column is."""
+    cols = sorted((c for c in traces.columns if re.fullmatch(r"prob_\d+", c)), key=lambda c: int(c[5:]))
+    return np.argmax(traces[cols].to_numpy(), axis=1)
+
+
+def junction_switching(
+    traces: pd.DataFrame, window: int = JUNCTION_WINDOW, preferred: bool = False
+) -> dict[str, float]:
     """Per adult task trace: P(expert switch | the colour in view changed within `window`
     steps) / P(switch | it did not). Above 1: switches happen at junctions; inf when all
-    switches are near colour changes; NaN when there is no switch at all."""
+    switches are near colour changes; NaN when there is no switch at all. The expert is
+    the sampled pick (column `expert`; the verdict's read-out), or with `preferred` the
+    selector's preferred expert (`preferred_experts`; a view only)."""
     out = {}
     for seg, d in traces[traces.segment.str.startswith("task_")].groupby("segment"):
-        switch = np.diff(d.expert.to_numpy()) != 0
+        experts = preferred_experts(d) if preferred else d.expert.to_numpy()
+        switch = np.diff(experts) != 0
         change = np.diff(d.view.to_numpy()) != 0
         near = np.convolve(change.astype(float), np.ones(2 * window + 1), mode="same") > 0
         if not switch.any() or not near.any() or near.all():
@@ -63,16 +83,18 @@ def junction_switching(traces: pd.DataFrame, window: int = JUNCTION_WINDOW) -> d
 
 def compute(tables: Mapping[str, pd.DataFrame], seed: int = 0) -> dict:
     """The success rates (units, N_TASKS) of CONDITION and the switch ratio of each traced
-    sub-task. No bootstrap: `seed` is unused."""
+    sub-task, from the sampled picks ("switching", which the verdict reads) and from the
+    preferred expert ("switching_preferred", a view only). No bootstrap: `seed` is unused."""
     return {
         "condition": CONDITION,
         "rates": success_rates(tables["learning"], CONDITION),
         "switching": junction_switching(tables["traces"]),
+        "switching_preferred": junction_switching(tables["traces"], preferred=True),
     }
 
 
 def verdict(result: dict) -> str:
-    """yes / partly / no by the rule in the module docstring."""
+    """yes / partly / no by the rule in the module docstring (the sampled switch ratio only)."""
     rates, switching = result["rates"], result["switching"]
     solved = int((np.nanmean(rates, axis=0) >= 0.8).sum()) if rates.size else 0
     at_junctions = sum(1 for v in switching.values() if v > 2) >= 4  # NaN > 2 is False; inf > 2
@@ -85,9 +107,12 @@ def _mean(rates: np.ndarray) -> np.ndarray:
     return np.nanmean(rates, axis=0) if rates.size else np.full(N_TASKS, np.nan)
 
 
+def _ratios(switching: dict[str, float]) -> str:
+    return ", ".join(f"{k[-1]}: {v:.1f}" for k, v in sorted(switching.items()))
+
+
 def rows(result: dict) -> list[dict]:
-    rates, switching = result["rates"], result["switching"]
-    sw = ", ".join(f"{k[-1]}: {v:.1f}" for k, v in sorted(switching.items()))
+    rates = result["rates"]
     return [
         {
             "id": "C5",
@@ -95,7 +120,8 @@ def rows(result: dict) -> list[dict]:
             "paper": paper_text(),
             "ours": f"{result['condition']} last-window success rate per sub-task "
             + ", ".join(f"{v:.2f}" for v in _mean(rates))
-            + f"; switch ratio at colour changes per traced sub-task {sw}",
+            + f"; switch ratio at colour changes per traced sub-task {_ratios(result['switching'])}"
+            + f"; preferred-expert ratio {_ratios(result['switching_preferred'])}",
             "N": f"{len(rates)} learning tests; 1 trace",
             "reproduced": verdict(result),
             "command": command("tdcbim learn", "tdcbim trace", "tdcbim summarize"),
@@ -104,7 +130,8 @@ def rows(result: dict) -> list[dict]:
 
 
 def details(result: dict) -> str:
-    mean, switching = _mean(result["rates"]), result["switching"]
+    mean, switching, preferred = _mean(result["rates"]), result["switching"], result["switching_preferred"]
+    nan = float("nan")
     return "\n".join(
         [
             "### C5: adult sub-tasks",
@@ -114,8 +141,16 @@ def details(result: dict) -> str:
             f"changed within {JUNCTION_WINDOW} steps) / P(it changes | it did not), in the traced last steps of each "
             "sub-task (inf: every switch is at a colour change; nan: no switch).",
             "",
-            "| sub-task | success rate (mean over tests) | switch ratio |",
-            "|---|---|---|",
+            "The switch ratio (the verdict's) reads the sampled picks, drawn afresh every step; the preferred-expert "
+            "ratio reads the selector's most probable expert (argmax of its probabilities; the lowest on ties) "
+            "instead, a view that the sampling noise does not dilute and that the verdict does not read.",
+            "",
+            "| sub-task | success rate (mean over tests) | switch ratio | switch ratio (preferred expert) |",
+            "|---|---|---|---|",
         ]
-        + [f"| {t} | {mean[t - 1]:.3f} | {switching.get(f'task_{t}', float('nan')):.2f} |" for t in TASK_IDS]
+        + [
+            f"| {t} | {mean[t - 1]:.3f} | {switching.get(f'task_{t}', nan):.2f} | "
+            f"{preferred.get(f'task_{t}', nan):.2f} |"
+            for t in TASK_IDS
+        ]
     )
