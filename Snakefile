@@ -35,6 +35,7 @@ rule all:
     input:
         rules.fig3a.output,
         rules.fig3b.output,
-        rules.fig4.output,
+        expand(rules.fig4.output.png, fig4=FIG4),
+        expand(rules.fig4.output.pdf, fig4=FIG4),
         rules.summary.output,
         rules.audit.output,

@@ -8,7 +8,6 @@ from helpers import TINY
 from tdcbim.config import Config
 from tdcbim.experiments import learning_tests as learning
 from tdcbim.experiments.jobs import learn
-from tdcbim.experiments.seeds import learning_seed
 from tdcbim.model.life import World
 
 
@@ -27,7 +26,7 @@ def test_curve_is_rewards_over_oracle_rewards_per_window(cfg):
 
 
 def test_both_flat_learners_share_seeds_but_not_rates(cfg):
-    assert learning_seed(cfg, "flat", 1, 0) == learning_seed(cfg, "flat_tuned", 1, 0)
+    assert learning.learner_seed(cfg, "flat", 1, 0) == learning.learner_seed(cfg, "flat_tuned", 1, 0)
     tuned = learning.learning_config(cfg, "flat_tuned").learning
     assert (tuned.flat_actor_lr, tuned.flat_critic_lr) == (0.5, 0.1)
     assert learning.learning_config(cfg, "flat").learning.flat_actor_lr == 0.02

@@ -4,9 +4,10 @@
     tdcbim bench [--json] [--steps N] [--reference-steps N]
     tdcbim evolve --config FILE --condition C --run R --out PATH.mcap
     tdcbim learn --config FILE --condition L --run R [--evolution LOG] --out PATH.mcap
-    tdcbim trace --config FILE --out PATH.mcap EVOLUTION_LOG...
+    tdcbim trace --config FILE --out PATH.mcap EVOLUTION_LOG...    (or --learner handmade, no logs)
     tdcbim aggregate LOG.mcap... --out NAME=CSV [--out NAME=CSV ...]
     tdcbim figure {fig3a,fig3b,fig4} --evolution|--learning|--traces CSV --out STEM [--config FILE]
+                  [--condition reinforcers|handmade]   (fig4: whose trace)
     tdcbim summarize --config FILE [--evolution CSV --elites CSV] [--learning CSV] [--childhood CSV]
                      [--traces CSV] --md FILE --csv FILE
     tdcbim config [--config FILE] [--json TEXT] [--stage S] --out FILE
@@ -154,9 +155,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="behaviour traces (Figure 4) of the best reinforcers elite, to MCAP",
         description="Trace every step of the start and end of childhood and of the end of "
         "each adult sub-task, for the elite that re-evaluated best among the "
-        "given reinforcers evolution logs. The log opens in Foxglove.",
+        "given reinforcers evolution logs, or (--learner handmade, no logs) for the "
+        "hand-made reinforcers. The log opens in Foxglove.",
     )
-    p.add_argument("logs", nargs="+", type=_existing_file("LOG"), help="reinforcers evolution logs")
+    p.add_argument("logs", nargs="*", type=_existing_file("LOG"), help="reinforcers evolution logs")
+    p.add_argument("--learner", choices=("reinforcers", "handmade"), default="reinforcers", help="whose life to trace")
     p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
     p.add_argument("--out", required=True, type=Path, help="the MCAP log to write")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
@@ -181,6 +184,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--evolution", type=_existing_file("--evolution"), help="evolution.csv (fig3a)")
     p.add_argument("--learning", type=_existing_file("--learning"), help="learning.csv (fig3b)")
     p.add_argument("--traces", type=_existing_file("--traces"), help="traces.csv (fig4)")
+    p.add_argument(
+        "--condition", choices=("reinforcers", "handmade"), default="reinforcers", help="fig4: whose trace to draw"
+    )
     p.add_argument("--out", required=True, type=Path, help="output stem: STEM.png and STEM.pdf")
     p.add_argument("--config", type=_existing_file("--config"), help="config, for the scale and the arena")
 
@@ -444,7 +450,11 @@ def cmd_learn(args) -> int:
 def cmd_trace(args) -> int:
     from tdcbim.experiments.jobs import trace
 
-    trace(_experiment_config(args.config, "trace"), args.logs, args.out, progress=None if args.quiet else sys.stderr)
+    cfg = _experiment_config(args.config, "trace")
+    try:
+        trace(cfg, args.logs, args.out, progress=None if args.quiet else sys.stderr, learner=args.learner)
+    except ValueError as exc:
+        _fail(str(exc))
     return 0
 
 
@@ -486,6 +496,9 @@ def cmd_figure(args) -> int:
         scale = f"{lt.repeats} tests x {cfg.experiment.runs} runs, {lt.steps:,} steps" if args.config else ""
         figures.fig3b(df, args.out, scale=scale)
     else:
+        df = df[df.condition == args.condition]
+        if df.empty:
+            _fail(f"--traces: {table} holds no trace of {args.condition}")
         floor = Floor(cfg.arena)
         figures.fig4(
             df,

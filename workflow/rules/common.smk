@@ -10,8 +10,13 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 from tdcbim.config import STAGES, Config, ConfigError, number_from_text, schema
-from tdcbim.experiments.evolution import EVOLVED, learning_test_steps, run_steps
-from tdcbim.experiments.learning_tests import HIERARCHICAL, LEARNERS
+from tdcbim.experiments.evolution import EVOLVED, run_steps
+from tdcbim.experiments.jobs import TRACED
+from tdcbim.experiments.learning_tests import (
+    EVOLVED_LEARNERS,
+    LEARNERS,
+    learning_test_steps,
+)
 
 SCHEMA = "../schemas/config.schema.yaml"  # tdcbim's schema(), as a test keeps it
 
@@ -75,14 +80,28 @@ os.environ["PATH"] = os.pathsep.join(
 ENV = "../envs/tdcbim.yaml"
 CONDITIONS = list(EVOLVED)
 RUNS = list(range(CFG.experiment.runs))
+FIG4 = {
+    "fig4": "reinforcers",
+    "fig4_handmade": "handmade",
+}  # Figure 4 of each traced learner
 
 
 def learn_inputs(wildcards):
     """The resolved config, and for an evolved learner its run's evolution log."""
     inputs = {"config": expand(rules.settings.output.config, stage="learn")}
-    if wildcards.learner in HIERARCHICAL:
+    if wildcards.learner in EVOLVED_LEARNERS:
         inputs["evolution"] = expand(
             rules.evolve.output.log, condition=wildcards.learner, run=wildcards.run
+        )
+    return inputs
+
+
+def trace_inputs(wildcards):
+    """The resolved config, and for the evolved reinforcers every run's evolution log."""
+    inputs = {"config": expand(rules.settings.output.config, stage="trace")}
+    if wildcards.traced == "reinforcers":
+        inputs["evolution"] = expand(
+            rules.evolve.output.log, condition="reinforcers", run=RUNS
         )
     return inputs
 
@@ -108,4 +127,5 @@ wildcard_constraints:
     condition="|".join(CONDITIONS),
     run=r"\d+",
     learner="|".join(LEARNERS),
+    traced="|".join(TRACED),
     stage="|".join(STAGES),

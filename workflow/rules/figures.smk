@@ -44,22 +44,28 @@ rule fig3b:
         " --out {params.stem} 2> {log}"
 
 
-# ---- Figure 4: behaviour traces on the drawn arena, the selected expert marked
+# ---- Figure 4: behaviour traces on the drawn arena, the selected expert marked: the
+# evolved reinforcers' (fig4) and the hand-made ones' (fig4_handmade)
 rule fig4:
     input:
         config=expand(rules.settings.output.config, stage="report"),
         traces=rules.aggregate_traces.output.traces,
     output:
-        png=report("figures/fig4.png", caption="../report/fig4.rst", category="Figures"),
-        pdf="figures/fig4.pdf",
+        png=report(
+            "figures/{fig4}.png", caption="../report/fig4.rst", category="Figures"
+        ),
+        pdf="figures/{fig4}.pdf",
     log:
-        "results/logs/fig4.log",
+        "results/logs/{fig4}.log",
     benchmark:
-        "results/benchmarks/fig4.tsv"
+        "results/benchmarks/{fig4}.tsv"
+    wildcard_constraints:
+        fig4="|".join(FIG4),
     conda:
         ENV
     params:
         stem=lambda wildcards, output: os.path.splitext(output.png)[0],
+        traced=lambda wildcards: FIG4[wildcards.fig4],
     shell:
         "tdcbim figure fig4 --traces {input.traces} --config {input.config}"
-        " --out {params.stem} 2> {log}"
+        " --condition {params.traced} --out {params.stem} 2> {log}"

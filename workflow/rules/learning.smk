@@ -23,20 +23,23 @@ rule learn:
         " --run {wildcards.run} {params.evolution} --out {output.log} 2> {log}"
 
 
-# ---- behaviour traces (Figure 4) of the best reinforcers elite: an MCAP log
+# ---- behaviour traces (Figure 4) of the best reinforcers elite, or of the hand-made
+# reinforcers (the positive control): an MCAP log each
 rule trace:
     input:
-        config=expand(rules.settings.output.config, stage="trace"),
-        evolution=expand(rules.evolve.output.log, condition="reinforcers", run=RUNS),
+        unpack(trace_inputs),
     output:
-        log="results/traces/trace.mcap",
+        log="results/traces/{traced}.mcap",
     log:
-        "results/logs/trace.log",
+        "results/logs/trace_{traced}.log",
     benchmark:
-        "results/benchmarks/trace.tsv"
+        "results/benchmarks/trace_{traced}.tsv"
     conda:
         ENV
     resources:
         mem_mb=1000,
+    params:
+        evolution=lambda wildcards, input: " ".join(input.get("evolution", [])),
     shell:
-        "tdcbim trace --config {input.config} --out {output.log} {input.evolution} 2> {log}"
+        "tdcbim trace --config {input.config} --learner {wildcards.traced}"
+        " --out {output.log} {params.evolution} 2> {log}"

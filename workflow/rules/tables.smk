@@ -41,7 +41,7 @@ rule aggregate_learning:
 # ---- the trace log into one row per traced step
 rule aggregate_traces:
     input:
-        logs=rules.trace.output.log,
+        logs=expand(rules.trace.output.log, traced=TRACED),
     output:
         traces="results/tables/traces.csv",
     log:
@@ -85,7 +85,7 @@ rule audit:
     input:
         evolution=rules.aggregate_evolution.input.logs,
         learning=rules.aggregate_learning.input.logs,
-        trace=rules.trace.output.log,
+        trace=rules.aggregate_traces.input.logs,
         evolution_table=rules.aggregate_evolution.output.evolution,
         elites=rules.aggregate_evolution.output.elites,
         learning_table=rules.aggregate_learning.output.learning,

@@ -90,12 +90,14 @@ LEARNER_LABELS = {
     "experts": "evolved experts + learning selector",
     "flat": "flat learner (rates matched)",
     "flat_tuned": "flat learner (tuned rates)",
+    "handmade": "hand-made reinforcers (positive control)",
 }
 LEARNER_STYLES = {
     "reinforcers": ("black", "-"),
     "experts": ("0.4", "--"),
     "flat": ("tab:red", ":"),
     "flat_tuned": ("tab:orange", "-."),
+    "handmade": ("tab:green", "-"),
 }
 
 

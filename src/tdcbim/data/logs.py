@@ -228,6 +228,7 @@ SCHEMAS: dict[str, dict[str, Any]] = {
         _record(
             "tdcbim.TraceChunk",
             "Consecutive traced steps of one segment (arrays; null where undefined)",
+            condition={"type": "string"},
             segment={"type": "string"},
             run={"type": "integer"},
             t=_ints,

@@ -130,7 +130,7 @@ def childhood_table(paths) -> pd.DataFrame:
 def traces_table(paths) -> pd.DataFrame:
     frames = []
     for _, p in _payloads(paths, "/trace/steps", "trace"):
-        cols = {k: v for k, v in p.items() if k not in ("prob", "reinforcer", "segment", "run")}
+        cols = {k: v for k, v in p.items() if k not in ("prob", "reinforcer", "condition", "segment", "run")}
         df = pd.DataFrame(cols)
         for key in ("prob", "reinforcer"):
             arr = np.array(p[key], dtype=float).reshape(len(df), -1)
@@ -138,11 +138,13 @@ def traces_table(paths) -> pd.DataFrame:
                 df[f"{key}_{e + 1}"] = arr[:, e]
         df.insert(0, "run", p["run"])
         df.insert(0, "segment", p["segment"])
+        df.insert(0, "condition", p["condition"])
         frames.append(df)
     out = pd.concat(frames, ignore_index=True)
     for key in ("td_expert", "td_selector", "reward"):
         out[key] = out[key].astype(float)
-    return _unique(out.sort_values(["segment", "t"], kind="stable", ignore_index=True), ["segment", "t"])
+    key = ["condition", "segment", "t"]
+    return _unique(out.sort_values(key, kind="stable", ignore_index=True), key)
 
 
 def _unique(df: pd.DataFrame, key: list[str]) -> pd.DataFrame:

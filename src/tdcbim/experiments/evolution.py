@@ -39,13 +39,6 @@ def life_steps(cfg: Config, condition: str) -> int:
     return child + N_TASKS * cfg.life.adult_steps
 
 
-def learning_test_steps(cfg: Config, condition: str) -> int:
-    """Agent steps of one learning test of a learner (the reinforcers live a childhood
-    first), for progress reports and the workflow's wall-time requests."""
-    child = cfg.life.childhood_steps if condition == "reinforcers" else 0
-    return child + N_TASKS * cfg.learning_test.steps
-
-
 def run_steps(cfg: Config, condition: str) -> int:
     """Agent steps of one whole GA run, re-evaluation included."""
     ev = cfg.evolution

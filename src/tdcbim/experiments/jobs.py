@@ -32,7 +32,6 @@ from tdcbim.constants import N_TASKS
 from tdcbim.data.files import write_text
 from tdcbim.data.logs import SECOND, Message, pose_in_frame, provenance, read_metadata, scene_update, write_log
 from tdcbim.experiments import evolution as ga
-from tdcbim.experiments.seeds import learning_seed
 
 
 def _fingerprint(cfg: Config, **job) -> str:
@@ -211,13 +210,13 @@ def learn(
 
     if condition not in learning.LEARNERS:
         raise ValueError(f"unknown learner {condition!r} (allowed: {', '.join(learning.LEARNERS)})")
-    if (condition in learning.HIERARCHICAL) != (evolution_log is not None):
+    if (condition in learning.EVOLVED_LEARNERS) != (evolution_log is not None):
         raise ValueError(
             f"{condition}: "
             + ("needs --evolution (the run's evolution log)" if evolution_log is None else "takes no evolution log")
         )
     out = Path(out)
-    genome = elite(evolution_log)[0] if evolution_log else None
+    genome = learning.learner_genome(cfg, condition, elite(evolution_log)[0] if evolution_log else None)
     lt = cfg.learning_test
     ckpt = checkpoint_path(out)
     fingerprint = _fingerprint(
@@ -227,11 +226,11 @@ def learn(
     state = _load_checkpoint(ckpt, fingerprint, bar) or {"fingerprint": fingerprint, "done": 0, "messages": []}
     if state["done"]:
         bar.say(f"resuming after test {state['done']}/{lt.repeats} from {ckpt}")
-    steps = ga.learning_test_steps(cfg, condition)
+    steps = learning.learning_test_steps(cfg, condition)
     while state["done"] < lt.repeats:
         test = state["done"]
         result, curves = learning.run_test(cfg, condition, genome, run, test)
-        seed = learning_seed(cfg, condition, run, test)
+        seed = learning.learner_seed(cfg, condition, run, test)
         for c in curves:
             state["messages"].append(
                 {
@@ -261,7 +260,7 @@ def learn(
                         "condition": condition,
                         "run": run,
                         "test": test,
-                        "window": cfg.life.window,
+                        "window": lt.window,  # the test's childhood is recorded in its windows
                         "picks": ch.picks.tolist(),
                         "td_sum": ch.td_sum.tolist(),
                         "r_sum": ch.r_sum.tolist(),
@@ -282,20 +281,43 @@ def learn(
 STEP_NS = 100_000_000  # a traced step lasts 0.1 s of log time
 
 
-def trace(cfg: Config, evolution_logs: list[str | Path], out: str | Path, progress: TextIO | None = sys.stderr) -> Path:
-    """Behaviour traces (traces.py) of the best final elite among reinforcers runs."""
+TRACED = ("reinforcers", "handmade")  # the learners a trace job traces
+
+
+def trace(
+    cfg: Config,
+    evolution_logs: list[str | Path],
+    out: str | Path,
+    progress: TextIO | None = sys.stderr,
+    learner: str = "reinforcers",
+) -> Path:
+    """Behaviour traces (traces.py) of the best final elite among reinforcers runs, or,
+    for learner `handmade`, of the hand-made reinforcers (run 0, no evolution log)."""
     from tdcbim.experiments import traces
+    from tdcbim.experiments.handmade import handmade_genome
     from tdcbim.model.arena import Floor
 
+    if learner not in TRACED:
+        raise ValueError(f"unknown learner {learner!r} to trace (allowed: {', '.join(TRACED)})")
     logs = sorted(Path(p) for p in evolution_logs)
-    if not logs:
-        raise ValueError("trace needs at least one reinforcers evolution log")
-    elites = [elite(p) for p in logs]
-    best = int(np.argmax([f for _, f in elites]))
-    run = int(read_metadata(logs[best])["run"]["run"])
     bar = Progress("trace", 1, progress)
-    bar.say(f"tracing the elite of {logs[best]} (re-evaluated fitness {elites[best][1]:.3f})")
-    segments = traces.trace_life(cfg, elites[best][0], run)
+    if learner == "handmade":
+        if logs:
+            raise ValueError("handmade: takes no evolution log")
+        genome, run, source = handmade_genome(cfg.life.n_experts), 0, {}
+        bar.say("tracing the hand-made reinforcers (run 0)")
+    else:
+        if not logs:
+            raise ValueError("trace needs at least one reinforcers evolution log")
+        elites = [elite(p) for p in logs]
+        best = int(np.argmax([f for _, f in elites]))
+        genome, run, source = (
+            elites[best][0],
+            int(read_metadata(logs[best])["run"]["run"]),
+            {"evolution_log": logs[best].name},
+        )
+        bar.say(f"tracing the elite of {logs[best]} (re-evaluated fitness {elites[best][1]:.3f})")
+    segments = traces.trace_life(cfg, genome, run)
     C, S = cfg.life.childhood_steps, cfg.learning_test.steps
     floor = Floor(cfg.arena)
     scene = scene_update(
@@ -311,7 +333,7 @@ def trace(cfg: Config, evolution_logs: list[str | Path], out: str | Path, progre
             messages.append({"topic": "/robot/pose", "log_time": ns, "payload": payload})
         for lo in range(0, len(arr["t"]), 1000):
             sl = slice(lo, lo + 1000)
-            payload = {"segment": name, "run": run}
+            payload = {"condition": learner, "segment": name, "run": run}
             for key, col in arr.items():
                 vals = col[sl].tolist()
                 payload[key] = (
@@ -323,6 +345,6 @@ def trace(cfg: Config, evolution_logs: list[str | Path], out: str | Path, progre
                 {"topic": "/trace/steps", "log_time": (offset + int(arr["t"][lo])) * STEP_NS, "payload": payload}
             )
     messages.sort(key=lambda m: m["log_time"])
-    _write(out, messages, cfg, kind="trace", condition="reinforcers", run=str(run), evolution_log=logs[best].name)
+    _write(out, messages, cfg, kind="trace", condition=learner, run=str(run), **source)
     bar.say(f"done: {len(messages)} messages; wrote {out}")
     return Path(out)

@@ -9,8 +9,11 @@ get in it):
     flat          the flat learner, reset before each sub-task, learning rates matched
                   to the experts' (learning.flat_actor_lr / flat_critic_lr)
     flat_tuned    the same with the tuned rates (learning_test.tuned_actor_lr / _critic_lr)
-Test t of run r lives on the seed (condition, r, generations, 3, t) of evolution.py's
-scheme; both flat variants use the same seeds, so they differ only in their rates.
+    handmade      the hand-made reinforcers (handmade.py, the positive control, not
+                  evolved): a childhood, then adult learning, as `reinforcers`
+Test t of run r lives on a seed of seeds.py's scheme for the condition it lives as
+(LIVES_AS): both flat variants use the same seeds, so they differ only in their rates,
+and the hand-made reinforcers live on the seeds of the evolved ones.
 """
 
 from __future__ import annotations
@@ -20,11 +23,38 @@ from dataclasses import dataclass
 import numpy as np
 
 from tdcbim.config import Config
+from tdcbim.constants import N_TASKS
+from tdcbim.experiments.handmade import handmade_genome
 from tdcbim.experiments.seeds import learning_seed
 from tdcbim.model.life import LifeResult, World, live
 
-LEARNERS = ("reinforcers", "experts", "flat", "flat_tuned")
-HIERARCHICAL = ("reinforcers", "experts")
+LEARNERS = ("reinforcers", "experts", "flat", "flat_tuned", "handmade")
+EVOLVED_LEARNERS = ("reinforcers", "experts")  # they learn the elite of their run's evolution log
+# the condition of model/life.py each learner lives as
+LIVES_AS = {
+    "reinforcers": "reinforcers",
+    "experts": "experts",
+    "flat": "flat",
+    "flat_tuned": "flat",
+    "handmade": "reinforcers",
+}
+
+
+def learning_test_steps(cfg: Config, learner: str) -> int:
+    """Agent steps of one learning test of a learner (those that live as reinforcers live
+    a childhood first), for progress reports and the workflow's wall-time requests."""
+    child = cfg.life.childhood_steps if LIVES_AS[learner] == "reinforcers" else 0
+    return child + N_TASKS * cfg.learning_test.steps
+
+
+def learner_seed(cfg: Config, learner: str, run: int, test: int) -> int:
+    """The seed of a learner's learning test (seeds.learning_seed)."""
+    return learning_seed(cfg, LIVES_AS[learner], run, test)
+
+
+def learner_genome(cfg: Config, learner: str, elite: np.ndarray | None) -> np.ndarray | None:
+    """The genes a learner lives with: its run's elite, the hand-made reinforcers, or none."""
+    return handmade_genome(cfg.life.n_experts) if learner == "handmade" else elite
 
 
 def learning_config(cfg: Config, condition: str) -> Config:
@@ -50,8 +80,7 @@ def run_test(
     """One learning test: a life of `condition` with learning_test.steps per sub-task."""
     tcfg = learning_config(cfg, condition)
     world = World.build(tcfg)
-    life_condition = "flat" if condition.startswith("flat") else condition
-    result = live(life_condition, genome, learning_seed(cfg, condition, run, test), tcfg)
+    result = live(LIVES_AS[condition], genome, learner_seed(cfg, condition, run, test), tcfg)
     curves = []
     steps, window = tcfg.life.adult_steps, tcfg.life.window
     sizes = np.minimum(window, steps - window * np.arange(len(result.adult[0].rewards)))

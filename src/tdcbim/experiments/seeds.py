@@ -11,8 +11,11 @@ a job resumed after an interruption draws exactly what an uninterrupted one draw
                                                          offspring of generation g
     (condition, run, generation, LIFE, individual, rep)  the seed of a GA life
     (condition, run, G, REEVALUATION, rep)               the seed of an elite's re-evaluation
-    (condition, run, G, LEARNING_TEST, test)             the seed of a learning test
-                                                         (both flat learners: condition flat)
+    (condition, run, G, LEARNING_TEST, test)             the seed of a learning test, condition
+                                                         the one the learner lives as (both
+                                                         flat learners: flat; the hand-made
+                                                         reinforcers: reinforcers, so they
+                                                         live on the evolved ones' seeds)
     ("reinforcers", run, G, TRACE, 0)                    the seed of the traced life
 
 condition is its index in model.life.CONDITIONS and G is evolution.generations. Inside a
@@ -48,10 +51,10 @@ def genes_rng(cfg: Config, condition: str, run: int, generation: int) -> np.rand
     return np.random.default_rng(stream(cfg, condition, run, generation, MUTATION))
 
 
-def learning_seed(cfg: Config, condition: str, run: int, test: int) -> int:
-    """The seed of learning test `test` of `run` (flat and flat_tuned share theirs)."""
-    seed_condition = "flat" if condition.startswith("flat") else condition
-    return life_seed(cfg, seed_condition, run, cfg.evolution.generations, LEARNING_TEST, test)
+def learning_seed(cfg: Config, lives_as: str, run: int, test: int) -> int:
+    """The seed of learning test `test` of `run` for a learner that lives as condition
+    `lives_as` (learning_tests.LIVES_AS)."""
+    return life_seed(cfg, lives_as, run, cfg.evolution.generations, LEARNING_TEST, test)
 
 
 def trace_seed(cfg: Config, run: int) -> int:

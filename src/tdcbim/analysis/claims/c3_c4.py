@@ -24,7 +24,7 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from tdcbim.analysis.claims.common import command
+from tdcbim.analysis.claims.common import command, control_note, label
 from tdcbim.analysis.stats import Estimate, bootstrap_ci, nmi, periodicity
 
 NEEDS = ("childhood", "traces")
@@ -33,6 +33,7 @@ PAPER = {
     "C4": {"finding": "random at the start, cyclic on the track at the end", "figure": "4a, b"},
 }
 SEGMENTS = ("childhood_start", "childhood_end")  # the traced stretches of childhood
+CONDITION = "reinforcers"  # whose childhoods are scored, unless told otherwise (the control: handmade)
 
 
 def paper_text(claim: str) -> str:
@@ -117,14 +118,17 @@ def childhood_statistics(childhood: pd.DataFrame, seed: int = 0) -> dict:
     }
 
 
-def compute(tables: Mapping[str, pd.DataFrame], seed: int = 0) -> dict:
-    """The childhood statistics, and "periods": the traced path's (periodicity, lag) at
-    the start and at the end of childhood."""
+def compute(tables: Mapping[str, pd.DataFrame], seed: int = 0, condition: str = CONDITION) -> dict:
+    """The childhood statistics of `condition`'s learning tests, and "periods": its traced
+    path's (periodicity, lag) at the start and at the end of childhood."""
     tr = tables["traces"]
+    tr = tr[tr.condition == condition]
     periods = {
         seg: periodicity(tr[tr.segment == seg].x.to_numpy(), tr[tr.segment == seg].y.to_numpy()) for seg in SEGMENTS
     }
-    return {**childhood_statistics(tables["childhood"], seed=seed), "periods": periods}
+    childhood = tables["childhood"]
+    stats = childhood_statistics(childhood[childhood.condition == condition], seed=seed)
+    return {**stats, "periods": periods, "condition": condition}
 
 
 def verdict_c3(r: dict) -> str:
@@ -143,13 +147,14 @@ def verdict_c4(r: dict) -> str:
 
 
 def rows(result: dict) -> list[dict]:
-    cmd = command("tdcbim learn --condition reinforcers", "tdcbim aggregate", "tdcbim summarize")
+    who, note = result["condition"], control_note(result["condition"])
+    cmd = command(f"tdcbim learn --condition {who}", "tdcbim aggregate", "tdcbim summarize")
     n = f"{result['n']} childhoods"
     (p0, l0), (p1, l1) = (result["periods"][seg] for seg in SEGMENTS)
     return [
         {
-            "id": "C3",
-            "claim": "at the end of childhood a different expert is selected for each track colour",
+            "id": "C3" + label(who),
+            "claim": "at the end of childhood a different expert is selected for each track colour" + note,
             "paper": paper_text("C3"),
             "ours": f"NMI(colour in view; expert) start {result['nmi_start'].text(2)}, "
             f"end {result['nmi_end'].text(2)}; "
@@ -159,8 +164,8 @@ def rows(result: dict) -> list[dict]:
             "command": cmd,
         },
         {
-            "id": "C4",
-            "claim": "childhood behaviour turns from random to structured, cyclic exploration",
+            "id": "C4" + label(who),
+            "claim": "childhood behaviour turns from random to structured, cyclic exploration" + note,
             "paper": paper_text("C4"),
             "ours": f"time with track in view start {result['track_start'].text(2)}, "
             f"end {result['track_end'].text(2)}; "
@@ -168,7 +173,7 @@ def rows(result: dict) -> list[dict]:
             f"end {p1:.2f} (lag {l1}), one traced life",
             "N": f"{n}; 1 trace",
             "reproduced": verdict_c4(result),
-            "command": cmd + "; tdcbim trace",
+            "command": cmd + f"; tdcbim trace --learner {who}",
         },
     ]
 
@@ -177,7 +182,7 @@ def details(result: dict) -> str:
     (p0, l0), (p1, l1) = (result["periods"][seg] for seg in SEGMENTS)
     return "\n".join(
         [
-            "### C3, C4: childhood",
+            f"### C3, C4{label(result['condition'])}: childhood{control_note(result['condition'])}",
             "",
             "Start and end: the first and the last tenth of each childhood's record windows. NMI: mutual "
             "information between the dominant track colour in view (R, G, B; steps with no track in view left out) "

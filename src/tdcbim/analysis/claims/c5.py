@@ -28,12 +28,12 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from tdcbim.analysis.claims.common import command
+from tdcbim.analysis.claims.common import command, control_note, label
 from tdcbim.constants import N_TASKS, TASK_IDS
 
 NEEDS = ("learning", "traces")
 PAPER = {"finding": "all six solved", "figure": "4c-h"}
-CONDITION = "reinforcers"  # the learner whose sub-tasks are scored
+CONDITION = "reinforcers"  # the learner whose sub-tasks are scored, unless told otherwise (the control: handmade)
 JUNCTION_WINDOW = 2  # steps either side of a colour change that count as "at the junction"
 
 
@@ -81,15 +81,18 @@ def junction_switching(
     return out
 
 
-def compute(tables: Mapping[str, pd.DataFrame], seed: int = 0) -> dict:
-    """The success rates (units, N_TASKS) of CONDITION and the switch ratio of each traced
-    sub-task, from the sampled picks ("switching", which the verdict reads) and from the
-    preferred expert ("switching_preferred", a view only). No bootstrap: `seed` is unused."""
+def compute(tables: Mapping[str, pd.DataFrame], seed: int = 0, condition: str = CONDITION) -> dict:
+    """The success rates (units, N_TASKS) of `condition` and the switch ratio of each of its
+    traced sub-tasks, from the sampled picks ("switching", which the verdict reads) and
+    from the preferred expert ("switching_preferred", a view only). No bootstrap: `seed`
+    is unused."""
+    traces = tables["traces"]
+    traces = traces[traces.condition == condition]
     return {
-        "condition": CONDITION,
-        "rates": success_rates(tables["learning"], CONDITION),
-        "switching": junction_switching(tables["traces"]),
-        "switching_preferred": junction_switching(tables["traces"], preferred=True),
+        "condition": condition,
+        "rates": success_rates(tables["learning"], condition),
+        "switching": junction_switching(traces),
+        "switching_preferred": junction_switching(traces, preferred=True),
     }
 
 
@@ -112,11 +115,11 @@ def _ratios(switching: dict[str, float]) -> str:
 
 
 def rows(result: dict) -> list[dict]:
-    rates = result["rates"]
+    rates, who = result["rates"], result["condition"]
     return [
         {
-            "id": "C5",
-            "claim": "each adult sub-task is solved, by switching experts at colour junctions",
+            "id": "C5" + label(who),
+            "claim": "each adult sub-task is solved, by switching experts at colour junctions" + control_note(who),
             "paper": paper_text(),
             "ours": f"{result['condition']} last-window success rate per sub-task "
             + ", ".join(f"{v:.2f}" for v in _mean(rates))
@@ -124,7 +127,7 @@ def rows(result: dict) -> list[dict]:
             + f"; preferred-expert ratio {_ratios(result['switching_preferred'])}",
             "N": f"{len(rates)} learning tests; 1 trace",
             "reproduced": verdict(result),
-            "command": command("tdcbim learn", "tdcbim trace", "tdcbim summarize"),
+            "command": command(f"tdcbim learn --condition {who}", f"tdcbim trace --learner {who}", "tdcbim summarize"),
         }
     ]
 
@@ -134,7 +137,7 @@ def details(result: dict) -> str:
     nan = float("nan")
     return "\n".join(
         [
-            "### C5: adult sub-tasks",
+            f"### C5{label(result['condition'])}: adult sub-tasks{control_note(result['condition'])}",
             "",
             "Success rate: share of the trials ending in the last window of a learning test that reached the "
             "target (the rest timed out). Switch ratio: P(the picked expert changes | the dominant colour in view "

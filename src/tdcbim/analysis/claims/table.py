@@ -11,12 +11,22 @@ from __future__ import annotations
 import pandas as pd
 
 from tdcbim.analysis.claims import c1, c2, c3_c4, c5
+from tdcbim.analysis.claims.common import CONTROL
 from tdcbim.config import Config
 from tdcbim.constants import N_TASKS
 from tdcbim.data.files import write_text
 from tdcbim.data.tables import to_csv
 
-CLAIMS = (c1, c2, c3_c4, c5)  # the table's rows come in this order: C1, C2, C3, C4, C5
+# The table's rows, in this order: C1-C5 of the evolved learners, then C3-C5 of the
+# positive control (the hand-made reinforcers), each (claim module, its compute options).
+CLAIMS = (
+    (c1, {}),
+    (c2, {}),
+    (c3_c4, {}),
+    (c5, {}),
+    (c3_c4, {"condition": CONTROL}),
+    (c5, {"condition": CONTROL}),
+)
 COLUMNS = ["id", "claim", "paper", "ours", "N", "reproduced", "command"]
 
 
@@ -47,12 +57,16 @@ def markdown(rows: list[dict], details: list[str], cfg: Config) -> str:
 
 def write(tables: dict[str, pd.DataFrame], cfg: Config, md_path, csv_path) -> list[dict]:
     """The claims table from whichever tables exist: a claim whose tables (its module's
-    NEEDS) are not all given is left out."""
+    NEEDS) are not all given is left out, and so is a claim about a condition that one of
+    them does not hold (e.g. tables made before the positive control existed)."""
     rows, details = [], []
-    for claim in CLAIMS:
+    for claim, options in CLAIMS:
         if not all(name in tables for name in claim.NEEDS):
             continue
-        result = claim.compute(tables, seed=cfg.experiment.seed)
+        who = options.get("condition")
+        if who is not None and any(who not in set(tables[name].condition) for name in claim.NEEDS):
+            continue
+        result = claim.compute(tables, seed=cfg.experiment.seed, **options)
         rows += claim.rows(result)
         details.append(claim.details(result))
     write_text(md_path, markdown(rows, details, cfg))
