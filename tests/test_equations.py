@@ -63,14 +63,44 @@ def test_selector_reward_is_the_signed_expert_td():
     assert ac.td_error(-0.3, 0.2, 0.1, 0.9) == pytest.approx(-0.3 + 0.18 - 0.1)
 
 
-def test_selector_update_raises_the_pick_when_td_positive():
-    """s = [0.5, 0.5], pick 0, TD = +1, lr 1, x = [1]: unit 0 += 0.125, unit 1 -= 0.125."""
+@pytest.mark.parametrize("rule", sel.SELECTOR_RULES)
+def test_selector_update_raises_the_pick_when_td_positive(rule):
+    """s = [0.5, 0.5], pick 0, TD = +1, lr 1, x = [1]: unit 0 += 0.125 (either rule);
+    unit 1 -= 0.125 under onehot, unchanged under picked."""
     W = np.zeros((2, 1))
     s = np.array([0.5, 0.5])
-    sel.actor_update(W, np.ones(1), s, 0, 1.0, 1.0)
-    np.testing.assert_allclose(W, [[0.125], [-0.125]])
+    sel.actor_update(W, np.ones(1), s, 0, 1.0, 1.0, rule)
+    np.testing.assert_allclose(W, [[0.125], [-0.125 if rule == "onehot" else 0.0]])
     _, p = sel.probabilities(W, np.ones(1), 0.0)
     assert p[0] > 0.5
     W2 = np.zeros((2, 1))
-    sel.actor_update(W2, np.ones(1), s, 0, -1.0, 1.0)
+    sel.actor_update(W2, np.ones(1), s, 0, -1.0, 1.0, rule)
     np.testing.assert_allclose(W2, -W)
+
+
+def test_selector_update_by_rule_worked_by_hand():
+    """3 units, s = [0.5, 0.8, 0.2], pick k = 1, TD = 0.5, lr = 0.4, x_{t-1} = [1, 0.5].
+
+    picked: only row 1 moves, by lr TD (1 - s_1) s_1 (1 - s_1) x
+            = 0.2 * (0.2 * 0.8 * 0.2) * [1, 0.5] = 0.2 * 0.032 * [1, 0.5] = [0.0064, 0.0032];
+            rows 0 and 2 keep their weights.
+    onehot: row 1 the same (target 1); row k != 1 by lr TD (0 - s_k) s_k (1 - s_k) x:
+            row 0: 0.2 * (-0.5 * 0.5 * 0.5) = -0.025   -> [-0.025, -0.0125]
+            row 2: 0.2 * (-0.2 * 0.2 * 0.8) = -0.0064  -> [-0.0064, -0.0032]
+            (TD > 0: the unpicked units are pushed towards 0; TD < 0 flips every sign).
+    """
+    W0 = np.array([[0.1, -0.2], [0.3, 0.0], [-0.1, 0.2]])
+    x, s = np.array([1.0, 0.5]), np.array([0.5, 0.8, 0.2])
+    W = W0.copy()
+    sel.actor_update(W, x, s, 1, 0.5, 0.4, "picked")
+    np.testing.assert_array_equal(W[[0, 2]], W0[[0, 2]])
+    np.testing.assert_allclose(W[1] - W0[1], [0.0064, 0.0032], rtol=0, atol=1e-15)
+    W = W0.copy()
+    sel.actor_update(W, x, s, 1, 0.5, 0.4, "onehot")
+    np.testing.assert_allclose(W - W0, [[-0.025, -0.0125], [0.0064, 0.0032], [-0.0064, -0.0032]], rtol=0, atol=1e-15)
+    assert np.all(W[[0, 2]] @ x < W0[[0, 2]] @ x)  # the unpicked units' outputs fall towards 0
+    W = W0.copy()
+    sel.actor_update(W, x, s, 1, -0.5, 0.4, "onehot")
+    np.testing.assert_allclose(W - W0, [[0.025, 0.0125], [-0.0064, -0.0032], [0.0064, 0.0032]], rtol=0, atol=1e-15)
+    with pytest.raises(ValueError, match="unknown selector rule"):
+        sel.actor_update(W, x, s, 1, 0.5, 0.4, "all")

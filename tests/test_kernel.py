@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 from numba import njit
 
-from tdcbim.config import Config
+from tdcbim.config import Config, LearningConfig
 from tdcbim.constants import N_INPUTS, N_TASKS
 from tdcbim.model import kernel, reference
 from tdcbim.model.life import World, adult_params, child_params
-from tdcbim.model.selector import SIGNALS
-from tdcbim.model.state import AdultRecord, Brain, Carry, ChildRecord
+from tdcbim.model.selector import SELECTOR_RULES, SIGNALS
+from tdcbim.model.state import HAS_PREV, PREV_EXPERT, AdultRecord, Brain, Carry, ChildRecord
 
 STEPS = 1500
 WINDOW = 100
@@ -62,12 +62,14 @@ def _assert_all_same(runs):
         _assert_same(a, b)
 
 
+@pytest.mark.parametrize("rule", SELECTOR_RULES)
 @pytest.mark.parametrize("signal", SIGNALS)
-def test_childhood_kernel_equals_reference(world, signal):
-    """>= 1,000 childhood steps: same poses, picks, weights and records, to 1e-9."""
+def test_childhood_kernel_equals_reference(world, signal, rule):
+    """>= 1,000 childhood steps: same poses, picks, weights and records, to 1e-9, with
+    either selector rule."""
     brain, rng = _brain(7)
     u, z = rng.random(STEPS), rng.standard_normal((STEPS, 2))
-    p = child_params(world.cfg, signal)._replace(window=WINDOW)
+    p = child_params(world.cfg, signal)._replace(window=WINDOW, rule=SELECTOR_RULES.index(rule))
 
     def step(impl, b, c, rec):
         for t0 in (0, STEPS // 2):  # two blocks, to check the one-step memory carries across calls
@@ -81,12 +83,14 @@ def test_childhood_kernel_equals_reference(world, signal):
     assert not np.allclose(b.Wc, brain.Wc), "the experts did not learn at all"
 
 
+@pytest.mark.parametrize("rule", SELECTOR_RULES)
 @pytest.mark.parametrize("k", range(N_TASKS))
-def test_adulthood_kernel_equals_reference(world, k):
-    """Adult steps with a learning selector: same poses, rewards, records and weights."""
+def test_adulthood_kernel_equals_reference(world, k, rule):
+    """Adult steps with a learning selector (either rule): same poses, rewards, records
+    and weights."""
     brain, rng = _brain(11 + k)
     u, z = rng.random(STEPS), rng.standard_normal((STEPS, 2))
-    p = adult_params(world, k, 0.05, 1.0, 0.3)._replace(window=WINDOW)
+    p = adult_params(world, k, 0.05, 1.0, 0.3)._replace(window=WINDOW, rule=SELECTOR_RULES.index(rule))
     start = np.array(world.tasks[k].start)
 
     def step(impl, b, c, rec):
@@ -95,6 +99,42 @@ def test_adulthood_kernel_equals_reference(world, k):
     runs = _both(step, brain, Carry.start(start, 3), AdultRecord.empty(STEPS // WINDOW, 3))
     _assert_all_same(runs)
     assert runs[0][2].trials.sum() >= 2, "no trial ended: the test did not exercise the resets"
+
+
+def test_selector_rule_comes_from_the_config():
+    """learning.selector_rule reaches both parameter tuples as its SELECTOR_RULES code,
+    and the config's choices are SELECTOR_RULES."""
+    for rule in SELECTOR_RULES:
+        w = World.build(Config().replace(learning__selector_rule=rule))
+        assert child_params(w.cfg, "td").rule == adult_params(w, 0, 0.1, 0.1, 0.0).rule == SELECTOR_RULES.index(rule)
+    meta = next(f for f in dataclasses.fields(LearningConfig) if f.name == "selector_rule").metadata
+    assert tuple(meta["choices"]) == SELECTOR_RULES
+
+
+@pytest.mark.parametrize("rule", SELECTOR_RULES)
+def test_picked_rule_leaves_the_other_selector_rows_alone(world, rule):
+    """A short kernel childhood, one step per call: under `picked` each step's update
+    changes only the row of the expert picked at t - 1 (and does change it); under
+    `onehot` the other rows change too."""
+    brain, rng = _brain(5)
+    n = 400
+    u, z = rng.random(n), rng.standard_normal((n, 2))
+    p = child_params(world.cfg, "td")._replace(window=WINDOW, rule=SELECTOR_RULES.index(rule))
+    carry, rec = Carry.start((0.5, 0.22, 0.3), 3), ChildRecord.empty(n // WINDOW, 3)
+    picked_moved = others_moved = 0
+    for i in range(n):
+        before, e = brain.Ws.copy(), int(carry.ints[PREV_EXPERT])
+        learns = bool(carry.ints[HAS_PREV])
+        kernel.childhood(world, brain, carry, rec, p, u[i : i + 1], z[i : i + 1], i)
+        changed = np.any(brain.Ws != before, axis=1)
+        assert learns or not changed.any()
+        picked_moved += bool(changed[e])
+        others_moved += int(np.delete(changed, e).sum())
+    assert picked_moved > n // 2
+    if rule == "picked":
+        assert others_moved == 0
+    else:
+        assert others_moved > n // 2
 
 
 def test_flat_kernel_equals_reference(world):

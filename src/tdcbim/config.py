@@ -72,6 +72,13 @@ class LearningConfig:
     selector_actor_lr_adult: float = _f(1.0, "selector actor learning rate in adulthood", "RECON", 0.0, 10.0)
     selector_critic_lr_adult: float = _f(0.02, "selector critic learning rate in adulthood", "RECON", 0.0, 10.0)
     uniform_mix: float = _f(0.1, "share of a uniform pick mixed into the childhood selector", "RECON", 0.0, 1.0)
+    selector_rule: str = _f(
+        "picked",
+        "selector actor update: picked (only the picked unit learns) or onehot (every unit "
+        "moves towards the one-hot pick), in childhood and adulthood",
+        "RECON",
+        choices=("picked", "onehot"),
+    )
     init_weight: float = _f(0.1, "learners start with weights drawn from U[-w, w]", "RECON", 0.0, 1.0)
     flat_actor_lr: float = _f(0.02, "flat learner actor learning rate (0.02 = matched to experts)", "RECON", 0.0, 10.0)
     flat_critic_lr: float = _f(0.02, "flat learner critic learning rate", "RECON", 0.0, 10.0)

@@ -158,6 +158,14 @@ properties:
         default: 0.1
         minimum: 0.0
         maximum: 1.0
+      selector_rule:
+        type: string
+        description: 'selector actor update: picked (only the picked unit learns) or onehot (every unit
+          moves towards the one-hot pick), in childhood and adulthood (RECON)'
+        default: picked
+        enum:
+        - picked
+        - onehot
       init_weight:
         type: number
         description: learners start with weights drawn from U[-w, w] (RECON)

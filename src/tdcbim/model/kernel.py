@@ -11,7 +11,7 @@ update loops over that list only (see _dot); and the camera computes every sampl
 offset before it looks any up. Compiled with cache=True: the first call in a fresh
 environment compiles (a few seconds), later ones load.
 
-The module-level integers the loops read (sizes, Carry.ints slots, signal codes) are frozen
+The module-level integers the loops read (sizes, Carry.ints slots, signal and rule codes) are frozen
 into the compiled code, and numba's cache is keyed on this file only: after changing one of
 them where it is defined (constants.py, state.py, selector.py), delete the cache
 (__pycache__/kernel.*.nbi and .nbc) or touch this file.
@@ -25,7 +25,7 @@ import numpy as np
 from numba import njit
 
 from tdcbim.constants import N_INPUTS, N_PIXELS
-from tdcbim.model.selector import SIGNALS
+from tdcbim.model.selector import SELECTOR_RULES, SIGNALS
 from tdcbim.model.state import (
     HAS_PREV,
     PREV_EXPERT,
@@ -46,6 +46,11 @@ SIG_TD = SIGNALS.index("td")
 SIG_ABS_TD = SIGNALS.index("abs_td")
 SIG_REWARD = SIGNALS.index("reward")
 SIG_RANDOM = SIGNALS.index("random")
+
+# ChildParams.rule and AdultParams.rule, the selector's actor update: an index into
+# selector.SELECTOR_RULES
+RULE_PICKED = SELECTOR_RULES.index("picked")
+RULE_ONEHOT = SELECTOR_RULES.index("onehot")
 
 # error_model="numpy": no zero-division checks in the step loops (none of their divisors,
 # 1 + exp(-v), a sum of sigmoids, 2 pi, per_cell, the window, can vanish).
@@ -241,8 +246,12 @@ def _critic_update(w, x_prev, nz, n, td, lr):
 
 
 @_helper
-def _selector_update(Ws, x_prev, nz, n, s_prev, k_prev, td, lr):
-    for k in range(Ws.shape[0]):
+def _selector_update(Ws, x_prev, nz, n, s_prev, k_prev, td, lr, rule):
+    """selector.actor_update: RULE_ONEHOT updates every row towards one-hot(k_prev);
+    RULE_PICKED only row k_prev, with the same arithmetic as onehot's row k_prev
+    (target 1)."""
+    lo, hi = (k_prev, k_prev + 1) if rule == RULE_PICKED else (0, Ws.shape[0])
+    for k in range(lo, hi):
         target = 1.0 if k == k_prev else 0.0
         g = lr * td * ((target - s_prev[k]) * s_prev[k] * (1.0 - s_prev[k]))
         for m in range(n):
@@ -318,7 +327,7 @@ def _childhood(
     geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints, picks, td_sum, r_sum, rho_sum, p, u, z, t0
 ):
     """The childhood loop on the unpacked state (childhood)."""
-    gamma, lr_ec, lr_ea, sd, lr_sc, lr_sa, mix, signal, window = p
+    gamma, lr_ec, lr_ea, sd, lr_sc, lr_sa, mix, signal, window, rule = p
     x = np.empty(N_INPUTS)
     nz = np.empty(N_INPUTS + 1, dtype=np.int64)
     nz_prev = np.empty(N_INPUTS + 1, dtype=np.int64)
@@ -350,7 +359,7 @@ def _childhood(
             if signal != SIG_RANDOM:
                 td = (rho + gamma * _dot(Vs, x, nz, n)) - _dot(Vs, x_prev, nz_prev, n_prev)  # eq. 3
                 _critic_update(Vs, x_prev, nz_prev, n_prev, td, lr_sc)
-                _selector_update(Ws, x_prev, nz_prev, n_prev, s_prev, e, td, lr_sa)
+                _selector_update(Ws, x_prev, nz_prev, n_prev, s_prev, e, td, lr_sa, rule)
             td_sum[w, e] += td_e
             r_sum[w, e] += r
             rho_sum[w] += rho
@@ -409,7 +418,7 @@ def _adulthood(
     geo, mo, Wa, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints, rewards, trials, picks, p, start, u, z, t0
 ):
     """The adult sub-task loop on the unpacked state (adulthood)."""
-    gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window = p
+    gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window, rule = p
     x = np.empty(N_INPUTS)
     nz = np.empty(N_INPUTS + 1, dtype=np.int64)
     nz_prev = np.empty(N_INPUTS + 1, dtype=np.int64)
@@ -429,7 +438,7 @@ def _adulthood(
             v_now = 0.0 if reached else _dot(Vs, x, nz, n)
             td = (rho + gamma * v_now) - _dot(Vs, x_prev, nz_prev, n_prev)  # eq. 2
             _critic_update(Vs, x_prev, nz_prev, n_prev, td, lr_c)
-            _selector_update(Ws, x_prev, nz_prev, n_prev, s_prev, e, td, lr_a)
+            _selector_update(Ws, x_prev, nz_prev, n_prev, s_prev, e, td, lr_a, rule)
             if reached or ints[TRIAL_STEPS] >= timeout:
                 rewards[w] += rho
                 trials[w] += 1.0
@@ -484,7 +493,7 @@ def flat(
 @_loop
 def _flat(geo, mo, Wa, Wc, pose, x_prev, y_prev, a_prev, ints, rewards, trials, picks, p, start, z, t0):
     """The flat learner's loop on the unpacked state (flat)."""
-    gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window = p
+    gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window, _ = p  # the flat learner has no selector
     x = np.empty(N_INPUTS)
     nz = np.empty(N_INPUTS + 1, dtype=np.int64)
     nz_prev = np.empty(N_INPUTS + 1, dtype=np.int64)

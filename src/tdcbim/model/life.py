@@ -30,7 +30,7 @@ import numpy as np
 from tdcbim.config import Config
 from tdcbim.constants import N_INPUTS, N_TASKS
 from tdcbim.model import kernel, reference
-from tdcbim.model.selector import SIGNALS
+from tdcbim.model.selector import SELECTOR_RULES, SIGNALS
 from tdcbim.model.state import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRecord
 from tdcbim.model.world import World
 
@@ -103,6 +103,7 @@ def child_params(cfg: Config, signal: str) -> ChildParams:
         L.uniform_mix,
         SIGNALS.index(signal),
         cfg.life.window,
+        SELECTOR_RULES.index(L.selector_rule),
     )
 
 
@@ -111,7 +112,16 @@ def adult_params(world: World, k: int, lr_c: float, lr_a: float, sd: float) -> A
     cfg = world.cfg
     tx, ty = world.tasks[k].target
     return AdultParams(
-        cfg.learning.gamma, lr_c, lr_a, sd, tx, ty, cfg.arena.target_radius, cfg.life.trial_timeout, cfg.life.window
+        cfg.learning.gamma,
+        lr_c,
+        lr_a,
+        sd,
+        tx,
+        ty,
+        cfg.arena.target_radius,
+        cfg.life.trial_timeout,
+        cfg.life.window,
+        SELECTOR_RULES.index(cfg.learning.selector_rule),
     )
 
 

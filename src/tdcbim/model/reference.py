@@ -55,6 +55,7 @@ def childhood(
     body, floor = world.body, world.geo.floor
     per_cell = body.camera.samples**2
     signal = sel.SIGNALS[p.signal]
+    rule = sel.SELECTOR_RULES[p.rule]
     for i in range(len(u)):
         w = (t0 + i) // p.window
         x = body.see(carry.pose, floor)
@@ -69,7 +70,7 @@ def childhood(
             if signal != "random":
                 td = ac.td_error(rho, brain.Vs @ x, brain.Vs @ carry.x_prev, p.gamma)  # eq. 3
                 ac.critic_update(brain.Vs, carry.x_prev, td, p.lr_sc)
-                sel.actor_update(brain.Ws, carry.x_prev, carry.s_prev, e, td, p.lr_sa)
+                sel.actor_update(brain.Ws, carry.x_prev, carry.s_prev, e, td, p.lr_sa, rule)
             rec.td_sum[w, e] += td_e
             rec.r_sum[w, e] += r
             rec.rho_sum[w] += rho
@@ -105,6 +106,7 @@ def adulthood(
     """
     body, floor = world.body, world.geo.floor
     per_cell = body.camera.samples**2
+    rule = sel.SELECTOR_RULES[p.rule]
     for i in range(len(u)):
         w = (t0 + i) // p.window
         x = body.see(carry.pose, floor)
@@ -116,7 +118,7 @@ def adulthood(
             v_now = 0.0 if reached else brain.Vs @ x  # a reached target ends the trial
             td = ac.td_error(rho, v_now, brain.Vs @ carry.x_prev, p.gamma)  # eq. 2
             ac.critic_update(brain.Vs, carry.x_prev, td, p.lr_c)
-            sel.actor_update(brain.Ws, carry.x_prev, carry.s_prev, e, td, p.lr_a)
+            sel.actor_update(brain.Ws, carry.x_prev, carry.s_prev, e, td, p.lr_a, rule)
             if reached or carry.ints[TRIAL_STEPS] >= p.timeout:
                 rec.rewards[w] += rho
                 rec.trials[w] += 1

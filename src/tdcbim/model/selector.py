@@ -14,9 +14,14 @@ reward    childhood, TD-CB-IM:   rho_t = TD^e_t, the signed TD error of the expe
 TD error  TD_t = (rho_t + gamma V(x_t)) - V(x_{t-1})             (eqs. 2 and 3)
           a trial that reaches its target ends: TD_t = rho_t - V(x_{t-1})
 critic    w_s <- w_s + lr_c TD_t x_{t-1}
-actor     W_s <- W_s + lr_a TD_t ((onehot(k) - s) * s * (1 - s)) x_{t-1}^T
-          raises the picked expert's unit and lowers the others when TD_t > 0, and
-          the reverse when TD_t < 0 (RECON: the target vector is the one-hot pick).
+actor     a delta rule on the pick k of t-1, by learning.selector_rule (RECON):
+          picked  (default)  W_s[k] <- W_s[k] + lr_a TD_t (1 - s_k) s_k (1 - s_k) x_{t-1}
+                             only the picked unit learns: raised when TD_t > 0, lowered
+                             when TD_t < 0; the other rows are untouched
+          onehot             W_s <- W_s + lr_a TD_t ((onehot(k) - s) * s * (1 - s)) x_{t-1}^T
+                             every unit moves towards the one-hot pick: the picked one
+                             as above, the others lowered when TD_t > 0, raised when < 0
+          The rule applies wherever the selector learns: childhood (eq. 3), adulthood (eq. 2).
 """
 
 from __future__ import annotations
@@ -26,6 +31,7 @@ import numpy as np
 from tdcbim.model.actor_critic import sigmoid
 
 SIGNALS = ("td", "abs_td", "reward", "random")
+SELECTOR_RULES = ("picked", "onehot")  # learning.selector_rule; the index is the code the kernel reads
 
 
 def probabilities(W: np.ndarray, x: np.ndarray, mix: float) -> tuple[np.ndarray, np.ndarray]:
@@ -56,8 +62,16 @@ def intrinsic_reward(signal: str, td_e: float, r_e: float) -> float:
     return 0.0
 
 
-def actor_update(W, x_prev, s_prev, k_prev: int, td: float, lr: float) -> None:
-    """Delta rule on the pick: towards one-hot(k) when td > 0, away when td < 0."""
+def actor_update(W, x_prev, s_prev, k_prev: int, td: float, lr: float, rule: str) -> None:
+    """Delta rule on the pick k_prev (in place), by `rule` (one of SELECTOR_RULES):
+    picked: only row k_prev, towards 1 when td > 0 and away when td < 0;
+    onehot: every row towards one-hot(k_prev) when td > 0, away when td < 0."""
+    if rule == "picked":
+        s = s_prev[k_prev]
+        W[k_prev] += lr * td * ((1.0 - s) * s * (1.0 - s)) * x_prev
+        return
+    if rule != "onehot":
+        raise ValueError(f"unknown selector rule {rule!r} (allowed: {', '.join(SELECTOR_RULES)})")
     target = np.zeros_like(s_prev)
     target[k_prev] = 1.0
     W += lr * td * np.outer((target - s_prev) * s_prev * (1.0 - s_prev), x_prev)

@@ -147,6 +147,7 @@ class ChildParams(NamedTuple):
     mix: float  # uniform share of the pick
     signal: int  # index into selector.SIGNALS
     window: int
+    rule: int  # selector actor rule: index into selector.SELECTOR_RULES
 
 
 class AdultParams(NamedTuple):
@@ -159,3 +160,4 @@ class AdultParams(NamedTuple):
     radius: float  # target radius (m)
     timeout: int  # steps per trial before it is cut
     window: int
+    rule: int  # selector actor rule: index into selector.SELECTOR_RULES (the flat learner ignores it)
