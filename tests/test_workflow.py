@@ -19,6 +19,7 @@ from tdcbim.data import TABLES
 from tdcbim.data.logs import read_messages
 from tdcbim.data.tables import evolution_tables, read_csv
 from tdcbim.experiments.evolution import EVOLVED
+from tdcbim.experiments.jobs import TRACED
 from tdcbim.experiments.learning_tests import LEARNERS
 
 
@@ -140,25 +141,23 @@ def test_the_schema_sees_the_config_as_loaded_not_the_typed_one(workdir):
 def test_tiny_config_end_to_end(tiny_run):
     workdir, out = tiny_run
     assert out.returncode == 0, out.stderr[-3000:]
-    for fig in ("fig3a", "fig3b", "fig4"):
+    for fig in ("fig3a", "fig3b", "fig4", "fig4_handmade"):
         for ext in (".png", ".pdf"):
             assert (workdir / "figures" / (fig + ext)).stat().st_size > 0, fig + ext
     audit = (workdir / "results/audit.txt").read_text().splitlines()
-    assert len(audit) == 6 + 8 + 1 + 5 and all(line.startswith("OK") for line in audit)
+    runs = Config.from_file(workdir / "config/tiny.yaml").experiment.runs
+    n_logs = (len(EVOLVED) + len(LEARNERS)) * runs + len(TRACED)
+    assert len(audit) == n_logs + len(TABLES) and all(line.startswith("OK") for line in audit)
     evo = read_csv(workdir / "results/tables/evolution.csv")
     assert set(evo.condition) == {"reinforcers", "experts", "experts_selector"}
-    assert set(read_csv(workdir / "results/tables/learning.csv").condition) == {
-        "reinforcers",
-        "experts",
-        "flat",
-        "flat_tuned",
-    }
+    assert set(read_csv(workdir / "results/tables/learning.csv").condition) == set(LEARNERS)
+    assert set(read_csv(workdir / "results/tables/traces.csv").condition) == set(TRACED)
     logs = sorted((workdir / "results/evolution").rglob("*.mcap"))
     assert len(logs) == 3 * 2
     assert evo.equals(evolution_tables(logs)[0])
     assert all(next(read_messages(p)).topic.startswith("/evolution/") for p in logs)
     summary = read_csv(workdir / "results/summary.csv")
-    assert list(summary.id) == ["C1", "C2", "C3", "C4", "C5"]
+    assert list(summary.id) == ["C1", "C2", "C3", "C4", "C5", "C3 control", "C4 control", "C5 control"]
     assert all(v.split()[0] in ("yes", "partly", "no") for v in summary.reproduced)
     assert "| C1 |" in (workdir / "results/summary.md").read_text()
     bench = workdir / "results/benchmarks"
@@ -209,7 +208,7 @@ def test_the_audit_rule_writes_what_the_three_audits_print(tiny_run, tmp_path):
     groups = [
         [*evolution, "--table", tables["evolution"], "--table", tables["elites"]],
         [*learning, "--table", tables["learning"], "--table", tables["childhood"]],
-        ["results/traces/trace.mcap", "--table", tables["traces"]],
+        [*(f"results/traces/{t}.mcap" for t in TRACED), "--table", tables["traces"]],
     ]
     printed = ""
     for group in groups:
