@@ -1,8 +1,9 @@
 # tdcbim: evolution, tables, figures and the claims table of the TD-CB-IM reproduction.
 #
-#   snakemake --cores 2                                  default scale (README: ~15 min)
+#   snakemake --cores 2                                  default scale (README: about 3 min)
 #   snakemake --cores 2 --configfile config/paper.yaml   the paper's full protocol
 #   snakemake --cores 2 --configfile config/tiny.yaml    a one-minute end-to-end check
+#   snakemake --cores 2 sweep                            the RECON sweep (config/sweep.yaml)
 #
 # The config is validated as loaded against workflow/schemas/config.schema.yaml, and
 # then by tdcbim itself (cross-key checks), before any job starts. Every rule calls the
@@ -24,6 +25,7 @@ include: "workflow/rules/evolution.smk"
 include: "workflow/rules/learning.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/sweep.smk"
 
 
 report: "workflow/report/workflow.rst"

@@ -3,6 +3,7 @@
 import json
 import math
 import os
+import re
 import sys
 
 from jsonschema import ValidationError
@@ -12,6 +13,7 @@ from snakemake.utils import validate
 from tdcbim.config import STAGES, Config, ConfigError, number_from_text, schema
 from tdcbim.experiments.evolution import EVOLVED, run_steps
 from tdcbim.experiments.jobs import TRACED
+from tdcbim.experiments.sweep import points as sweep_points
 from tdcbim.experiments.learning_tests import (
     EVOLVED_LEARNERS,
     LEARNERS,
@@ -80,10 +82,12 @@ os.environ["PATH"] = os.pathsep.join(
 ENV = "../envs/tdcbim.yaml"
 CONDITIONS = list(EVOLVED)
 RUNS = list(range(CFG.experiment.runs))
-FIG4 = {
-    "fig4": "reinforcers",
-    "fig4_handmade": "handmade",
-}  # Figure 4 of each traced learner
+# Figure 4 of each traced learner
+FIG4 = {"fig4": "reinforcers", "fig4_handmade": "handmade"}
+try:  # the sweep's points (target `sweep`), checked like any config before any job
+    SWEEP = sweep_points(os.path.join(workflow.basedir, "config/sweep.yaml"))
+except ConfigError as exc:
+    raise WorkflowError(f"config/sweep.yaml: {exc}")
 
 
 def learn_inputs(wildcards):
@@ -128,4 +132,5 @@ wildcard_constraints:
     run=r"\d+",
     learner="|".join(LEARNERS),
     traced="|".join(TRACED),
+    point="|".join(map(re.escape, SWEEP)),
     stage="|".join(STAGES),

@@ -68,6 +68,7 @@ rule summary:
         csv=report(
             "results/summary.csv", caption="../report/summary.rst", category="Claims"
         ),
+        metrics="results/metrics.csv",
     log:
         "results/logs/summary.log",
     benchmark:
@@ -77,7 +78,8 @@ rule summary:
     shell:
         "tdcbim summarize --config {input.config} --evolution {input.evolution}"
         " --elites {input.elites} --learning {input.learning} --childhood {input.childhood}"
-        " --traces {input.traces} --md {output.md} --csv {output.csv} 2> {log}"
+        " --traces {input.traces} --md {output.md} --csv {output.csv}"
+        " --metrics {output.metrics} 2> {log}"
 
 
 # ---- every log audited, and every table checked against a rebuild from its logs

@@ -1,0 +1,64 @@
+"""The RECON sweep: config/sweep.yaml gives one complete, checked config per point, and
+`snakemake sweep` runs each point as a whole workflow in its own folder, then gathers
+every point's claims into one table and one figure."""
+
+import shutil
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from helpers import ROOT
+from tdcbim.config import Config, ConfigError
+from tdcbim.experiments.sweep import merged, points
+
+
+def _sweep(tmp_path, data):
+    path = tmp_path / "sweep.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_a_point_is_the_base_with_its_keys_changed(tmp_path):
+    """Only the point's keys change; every other key is the base's (or the default)."""
+    base = {"life": {"childhood_steps": 5000, "adult_steps": 1000}, "trace": {"childhood_steps": 1000}}
+    got = points(_sweep(tmp_path, {"base": base, "points": {"b": {}, "r": {"life": {"adult_steps": 2000}}}}))
+    assert list(got) == ["b", "r"]
+    assert got["b"] == Config.from_dict(base).to_dict()
+    assert got["r"] == Config.from_dict(merged(base, {"life": {"adult_steps": 2000}})).to_dict()
+    assert got["r"]["life"]["childhood_steps"] == 5000 and base["life"]["adult_steps"] == 1000
+
+
+@pytest.mark.parametrize(
+    "data, said",
+    [
+        ({"points": {"p": {"life": {"adult_step": 5}}}}, "point p: life.adult_step: unknown key"),
+        (
+            {"points": {"p": {"learning": {"selector_rule": "best"}}}},
+            "point p: learning.selector_rule: expected one of",
+        ),
+        ({"points": {"a/b": {}}}, "point 'a/b': a name is letters"),
+        ({"points": {}}, "no points"),
+        ({"base": {}, "point": {}}, "expected `base` (a config) and `points`"),
+    ],
+)
+def test_a_bad_sweep_is_refused_naming_the_point_and_key(tmp_path, data, said):
+    with pytest.raises(ConfigError) as err:
+        points(_sweep(tmp_path, data))
+    assert said in str(err.value)
+
+
+def test_the_shipped_sweep_is_valid_and_has_a_baseline():
+    got = points(ROOT / "config/sweep.yaml")
+    assert "baseline" in got and len(got) >= 2
+
+
+def test_a_bad_sweep_stops_the_workflow_before_any_job(tmp_path):
+    for name in ("Snakefile", "workflow", "config", "profiles"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, tmp_path / name)
+    (tmp_path / "config/sweep.yaml").write_text(yaml.safe_dump({"points": {"x": {"life": {"adult_steps": 0}}}}))
+    out = subprocess.run([sys.executable, "-m", "snakemake", "-n"], cwd=tmp_path, capture_output=True, text=True)
+    assert out.returncode != 0 and "point x: life.adult_steps: 0 is outside" in out.stdout + out.stderr
+    assert "Traceback" not in out.stderr and not (tmp_path / "results").exists()
