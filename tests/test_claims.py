@@ -8,7 +8,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from tdcbim.analysis.claims import c1, c2, c3_c4, c5, markdown, write
+from tdcbim.analysis.claims import METRIC_COLUMNS, c1, c2, c3_c4, c5, markdown, write
+from tdcbim.analysis.claims.common import SHORT
+from tdcbim.analysis.stats import Estimate
 from tdcbim.config import Config
 from tdcbim.data.tables import read_csv
 
@@ -231,3 +233,123 @@ def test_a_claim_whose_tables_are_missing_is_left_out(tmp_path):
     )
     assert [r["id"] for r in rows] == ["C2"] == list(read_csv(tmp_path / "s.csv").id)
     assert "| C2 |" in (tmp_path / "s.md").read_text() and "| C1 |" not in (tmp_path / "s.md").read_text()
+
+
+# ---------------------------------------------------------------- the metrics: the rows' numbers as data
+def _estimate(m: dict) -> Estimate:
+    return Estimate(m["value"], m["lo"], m["hi"], m["n"])
+
+
+def _by_name(metrics: list[dict]) -> dict:
+    assert set(metrics[0]) == set(METRIC_COLUMNS)
+    names = [(m["claim"], m["metric"]) for m in metrics]
+    assert len(names) == len(set(names))
+    return {m["metric"]: m for m in metrics}
+
+
+def test_c1_metrics_are_the_numbers_of_its_row_and_details():
+    """C1's metrics, printed as the row prints them, are the row's and the details' text;
+    claim and verdict are the row's."""
+    res = c1.compute(_tables({"reinforcers": 4, "experts": 15, "experts_selector": 30}))
+    (row,) = c1.rows(res)
+    details = c1.details(res)
+    ms = _by_name(c1.metrics(res))
+    assert {m["claim"] for m in ms.values()} == {row["id"]} and {m["verdict"] for m in ms.values()} == {"yes"}
+    assert row["reproduced"] == "yes"
+    for c in ("reinforcers", "experts", "experts_selector"):
+        short = SHORT[c]
+        assert f"{short} {_estimate(ms[f'g90_{c}']).text(0)}" in row["ours"]
+        assert f"{short} {_estimate(ms[f'elite_{c}']).text(2)}" in row["ours"]
+        assert f"{_estimate(ms[f'gcommon_{c}']).text(0)} | {_estimate(ms[f'elite_{c}']).text(3)} |" in details
+        assert f"| {_estimate(ms[f'final_{c}']).text(3)} |" in details
+        assert ms[f"g90_{c}"]["n"] == 6 and ms[f"g90_{c}"]["lo"] <= ms[f"g90_{c}"]["value"] <= ms[f"g90_{c}"]["hi"]
+    assert set(ms) == {f"{k}_{c}" for k in ("g90", "gcommon", "final", "elite") for c in res["conditions"]}
+
+
+@pytest.mark.parametrize("condition", ["reinforcers", "handmade"])
+def test_c3_c4_metrics_are_the_numbers_of_their_rows(condition):
+    """C3's and C4's metrics, printed as the rows print them, are the rows' text; each
+    metric's claim is its row's id (with " control" for the hand-made learner) and its
+    verdict the row's."""
+    child = _childhood(True).assign(condition=condition)
+    res = {**c3_c4.childhood_statistics(child, seed=1), **_periods(0.1, 0.9), "condition": condition}
+    res["periods"] = {"childhood_start": (0.123, 7), "childhood_end": (0.877, 3)}
+    r3, r4 = c3_c4.rows(res)
+    metrics = c3_c4.metrics(res)
+    assert [m["claim"] for m in metrics] == [r3["id"]] * 4 + [r4["id"]] * 5
+    m3 = _by_name([m for m in metrics if m["claim"] == r3["id"]])
+    m4 = _by_name([m for m in metrics if m["claim"] == r4["id"]])
+    assert {m["verdict"] for m in m3.values()} == {r3["reproduced"]} == {"yes"}
+    assert {m["verdict"] for m in m4.values()} == {r4["reproduced"]}
+    assert f"start {_estimate(m3['nmi_start']).text(2)}, end {_estimate(m3['nmi_end']).text(2)};" in r3["ours"]
+    assert f"in {m3['distinct']['value']:.0%} of childhoods" in r3["ours"]
+    assert m3["distinct"]["n"] == 4 and np.isnan(m3["distinct"]["lo"]) and np.isnan(m3["distinct"]["hi"])
+    assert f"gain (end - start, paired): {_estimate(m3['nmi_gain']).text(3)}" in c3_c4.details(res)
+    assert f"start {_estimate(m4['track_start']).text(2)}, end {_estimate(m4['track_end']).text(2)};" in r4["ours"]
+    assert f"in view, gain: {_estimate(m4['track_gain']).text(3)}" in c3_c4.details(res)
+    p0, p1 = m4["period_start"], m4["period_end"]
+    assert f"start {p0['value']:.2f} (lag 7), end {p1['value']:.2f} (lag 3)" in r4["ours"]
+    assert p0["n"] == p1["n"] == 1
+
+
+def test_c2_metrics_are_the_numbers_of_its_details_and_mark_the_lower_bounds():
+    """C2's speed-ups at 50% and 90%, printed as the details print them (">= " before a
+    lower bound), are the details' text; bound is ">=" exactly where the row says ">=" (the details likewise)."""
+    result = c2.compute({"learning": _learning({"reinforcers": 1, "experts": 3, "flat": 8, "flat_tuned": 6}, units=3)})
+    ms = _by_name(c2.metrics(result))
+    details = c2.details(result)
+    for h in c2.HIERARCHICAL:
+        for f in c2.FLAT:
+            cells = []
+            for level in (50, 90):
+                m = ms[f"speedup{level}_{h}_{f}"]
+                assert m["bound"] == (">=" if (h, f, level / 100) in result["first_window"] else "")
+                cells.append((">= " if m["bound"] else "") + _estimate(m).text(2))
+            assert f"| {h} | {f} | {cells[0]} | {cells[1]} |" in details
+    assert ms["speedup90_reinforcers_flat"]["bound"] == ">="  # there in its first window by construction
+    assert {m["verdict"] for m in ms.values()} == {c2.rows(result)[0]["reproduced"]}
+
+
+def test_c5_metrics_are_the_numbers_of_its_row():
+    """C5's success rates and switch ratios, printed as its row prints them, are the row's
+    text; tasks_solved is the verdict's count and success_min the lowest rate."""
+    rates = np.array([[1.0, 0.5, 0.9, 0.8, 0.1, 0.85], [1.0, 0.7, 0.8, 0.9, 0.3, 0.75]])
+    result = {
+        "condition": "handmade",
+        "rates": rates,
+        "switching": {"task_1": 3.0, "task_2": float("inf"), "task_4": 2.5},
+        "switching_preferred": {"task_1": 4.0},
+    }
+    (row,) = c5.rows(result)
+    ms = _by_name(c5.metrics(result))
+    assert {m["claim"] for m in ms.values()} == {"C5 control"} == {row["id"]}
+    assert {m["verdict"] for m in ms.values()} == {row["reproduced"]} == {"partly"}
+    success = ", ".join(f"{ms[f'success_{t}']['value']:.2f}" for t in range(1, 7))
+    assert f"success rate per sub-task {success};" in row["ours"]
+    assert ms["success_min"]["value"] == pytest.approx(0.2) and ms["tasks_solved"]["value"] == 4  # 1, 3, 4, 6
+    assert ms["success_1"]["n"] == 2 and ms["switch_1"]["n"] == 1
+    assert (
+        f"1: {ms['switch_1']['value']:.1f}, 2: {ms['switch_2']['value']:.1f}, 4: {ms['switch_4']['value']:.1f}"
+        in (row["ours"])
+    )
+    assert np.isnan(ms["switch_3"]["value"]) and np.isnan(ms["switch_preferred_2"]["value"])
+    assert ms["switch_preferred_1"]["value"] == 4.0
+
+
+def test_the_metrics_file_holds_the_claims_of_the_summary_and_leaves_the_summary_as_it_was(tmp_path):
+    """write() with a metrics path writes the same summary files as without, and one metric
+    row at least for each claim of the summary, with the row's verdict."""
+    tables = _tables({"reinforcers": 4, "experts": 15, "experts_selector": 30})
+    tables["learning"] = _learning({"reinforcers": 2, "experts": 2, "flat": 8, "flat_tuned": 8}, units=3)
+    rows = write(tables, Config(), tmp_path / "a.md", tmp_path / "a.csv")
+    again = write(tables, Config(), tmp_path / "b.md", tmp_path / "b.csv", metrics_path=tmp_path / "m.csv")
+    assert rows == again
+    assert (tmp_path / "a.md").read_bytes() == (tmp_path / "b.md").read_bytes()
+    assert (tmp_path / "a.csv").read_bytes() == (tmp_path / "b.csv").read_bytes()
+    metrics = read_csv(tmp_path / "m.csv")
+    assert list(metrics.columns) == METRIC_COLUMNS
+    assert list(dict.fromkeys(metrics.claim)) == [r["id"] for r in rows] == ["C1", "C2"]
+    verdicts = {r["id"]: r["reproduced"] for r in rows}
+    assert all(verdicts[c] == v for c, v in zip(metrics.claim, metrics.verdict))
+    g90 = metrics.set_index("metric").loc["g90_reinforcers"]
+    assert f"R {Estimate(g90.value, g90.lo, g90.hi, int(g90.n)).text(0)}" in rows[0]["ours"]

@@ -14,11 +14,16 @@ Each module exposes the same small interface:
     verdict(result)         yes / partly / no (c3_c4: verdict_c3, verdict_c4)
     rows(result)            its rows of the claims table (a list of dicts, COLUMNS as keys)
     details(result)         its section under "## Details" of summary.md
+    metrics(result)         its headline numbers as data (a list of dicts, METRIC_COLUMNS as
+                            keys: claim, the row's id; metric; value, lo, hi, the 95% CI or
+                            NaN; n; verdict, the row's; bound, ">=" for a lower bound), read
+                            from the same result as its rows
 
 `table` holds the registry (CLAIMS), the columns, the Markdown and CSV writers and
 `write`, which `tdcbim summarize` calls.
 """
 
+from tdcbim.analysis.claims.common import METRIC_COLUMNS
 from tdcbim.analysis.claims.table import CLAIMS, COLUMNS, markdown, scale_text, write
 
-__all__ = ["CLAIMS", "COLUMNS", "markdown", "scale_text", "write"]
+__all__ = ["CLAIMS", "COLUMNS", "METRIC_COLUMNS", "markdown", "scale_text", "write"]

@@ -33,7 +33,7 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from tdcbim.analysis.claims.common import SHORT, command
+from tdcbim.analysis.claims.common import SHORT, command, estimate_metric
 from tdcbim.analysis.stats import ORDER, Estimate, best_curves, bootstrap_ci, final_value, first_reaching, mann_whitney
 
 NEEDS = ("evolution", "elites")
@@ -120,6 +120,18 @@ def rows(result: dict) -> list[dict]:
             "command": command("tdcbim evolve (one job per condition and run)", "tdcbim aggregate", "tdcbim summarize"),
         }
     ]
+
+
+def metrics(result: dict) -> list[dict]:
+    """C1's headline numbers (the metrics file), as its row and details read them: per
+    condition g90_<condition> (generation of 90% of its own final value), gcommon_<condition>
+    (generation of the common level), final_<condition> and elite_<condition> (the
+    re-evaluated elites), each with its CI and N."""
+    per, v = result["per"], verdict(result)
+    out = []
+    for name, key in (("g90", "g90_own"), ("gcommon", "g_common"), ("final", "final"), ("elite", "elite")):
+        out += [estimate_metric("C1", f"{name}_{c}", per[c][key], v) for c in result["conditions"]]
+    return out
 
 
 def details(result: dict) -> str:

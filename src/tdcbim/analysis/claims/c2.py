@@ -22,7 +22,7 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from tdcbim.analysis.claims.common import SHORT, command
+from tdcbim.analysis.claims.common import SHORT, command, estimate_metric
 from tdcbim.analysis.stats import BOOTSTRAP, Estimate, bootstrap_ci, final_value, learning_units, steps_to
 
 NEEDS = ("learning",)
@@ -123,6 +123,28 @@ def rows(result: dict) -> list[dict]:
             "command": command("tdcbim learn (per learner and run)", "tdcbim aggregate", "tdcbim summarize"),
         }
     ]
+
+
+def metrics(result: dict) -> list[dict]:
+    """C2's headline numbers (the metrics file), as its row and details read them:
+    speedup<level>_<hierarchy>_<flat> for each pair and level (50, 90), with bound ">="
+    where the ratio is a lower bound (the hierarchy there in its first window), and
+    final_<learner>, each learner's final performance."""
+    r, v = result["ratios"], verdict(result)
+    out = [
+        estimate_metric(
+            "C2",
+            f"speedup{round(frac * 100)}_{h}_{f}",
+            r[(h, f, frac)],
+            v,
+            ">=" if (h, f, frac) in result["first_window"] else "",
+        )
+        for h in HIERARCHICAL
+        for f in FLAT
+        for frac in LEVELS
+        if (h, f, frac) in r
+    ]
+    return out + [estimate_metric("C2", f"final_{c}", e, v) for c, e in sorted(result["finals"].items())]
 
 
 def details(result: dict) -> str:

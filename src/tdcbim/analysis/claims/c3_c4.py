@@ -24,7 +24,7 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from tdcbim.analysis.claims.common import command, control_note, label
+from tdcbim.analysis.claims.common import command, control_note, estimate_metric, label, metric
 from tdcbim.analysis.stats import Estimate, bootstrap_ci, nmi, periodicity
 
 NEEDS = ("childhood", "traces")
@@ -175,6 +175,23 @@ def rows(result: dict) -> list[dict]:
             "reproduced": verdict_c4(result),
             "command": cmd + f"; tdcbim trace --learner {who}",
         },
+    ]
+
+
+def metrics(result: dict) -> list[dict]:
+    """C3's and C4's headline numbers (the metrics file), as their rows and details read
+    them. C3: nmi_start, nmi_end, nmi_gain (CI, N childhoods) and distinct (the share of
+    childhoods whose three colours go to three experts at the end; no CI). C4: track_start,
+    track_end, track_gain (CI, N childhoods), period_start, period_end (the traced path's
+    autocorrelation peak; one trace, no CI)."""
+    who = label(result["condition"])
+    c3, c4 = "C3" + who, "C4" + who
+    v3, v4 = verdict_c3(result), verdict_c4(result)
+    return [
+        *(estimate_metric(c3, k, result[k], v3) for k in ("nmi_start", "nmi_end", "nmi_gain")),
+        metric(c3, "distinct", result["distinct"], result["n"], v3),
+        *(estimate_metric(c4, k, result[k], v4) for k in ("track_start", "track_end", "track_gain")),
+        *(metric(c4, k, result["periods"][seg][0], 1, v4) for k, seg in zip(("period_start", "period_end"), SEGMENTS)),
     ]
 
 

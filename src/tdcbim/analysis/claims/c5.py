@@ -28,13 +28,14 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from tdcbim.analysis.claims.common import command, control_note, label
+from tdcbim.analysis.claims.common import command, control_note, label, metric
 from tdcbim.constants import N_TASKS, TASK_IDS
 
 NEEDS = ("learning", "traces")
 PAPER = {"finding": "all six solved", "figure": "4c-h"}
 CONDITION = "reinforcers"  # the learner whose sub-tasks are scored, unless told otherwise (the control: handmade)
 JUNCTION_WINDOW = 2  # steps either side of a colour change that count as "at the junction"
+SOLVED = 0.8  # a sub-task is solved at this mean last-window success rate
 
 
 def paper_text() -> str:
@@ -98,12 +99,18 @@ def compute(tables: Mapping[str, pd.DataFrame], seed: int = 0, condition: str = 
 
 def verdict(result: dict) -> str:
     """yes / partly / no by the rule in the module docstring (the sampled switch ratio only)."""
-    rates, switching = result["rates"], result["switching"]
-    solved = int((np.nanmean(rates, axis=0) >= 0.8).sum()) if rates.size else 0
+    switching = result["switching"]
+    solved = tasks_solved(result)
     at_junctions = sum(1 for v in switching.values() if v > 2) >= 4  # NaN > 2 is False; inf > 2
     if solved == N_TASKS and at_junctions:
         return "yes"
     return "partly" if solved >= 3 or at_junctions else "no"
+
+
+def tasks_solved(result: dict) -> int:
+    """How many sub-tasks have a mean last-window success rate >= SOLVED (the verdict's count)."""
+    rates = result["rates"]
+    return int((np.nanmean(rates, axis=0) >= SOLVED).sum()) if rates.size else 0
 
 
 def _mean(rates: np.ndarray) -> np.ndarray:
@@ -129,6 +136,30 @@ def rows(result: dict) -> list[dict]:
             "reproduced": verdict(result),
             "command": command(f"tdcbim learn --condition {who}", f"tdcbim trace --learner {who}", "tdcbim summarize"),
         }
+    ]
+
+
+def metrics(result: dict) -> list[dict]:
+    """C5's headline numbers (the metrics file), as its row and details read them:
+    success_<task> (the mean over learning tests of the last-window success rate; N tests,
+    no CI), success_min (the lowest of them), tasks_solved (how many are >= SOLVED, the
+    verdict's count), and per sub-task switch_<task> and switch_preferred_<task>, the
+    switch ratio of the sampled picks (the verdict's) and of the preferred expert (one
+    trace; NaN where the sub-task was not traced or nothing switched, inf where every
+    switch is at a colour change)."""
+    rates, v = result["rates"], verdict(result)
+    claim, n = "C5" + label(result["condition"]), len(rates)
+    mean = _mean(rates)
+    nan = float("nan")
+    return [
+        *(metric(claim, f"success_{t}", mean[t - 1], n, v) for t in TASK_IDS),
+        metric(claim, "success_min", np.min(mean), n, v),
+        metric(claim, "tasks_solved", tasks_solved(result), n, v),
+        *(metric(claim, f"switch_{t}", result["switching"].get(f"task_{t}", nan), 1, v) for t in TASK_IDS),
+        *(
+            metric(claim, f"switch_preferred_{t}", result["switching_preferred"].get(f"task_{t}", nan), 1, v)
+            for t in TASK_IDS
+        ),
     ]
 
 

@@ -4,6 +4,11 @@
 (mean, 95% CI, N), reproduced (yes / partly / no), and the commands that made it,
 followed by the details behind each row. Built from the tables only, by the claim
 modules in CLAIMS, in that order (see the package docstring for their interface).
+
+The metrics file (`tdcbim summarize --metrics`, optional) holds the same claims as
+numbers: each claim module's `metrics(result)`, one row per headline number (columns
+METRIC_COLUMNS), read from the same result as its rows, so the two agree to the printed
+digits; a sweep over settings compares points by it (`tdcbim sweep-summary`).
 """
 
 from __future__ import annotations
@@ -11,7 +16,7 @@ from __future__ import annotations
 import pandas as pd
 
 from tdcbim.analysis.claims import c1, c2, c3_c4, c5
-from tdcbim.analysis.claims.common import CONTROL
+from tdcbim.analysis.claims.common import CONTROL, METRIC_COLUMNS
 from tdcbim.config import Config
 from tdcbim.constants import N_TASKS
 from tdcbim.data.files import write_text
@@ -55,11 +60,13 @@ def markdown(rows: list[dict], details: list[str], cfg: Config) -> str:
     return "\n".join(head + body + ["", "## Details", ""] + ["\n\n".join(details), ""])
 
 
-def write(tables: dict[str, pd.DataFrame], cfg: Config, md_path, csv_path) -> list[dict]:
+def write(tables: dict[str, pd.DataFrame], cfg: Config, md_path, csv_path, metrics_path=None) -> list[dict]:
     """The claims table from whichever tables exist: a claim whose tables (its module's
     NEEDS) are not all given is left out, and so is a claim about a condition that one of
-    them does not hold (e.g. tables made before the positive control existed)."""
-    rows, details = [], []
+    them does not hold (e.g. tables made before the positive control existed). With
+    `metrics_path`, also the metrics of the same claims (METRIC_COLUMNS), from the same
+    results; the summary's two files are the same with or without it."""
+    rows, details, metrics = [], [], []
     for claim, options in CLAIMS:
         if not all(name in tables for name in claim.NEEDS):
             continue
@@ -69,6 +76,9 @@ def write(tables: dict[str, pd.DataFrame], cfg: Config, md_path, csv_path) -> li
         result = claim.compute(tables, seed=cfg.experiment.seed, **options)
         rows += claim.rows(result)
         details.append(claim.details(result))
+        metrics += claim.metrics(result)
     write_text(md_path, markdown(rows, details, cfg))
     write_text(csv_path, to_csv(pd.DataFrame(rows, columns=COLUMNS)))
+    if metrics_path is not None:
+        write_text(metrics_path, to_csv(pd.DataFrame(metrics, columns=METRIC_COLUMNS)))
     return rows
