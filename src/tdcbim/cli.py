@@ -9,7 +9,9 @@
     tdcbim figure {fig3a,fig3b,fig4} --evolution|--learning|--traces CSV --out STEM [--config FILE]
                   [--condition reinforcers|handmade]   (fig4: whose trace)
     tdcbim summarize --config FILE [--evolution CSV --elites CSV] [--learning CSV] [--childhood CSV]
-                     [--traces CSV] --md FILE --csv FILE
+                     [--traces CSV] --md FILE --csv FILE [--metrics CSV]
+    tdcbim sweep-summary --point NAME=CSV [--point NAME=CSV ...] --table OUT.csv --figure STEM
+                         [--baseline NAME]   (each CSV: a point's summarize --metrics)
     tdcbim config [--config FILE] [--json TEXT] [--stage S] --out FILE
     tdcbim oracle [--config FILE]
     tdcbim schema [--yaml]
@@ -202,6 +204,33 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument(f"--{name}", type=_existing_file(f"--{name}"), help=f"{name}.csv")
     p.add_argument("--md", required=True, type=Path, help="the Markdown summary to write")
     p.add_argument("--csv", required=True, type=Path, help="its CSV twin")
+    p.add_argument(
+        "--metrics",
+        type=Path,
+        metavar="CSV",
+        help="also write the claims' headline numbers, one row per metric (claim, metric, value, "
+        "lo, hi, n, verdict, bound), the same numbers as the rows",
+    )
+
+    p = sub.add_parser(
+        "sweep-summary",
+        help="compare the claims' metrics across the points of a sweep",
+        description="Read each point's metrics file (summarize --metrics) and write one "
+        "table (point, then the metrics' columns; one row per point and metric, the points "
+        "in the order given) and one figure, STEM.png and STEM.pdf: one dot-and-CI panel "
+        "per key metric, the points side by side, the baseline highlighted and each "
+        "point's verdict of that claim beside its dot.",
+    )
+    p.add_argument(
+        "--point",
+        action="append",
+        required=True,
+        metavar="NAME=CSV",
+        help="a point of the sweep and its metrics file (repeatable; the order is kept)",
+    )
+    p.add_argument("--table", required=True, type=Path, metavar="OUT.csv", help="the combined table to write")
+    p.add_argument("--figure", required=True, type=Path, metavar="STEM", help="output stem: STEM.png and STEM.pdf")
+    p.add_argument("--baseline", metavar="NAME", help="the point to highlight (default: the first)")
 
     p = sub.add_parser(
         "config",
@@ -520,9 +549,33 @@ def cmd_summarize(args) -> int:
     if (args.evolution is None) != (args.elites is None):
         _fail("--evolution and --elites go together")
     tables = {name: read_csv(path) for name in TABLES if (path := getattr(args, name)) is not None}
-    rows = claims.write(tables, cfg, args.md, args.csv)
+    rows = claims.write(tables, cfg, args.md, args.csv, metrics_path=args.metrics)
     for r in rows:
         print(f"{r['id']}: reproduced {r['reproduced']}", file=sys.stderr)
+    return 0
+
+
+@_guard
+def cmd_sweep_summary(args) -> int:
+    from tdcbim.analysis import sweep
+    from tdcbim.data.files import write_text
+    from tdcbim.data.tables import to_csv
+
+    points = []
+    for text in args.point:
+        name, eq, csv = text.partition("=")
+        if not eq or not name or not csv:
+            _fail(f"--point: expected NAME=CSV, got {text!r}")
+        points.append((name, Path(csv)))
+    if args.baseline is not None and args.baseline not in [name for name, _ in points]:
+        _fail(f"--baseline: {args.baseline!r} is not one of the points ({', '.join(n for n, _ in points)})")
+    try:
+        table = sweep.read_points(points)
+    except sweep.PointError as exc:
+        _fail(f"--point {exc}")
+    write_text(args.table, to_csv(table))
+    sweep.figure(table, args.figure, baseline=args.baseline or points[0][0])
+    print(f"{len(points)} points -> {len(table)} rows -> {args.table}; figure {args.figure}.png, .pdf", file=sys.stderr)
     return 0
 
 
@@ -589,6 +642,7 @@ def main(argv=None) -> int:
         "aggregate": cmd_aggregate,
         "figure": cmd_figure,
         "summarize": cmd_summarize,
+        "sweep-summary": cmd_sweep_summary,
         "config": cmd_config,
         "oracle": cmd_oracle,
         "schema": cmd_schema,
