@@ -8,6 +8,11 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
+
+from tdcbim.constants import TASK_IDS
+
 ROOT = Path(__file__).resolve().parents[1]
 TINY = {
     "life": {"childhood_steps": 3000, "adult_steps": 600},
@@ -38,3 +43,19 @@ def kill_after_checkpoint(cmd, ckpt: Path, key: str, at_least: int) -> None:
     code = proc.wait()
     assert reached, f"the checkpoint's {key} never reached {at_least}"
     assert code == -signal.SIGKILL, f"the job ended (exit {code}) before it was killed"
+
+
+def learning_table(speed: dict, units=5, windows=20, seed=0):
+    """A learning table (data/tables.py columns) whose learner c's performance rises
+    linearly to 1.0 at window speed[c], then stays (small noise, seeded)."""
+    rng = np.random.default_rng(seed)
+    rows = []
+    for c, top in speed.items():
+        for u in range(units):
+            for task in TASK_IDS:
+                for w in range(windows):
+                    perf = min(1.0, (w + 1) / top) + rng.normal(0, 0.01)
+                    rows.append([c, u, 0, task, w, (w + 1) * 100, perf, 1.0, perf])
+    return pd.DataFrame(
+        rows, columns=["condition", "run", "test", "task", "window", "step_end", "rewards", "trials", "performance"]
+    )
