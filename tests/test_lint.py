@@ -7,6 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 BIN = str(Path(sys.executable).parent)  # ruff, lint-imports, snakefmt, pre-commit
 
@@ -27,15 +29,25 @@ def test_pre_commit_hooks_pass(tmp_path):
     assert out.returncode == 0, out.stdout + out.stderr
 
 
-def test_layering_contract_refuses_an_upward_import(tmp_path):
-    """A model module that imports the data layer breaks the contract."""
+@pytest.mark.parametrize(
+    "module, imports",
+    [
+        ("model/arena.py", "tdcbim.data.files"),  # across independent layers
+        ("analysis/stats.py", "tdcbim.model.arena"),  # the analysis never runs the model
+        ("config.py", "tdcbim.model.arena"),  # up a layer
+    ],
+)
+def test_layering_contracts_refuse_a_forbidden_import(tmp_path, module, imports):
+    """An import the contracts forbid makes lint-imports fail, naming it."""
     src = tmp_path / "src"
     shutil.copytree(ROOT / "src/tdcbim", src / "tdcbim", ignore=shutil.ignore_patterns("__pycache__"))
-    with open(src / "tdcbim/model/arena.py", "a") as f:
-        f.write("\nfrom tdcbim.data import files  # noqa: E402, F401\n")
+    package, _, name = imports.rpartition(".")
+    with open(src / "tdcbim" / module, "a") as f:
+        f.write(f"\nfrom {package} import {name}  # noqa: E402, F401\n")
     shutil.copy(ROOT / "pyproject.toml", tmp_path)
     out = subprocess.run(
         [str(Path(BIN) / "lint-imports")], cwd=tmp_path, capture_output=True, text=True, env=_env(PYTHONPATH=str(src))
     )
     assert out.returncode == 1, out.stdout + out.stderr
-    assert "tdcbim.model.arena -> tdcbim.data.files" in out.stdout, out.stdout
+    importer = "tdcbim." + module.removesuffix(".py").replace("/", ".")
+    assert f"{importer} -> {imports}" in out.stdout, out.stdout
