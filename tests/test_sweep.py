@@ -6,6 +6,7 @@ import shutil
 import subprocess
 import sys
 
+import pandas as pd
 import pytest
 import yaml
 
@@ -62,3 +63,28 @@ def test_a_bad_sweep_stops_the_workflow_before_any_job(tmp_path):
     out = subprocess.run([sys.executable, "-m", "snakemake", "-n"], cwd=tmp_path, capture_output=True, text=True)
     assert out.returncode != 0 and "point x: life.adult_steps: 0 is outside" in out.stdout + out.stderr
     assert "Traceback" not in out.stderr and not (tmp_path / "results").exists()
+
+
+def test_a_sweep_runs_each_point_in_its_own_folder_and_gathers_their_claims(tmp_path):
+    """Two tiny points: each is a whole run under results/sweep/<point>/, the default run's
+    results/ gets nothing else, and claims.csv holds every point's metrics in order."""
+    for name in ("Snakefile", "workflow", "config", "profiles"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, tmp_path / name)
+    tiny = yaml.safe_load((ROOT / "config/tiny.yaml").read_text())
+    sweep = {"base": tiny, "points": {"baseline": {}, "onehot": {"learning": {"selector_rule": "onehot"}}}}
+    (tmp_path / "config/sweep.yaml").write_text(yaml.safe_dump(sweep))
+    cmd = [sys.executable, "-m", "snakemake", "--cores", "2", "sweep"]
+    out = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr[-3000:]
+    for point in sweep["points"]:
+        assert (tmp_path / f"results/sweep/{point}/results/summary.md").is_file()
+        assert (tmp_path / f"results/sweep/{point}/figures/fig4.png").is_file()
+    assert sorted(p.name for p in (tmp_path / "results").iterdir()) == ["sweep"]
+    claims = pd.read_csv(tmp_path / "results/sweep/claims.csv")
+    assert list(dict.fromkeys(claims.point)) == ["baseline", "onehot"]
+    assert {"C1", "C3", "C5", "C3 control"} <= set(claims.claim)
+    assert (tmp_path / "results/sweep/claims.png").stat().st_size > 10_000
+    onehot = yaml.safe_load((tmp_path / "results/sweep/onehot/config.yaml").read_text())
+    assert onehot["learning"]["selector_rule"] == "onehot"
+    assert onehot["life"] == Config.from_dict(tiny).to_dict()["life"]
