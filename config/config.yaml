@@ -1,4 +1,4 @@
-# Default scale: every figure at a reduced but meaningful scale, in about 15 minutes on
+# Default scale: every figure at a reduced but meaningful scale, in about 3 minutes on
 # 2 cores (measured times in the README). Keys not given take their paper-scale
 # defaults (see `tdcbim schema` or docs/model.md). For the full protocol add
 #   --configfile config/paper.yaml
