@@ -29,7 +29,7 @@ rule sweep_point:
         "results/sweep/benchmarks/{point}.tsv"
     conda:
         ENV
-    threads: workflow.cores
+    threads: 1024  # all the cores Snakemake was given (it caps a job's threads at --cores)
     params:
         snakemake=f"{sys.executable} -m snakemake",
         snakefile=workflow.main_snakefile,
