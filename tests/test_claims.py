@@ -127,6 +127,28 @@ def _childhood(end_map: bool, units=4, windows=20):
     return pd.DataFrame(rows, columns=["condition", "run", "test", "window", "colour", "expert", "picks"])
 
 
+def test_c3_reports_the_traced_and_the_best_run_beside_the_share_of_all_childhoods():
+    """Runs 0 and 1 (two childhoods each): run 1's both split the colours, run 0's do not.
+    All childhoods: 50%; the traced run 1 (Figure 4's): 100%; the verdict reads the 50%."""
+    split, mixed = _childhood(True, units=2), _childhood(False, units=2)
+    child = pd.concat([mixed.assign(run=0, test=mixed.run), split.assign(run=1, test=split.run)])
+    traces = pd.DataFrame(
+        {
+            "condition": "reinforcers",
+            "segment": ["childhood_start", "childhood_end"],
+            "run": 1,
+            "x": [0.5, 0.5],
+            "y": [0.5, 0.5],
+        }
+    )
+    result = c3_c4.compute({"childhood": child, "traces": traces})
+    assert result["distinct"] == 0.5 and result["distinct_by_run"] == {0: (0.0, 2), 1: (1.0, 2)}
+    row = c3_c4.rows(result)[0]
+    assert "in 50% of childhoods; traced run (1, Figure 4) 100%; best run (1) 100%" in row["ours"]
+    got = {m["metric"]: (m["value"], m["n"]) for m in c3_c4.metrics(result) if m["claim"] == "C3"}
+    assert got["distinct"] == (0.5, 4) and got["distinct_run1"] == (1.0, 2)
+
+
 def _periods(start: float, end: float) -> dict:
     """The traced path's periodicity at the start and at the end of childhood (lags unused)."""
     return {"periods": {"childhood_start": (start, 0), "childhood_end": (end, 0)}}
@@ -262,7 +284,7 @@ def test_c3_c4_metrics_are_the_numbers_of_their_rows(condition):
     res["periods"] = {"childhood_start": (0.123, 7), "childhood_end": (0.877, 3)}
     r3, r4 = c3_c4.rows(res)
     metrics = c3_c4.metrics(res)
-    assert [m["claim"] for m in metrics] == [r3["id"]] * 4 + [r4["id"]] * 5
+    assert [m["claim"] for m in metrics] == [r3["id"]] * (4 + len(res["distinct_by_run"])) + [r4["id"]] * 5
     m3 = _by_name([m for m in metrics if m["claim"] == r3["id"]])
     m4 = _by_name([m for m in metrics if m["claim"] == r4["id"]])
     assert {m["verdict"] for m in m3.values()} == {r3["reproduced"]} == {"yes"}

@@ -48,6 +48,12 @@ def edge_windows(n_windows: int) -> tuple[slice, slice]:
     return slice(0, k), slice(n_windows - k, n_windows)
 
 
+def unit_runs(childhood: pd.DataFrame) -> np.ndarray:
+    """The run of each unit (learning test) of childhood_arrays, in its order."""
+    t = childhood.set_index(["run", "test", "window", "colour", "expert"]).picks.sort_index()
+    return t.index.droplevel([2, 3, 4]).unique().get_level_values("run").to_numpy()
+
+
 def childhood_arrays(childhood: pd.DataFrame) -> np.ndarray:
     """(units, windows, 4 colours, experts) pick counts."""
     t = childhood.set_index(["run", "test", "window", "colour", "expert"]).picks.sort_index()
@@ -102,6 +108,8 @@ def childhood_statistics(childhood: pd.DataFrame, seed: int = 0) -> dict:
     column = lambda key: np.array([v[key] for v in values])  # noqa: E731
     start, end, distinct = column("nmi_start"), column("nmi_end"), column("distinct_end")
     track0, track1 = column("track_start"), column("track_end")
+    runs = unit_runs(childhood)
+    by_run = {int(r): (float(distinct[runs == r].mean()), int((runs == r).sum())) for r in np.unique(runs)}
 
     def est(v):
         return Estimate(float(np.mean(v)), *bootstrap_ci(v, np.mean, rng), len(v))
@@ -111,6 +119,7 @@ def childhood_statistics(childhood: pd.DataFrame, seed: int = 0) -> dict:
         "nmi_end": est(end),
         "nmi_gain": est(end - start),
         "distinct": float(distinct.mean()),
+        "distinct_by_run": by_run,  # a view: run -> (its share, its childhoods); the verdict reads "distinct"
         "n": len(values),
         "track_start": est(track0),
         "track_end": est(track1),
@@ -128,7 +137,21 @@ def compute(tables: Mapping[str, pd.DataFrame], seed: int = 0, condition: str = 
     }
     childhood = tables["childhood"]
     stats = childhood_statistics(childhood[childhood.condition == condition], seed=seed)
-    return {**stats, "periods": periods, "condition": condition}
+    traced = int(tr.run.iloc[0]) if len(tr) else None  # the run whose elite Figure 4 shows
+    return {**stats, "periods": periods, "condition": condition, "traced_run": traced}
+
+
+def _by_run_text(r: dict) -> str:
+    """C3's per-run view: the traced run's share (Figure 4b's) and the best run's."""
+    by_run = r["distinct_by_run"]
+    if not by_run:
+        return ""
+    best = max(by_run, key=lambda k: (by_run[k][0], -k))
+    traced = r.get("traced_run")
+    text = f"; best run ({best}) {by_run[best][0]:.0%}"
+    if traced in by_run:
+        text = f"; traced run ({traced}, Figure 4) {by_run[traced][0]:.0%}" + text
+    return text
 
 
 def verdict_c3(r: dict) -> str:
@@ -158,7 +181,8 @@ def rows(result: dict) -> list[dict]:
             "paper": paper_text("C3"),
             "ours": f"NMI(colour in view; expert) start {result['nmi_start'].text(2)}, "
             f"end {result['nmi_end'].text(2)}; "
-            f"three colours to three experts at the end in {result['distinct']:.0%} of childhoods",
+            f"three colours to three experts at the end in {result['distinct']:.0%} of childhoods"
+            + _by_run_text(result),
             "N": n,
             "reproduced": verdict_c3(result),
             "command": cmd,
@@ -190,6 +214,7 @@ def metrics(result: dict) -> list[dict]:
     return [
         *(estimate_metric(c3, k, result[k], v3) for k in ("nmi_start", "nmi_end", "nmi_gain")),
         metric(c3, "distinct", result["distinct"], result["n"], v3),
+        *(metric(c3, f"distinct_run{r}", share, n, v3) for r, (share, n) in sorted(result["distinct_by_run"].items())),
         *(estimate_metric(c4, k, result[k], v4) for k in ("track_start", "track_end", "track_gain")),
         *(metric(c4, k, result["periods"][seg][0], 1, v4) for k, seg in zip(("period_start", "period_end"), SEGMENTS)),
     ]
