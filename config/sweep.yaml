@@ -5,7 +5,7 @@
 # default run under results/ is never touched. Edit the points (or add your own); names
 # are folder names (letters, digits, _ . -).
 #
-# Scale (RECON, chosen to fit about 15 minutes on 2 cores for these points): 3 runs x 20
+# Scale (RECON, chosen to fit about 30 minutes on 2 cores for these points): 3 runs x 20
 # generations, population 20, 100k-step childhoods, 3 learning tests per run of 6 x 100k
 # steps. The numbers are noisier than the default run's; the sweep is for finding which
 # settings move which claim, and by how much.
@@ -46,3 +46,28 @@ points:
   # no intrinsic motivation: a random childhood selector (the control of TD-CB-IM)
   random_selector:
     life: {childhood_signal: random}
+  # on top of the 20k-step adult phase (the one lever above), what else might let evolved
+  # reinforcers outdo evolved experts:
+  # fitness noise: two childhoods per reinforcers individual (as paper.yaml has)
+  adult_20k_seeds_2:
+    life: {adult_steps: 20000}
+    evolution: {childhood_seeds: 2}
+  # less room for experts that reach targets by chance: trials cut after 250 steps
+  adult_20k_timeout_250:
+    life: {adult_steps: 20000, trial_timeout: 250}
+  # a smaller target disk (0.04 -> 0.03 m)
+  adult_20k_radius_0.03:
+    life: {adult_steps: 20000}
+    arena: {target_radius: 0.03}
+  # smaller mutations (sd 1.0 -> 0.3)
+  adult_20k_mutation_0.3:
+    life: {adult_steps: 20000}
+    evolution: {mutation_sd: 0.3}
+  # experts that learn their skills faster in childhood (actor and critic 0.02 -> 0.05)
+  adult_20k_expert_lr_0.05:
+    life: {adult_steps: 20000}
+    learning: {expert_actor_lr: 0.05, expert_critic_lr: 0.05}
+  # a wider gene range (U[-1, 1] -> U[-2, 2]): reinforcer outputs nearer +-1 from the start
+  adult_20k_genes_2:
+    life: {adult_steps: 20000}
+    evolution: {gene_range: 2.0}
