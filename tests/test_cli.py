@@ -6,6 +6,8 @@ import sys
 
 import pytest
 
+from helpers import TINY
+
 
 def run(*args):
     return subprocess.run([sys.executable, "-m", "tdcbim", *args], capture_output=True, text=True)
@@ -89,10 +91,11 @@ def test_bad_config_value_names_the_key(tmp_path):
 
 
 def test_bench_json_has_the_promised_keys():
-    out = run("bench", "--json", "--steps", "20000", "--reference-steps", "200")
+    out = run("bench", "--json", "--steps", "20000", "--reference-steps", "200", "--lives", "1")
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
-    assert {"kernel_steps_per_s", "reference_steps_per_s", "ratio", "workload"} <= set(data)
+    assert {"kernel_steps_per_s", "reference_steps_per_s", "ratio", "life_steps_per_s", "workload"} <= set(data)
+    assert "1 whole reinforcers lives" in data["workload"]
     assert data["kernel_steps_per_s"] > data["reference_steps_per_s"]
     runs = data["kernel_runs_steps_per_s"]
     assert data["kernel_steps_per_s"] == max(runs) and f"best of {len(runs)} x 20000 steps" in data["workload"]
@@ -103,3 +106,18 @@ def test_every_named_table_has_a_builder():
     from tdcbim.data.tables import BUILDERS
 
     assert TABLES == tuple(BUILDERS)
+
+
+def test_bench_profile_splits_a_generation_where_its_steps_run():
+    from tdcbim.config import Config
+    from tdcbim.experiments import bench
+
+    cfg = Config.from_dict(TINY)
+    child = bench.profile_generation(cfg, "reinforcers")
+    adult = bench.profile_generation(cfg, "experts")
+    parts = {"childhood steps", "adult steps", "random numbers", "python in a life", "GA, checkpoint, log"}
+    assert set(child) == set(adult) == parts
+    assert child["childhood steps"] > 0 and adult["childhood steps"] == 0  # experts have no childhood
+    assert all(v > 0 for k, v in adult.items() if k != "childhood steps")
+    start = bench.startup(cfg)
+    assert set(start) == {"interpreter", "import", "oracle", "kernel_load"} and all(v > 0 for v in start.values())

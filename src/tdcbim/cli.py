@@ -1,7 +1,7 @@
 """The `tdcbim` command line: every job of the workflow also runs by hand.
 
     tdcbim life  --condition C --seed S [--config FILE] [--genome FILE] [--json]
-    tdcbim bench [--json] [--steps N] [--reference-steps N]
+    tdcbim bench [--json] [--steps N] [--reference-steps N] [--lives N] [--profile]
     tdcbim evolve --config FILE --condition C --run R --out PATH.mcap
     tdcbim learn --config FILE --condition L --run R [--evolution LOG] --out PATH.mcap
     tdcbim trace --config FILE --out PATH.mcap EVOLUTION_LOG...    (or --learner handmade, no logs)
@@ -130,6 +130,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print one JSON line")
     p.add_argument("--steps", type=_pos_int("--steps"), default=2_000_000, help="kernel steps per repeat")
     p.add_argument("--reference-steps", type=_pos_int("--reference-steps"), default=5_000, help="reference steps")
+    p.add_argument("--lives", type=_pos_int("--lives"), default=5, help="whole paper-protocol lives timed")
+    p.add_argument(
+        "--profile",
+        action="store_true",
+        help="instead: where one paper-scale GA generation of each condition spends its time, "
+        "and what a fresh job pays before its first life (a few minutes)",
+    )
 
     p = sub.add_parser(
         "evolve",
@@ -367,7 +374,10 @@ def _childhood_json(picks: np.ndarray, window: int) -> dict:
 def cmd_bench(args) -> int:
     from tdcbim.experiments import bench
 
-    out = bench.run(kernel_steps=args.steps, reference_steps=args.reference_steps)
+    if args.profile:
+        out = bench.profile()
+    else:
+        out = bench.run(kernel_steps=args.steps, reference_steps=args.reference_steps, lives=args.lives)
     if args.json:
         print(json.dumps(out))
     else:

@@ -1,4 +1,5 @@
-"""`tdcbim bench`: the numba kernel against the numpy reference on one childhood workload.
+"""`tdcbim bench`: the numba kernel against the numpy reference on one childhood workload,
+whole lives, and (`--profile`) where a paper-scale GA generation's time goes.
 
 Workload: a childhood (selector pick, expert act with exploration, reinforcer reward,
 camera, kinematics, the expert's and the selector's updates) of a 3-expert brain whose
@@ -12,6 +13,7 @@ from __future__ import annotations
 import os
 import platform
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -48,12 +50,14 @@ def time_reference(world: World, steps: int, seed: int = 0) -> float:
     return steps / (time.perf_counter() - t)
 
 
-def run(kernel_steps: int = 2_000_000, reference_steps: int = 5_000, repeats: int = 3) -> dict:
+def run(kernel_steps: int = 2_000_000, reference_steps: int = 5_000, repeats: int = 3, lives: int = 5) -> dict:
     world = World.build(Config())
     runs = [time_kernel(world, kernel_steps, seed=i) for i in range(repeats)]
     k = max(runs)
     r = time_reference(world, reference_steps)
+    life = time_lives(world.cfg, "reinforcers", lives)
     return {
+        "life_steps_per_s": round(life),
         "kernel_steps_per_s": round(k),
         "kernel_runs_steps_per_s": [round(v) for v in runs],  # all runs: how noisy the hour is
         "reference_steps_per_s": round(r),
@@ -61,7 +65,160 @@ def run(kernel_steps: int = 2_000_000, reference_steps: int = 5_000, repeats: in
         "workload": (
             f"childhood, {world.cfg.life.n_experts} experts, TD-CB-IM selector, "
             f"random reinforcers; kernel best of {repeats} x {kernel_steps} steps, "
-            f"reference {reference_steps} steps; one core"
+            f"reference {reference_steps} steps; one core; life: {lives} whole reinforcers lives of the "
+            f"paper protocol ({world.cfg.life.childhood_steps} childhood + 6 x {world.cfg.life.adult_steps} "
+            "adult steps, random numbers and Python between blocks included)"
         ),
         "machine": f"{platform.machine()} {platform.processor() or ''} ({os.cpu_count()} cpus)".strip(),
     }
+
+
+# ---------------------------------------------------------------- whole lives
+
+
+def time_lives(cfg: Config, condition: str, lives: int, seed: int = 0) -> float:
+    """Steps per second of `lives` whole lives of `condition` (random genes), one core."""
+    from tdcbim.experiments.evolution import life_steps
+    from tdcbim.model.life import genome_size, live
+
+    rng = np.random.default_rng(seed)
+    genomes = rng.uniform(-1, 1, (lives, genome_size(condition, cfg.life.n_experts)))
+    live(condition, genomes[0], seed, cfg.replace(life__childhood_steps=1000, life__adult_steps=100))  # warm
+    t = time.perf_counter()
+    for i, g in enumerate(genomes):
+        live(condition, g, seed + i, cfg)
+    return lives * life_steps(cfg, condition) / (time.perf_counter() - t)
+
+
+class _Timers:
+    """Wall time spent inside named module attributes (functions, or generators: each
+    item is timed), while the `with` block runs; the attributes are restored after."""
+
+    def __init__(self, targets: dict[str, tuple[object, str]]):
+        self.targets, self.seconds, self.saved = targets, dict.fromkeys(targets, 0.0), {}
+
+    def _wrap(self, name: str, fn):
+        def timed(*args, **kw):
+            t = time.perf_counter()
+            out = fn(*args, **kw)
+            self.seconds[name] += time.perf_counter() - t
+            return out
+
+        def timed_gen(*args, **kw):
+            it = fn(*args, **kw)
+            while True:
+                t = time.perf_counter()
+                try:
+                    item = next(it)
+                except StopIteration:
+                    self.seconds[name] += time.perf_counter() - t
+                    return
+                self.seconds[name] += time.perf_counter() - t
+                yield item
+
+        import inspect
+
+        return timed_gen if inspect.isgeneratorfunction(fn) else timed
+
+    def __enter__(self):
+        for name, (module, attr) in self.targets.items():
+            self.saved[name] = getattr(module, attr)
+            setattr(module, attr, self._wrap(name, self.saved[name]))
+        return self
+
+    def __exit__(self, *exc):
+        for name, (module, attr) in self.targets.items():
+            setattr(module, attr, self.saved[name])
+
+
+_STARTUP = """
+import json, time
+t0 = time.perf_counter()
+from tdcbim.config import Config
+from tdcbim.experiments import jobs
+from tdcbim.model import life
+from tdcbim.model.world import World
+import numpy as np
+t1 = time.perf_counter()
+cfg = Config.from_dict({CFG})
+World.build(cfg)
+t2 = time.perf_counter()
+genes = life.random_genome("experts", cfg, np.random.default_rng(0))
+life.live("experts", genes, 0, cfg.replace(life__adult_steps=10))
+t3 = time.perf_counter()
+print(json.dumps({{"import": t1 - t0, "oracle": t2 - t1, "kernel_load": t3 - t2}}))
+"""
+
+
+def startup(cfg: Config) -> dict[str, float]:
+    """What a fresh `tdcbim` job pays before its first life (seconds, in a subprocess):
+    the interpreter and imports, the oracle (World.build), loading the compiled kernel."""
+    import json
+    import subprocess
+    import sys
+
+    code = _STARTUP.format(CFG=repr(cfg.to_dict()))
+    t = time.perf_counter()
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    total = time.perf_counter() - t
+    parts = json.loads(done.stdout)
+    return {"interpreter": total - sum(parts.values()), **parts}
+
+
+def profile_generation(cfg: Config, condition: str, seed: int = 0) -> dict[str, float]:
+    """Where one GA generation of `condition` goes under `cfg` (seconds, one core): the
+    kernel's childhood and adult steps, the random-number draws, the Python of a life
+    between blocks, and the GA's bookkeeping, checkpoint and log (a 2-generation
+    `evolve` job, in-process, less its lives, per generation)."""
+    import tempfile
+
+    from tdcbim.experiments import evolution, jobs
+    from tdcbim.model import life
+
+    ev_cfg = cfg.replace(evolution__generations=2, evolution__reevaluations=1)
+    timers = _Timers(
+        {
+            "childhood steps": (kernel, "childhood"),
+            "adult steps": (kernel, "adulthood"),
+            "flat steps": (kernel, "flat"),
+            "random numbers": (life, "_blocks"),
+            "lives": (evolution, "evaluate"),
+        }
+    )
+    World.build(cfg)  # the oracle, paid once per job (see startup)
+    time_lives(cfg, condition, 1, seed)  # compile or load the kernel
+    with tempfile.TemporaryDirectory() as tmp, timers:
+        t = time.perf_counter()
+        jobs.evolve(ev_cfg, condition, 0, Path(tmp) / "run0.mcap", progress=None)
+        wall = time.perf_counter() - t
+    s = timers.seconds
+    n_gen = ev_cfg.evolution.generations + ev_cfg.evolution.reevaluations / (
+        cfg.evolution.population * evolution.lives_per_individual(cfg, condition)
+    )
+    steps = sum(s[k] for k in ("childhood steps", "adult steps", "flat steps", "random numbers"))
+    out = {k: s[k] / n_gen for k in ("childhood steps", "adult steps", "random numbers")}
+    out["python in a life"] = (s["lives"] - steps) / n_gen
+    out["GA, checkpoint, log"] = (wall - s["lives"]) / ev_cfg.evolution.generations
+    return out
+
+
+def profile(cfg: Config | None = None) -> dict:
+    """`tdcbim bench --profile`: profile_generation for each evolved condition and the
+    start-up of a job, at the paper scale (the default config) unless told otherwise."""
+    from tdcbim.experiments.evolution import EVOLVED
+
+    cfg = cfg or Config()
+    out: dict = {"start-up of a job (s)": {k: round(v, 3) for k, v in startup(cfg).items()}}
+    for condition in EVOLVED:
+        parts = profile_generation(cfg, condition)
+        total = sum(parts.values())
+        out[f"{condition}: one generation (s)"] = {
+            "total": round(total, 3),
+            **{k: f"{v:.3f} ({v / total:.0%})" for k, v in parts.items()},
+        }
+    out["workload"] = (
+        f"one GA generation of each condition at population {cfg.evolution.population}, "
+        f"{cfg.life.childhood_steps} childhood + 6 x {cfg.life.adult_steps} adult steps, "
+        f"{cfg.evolution.childhood_seeds} childhoods per reinforcers individual; one core"
+    )
+    return out
