@@ -22,4 +22,5 @@ dependencies:
       - pre-commit==4.7.0
       - import-linter==2.17
       - ruff==0.17.7
+      - gymnasium==1.4.0
       - -e ../..
