@@ -27,11 +27,14 @@ class World:
     geo: Geometry
     motion: Motion
     tasks: tuple[SubTask, ...]
-    rates: tuple[float, ...]  # oracle rewards per step, per sub-task
+    rates: tuple[float, ...]  # oracle rewards per step, per sub-task (empty without the oracle)
 
     @staticmethod
     @lru_cache(maxsize=8)
-    def build(cfg: Config) -> World:
+    def build(cfg: Config, oracle: bool = True) -> World:
+        """The world of `cfg`; oracle=False leaves out the oracle's normaliser (rates is
+        empty, and a trial_timeout too short for the oracle is allowed): for the
+        Gymnasium env (env.py), which rewards the target only."""
         body = Body(cfg.arena, cfg.robot, cfg.camera)
         fwd, left, cell = body.sample_points()
         floor = rasterise(cfg.arena)
@@ -43,4 +46,4 @@ class World:
         m = cfg.arena.wall_margin
         motion = Motion(cfg.robot.max_translation, cfg.robot.speed_floor, body.max_rotation, m, cfg.arena.side - m)
         tasks = Floor(cfg.arena).subtasks()
-        return World(cfg, body, geo, motion, tasks, reward_rates(cfg))
+        return World(cfg, body, geo, motion, tasks, reward_rates(cfg) if oracle else ())
