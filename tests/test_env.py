@@ -1,0 +1,228 @@
+"""The arena as a Gymnasium environment (tdcbim.env): Gymnasium's checker passes, a seeded
+reset is deterministic, and a scripted command sequence gives, step by step, the very
+poses, inputs, rewards and trial ends of the model's adult loops (kernel and reference)."""
+
+import math
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+from tdcbim.config import Config
+from tdcbim.constants import N_INPUTS, TASK_IDS, TRACK_RGB
+from tdcbim.env import ENV_ID, HexArenaEnv
+from tdcbim.model import kernel, oracle, reference
+from tdcbim.model.selector import SELECTOR_RULES
+from tdcbim.model.state import AdultParams, AdultRecord, Brain, Carry
+from tdcbim.model.world import World
+
+TIMEOUT = 50  # longer than every oracle trial of the best hand (10-35 steps)
+HAND = {1: 1, 2: 1, 3: -1, 4: 1, 5: -1, 6: 1}  # the oracle's faster hand per sub-task
+
+
+def _cfg():
+    return Config.from_dict({"life": {"trial_timeout": TIMEOUT}})
+
+
+def _exact(a: float) -> float:
+    """A command on a grid of 1/1024: 0.5 + (a - 0.5) gives it back exactly, so the loops'
+    actor (sigmoid(0) = 0.5 plus noise z = a - 0.5) executes exactly this command."""
+    return round(a * 1024) / 1024
+
+
+def _scripted_run(task: int):
+    """The env driven by a script: the oracle's follower (commands on the 1/1024 grid) to
+    the target, then turning on the spot (a = (0, 1)) to the timeout, then one more step.
+
+    Returns the commands, the inputs each was chosen on and the pose it started from,
+    the pose it reached, and each step's reward, terminated and truncated."""
+    env = HexArenaEnv(task=task, config=_cfg())
+    seq = env.world.tasks[TASK_IDS.index(task)].colours
+    obs, info = env.reset(seed=0)
+    rows = []
+    for phase in ("oracle", "turn", "after"):
+        for _ in range(TIMEOUT):
+            if phase == "oracle":
+                a0, a1 = oracle.follow(obs, oracle.table_pick(obs, seq), HAND[task])
+                a = (_exact(a0), _exact(a1))
+            else:
+                a = (0.0, 1.0)
+            nxt, r, term, trunc, nxt_info = env.step(np.array(a))
+            rows.append((a, obs, info["pose"], nxt_info["pose"], r, term, trunc))
+            obs, info = nxt, nxt_info
+            if term or trunc or phase == "after":
+                obs, info = env.reset()
+                break
+    return rows
+
+
+def _loop_state(world, task):
+    """One frozen expert with zero weights and noise sd 1 (so the command is 0.5 + z) and
+    a selector that does not learn, on sub-task `task`, for the adult loops."""
+    k, cfg = TASK_IDS.index(task), world.cfg
+    zeros = np.zeros((1, N_INPUTS))
+    brain = Brain(np.zeros((1, 2, N_INPUTS)), zeros.copy(), zeros.copy(), zeros.copy(), np.zeros(N_INPUTS))
+    tx, ty = world.tasks[k].target
+    rule = SELECTOR_RULES.index(cfg.learning.selector_rule)
+    p = AdultParams(cfg.learning.gamma, 0.0, 0.0, 1.0, tx, ty, cfg.arena.target_radius, TIMEOUT, 1, rule)
+    start = np.array(world.tasks[k].start)
+    return brain, p, start, Carry.start(start, 1)
+
+
+@pytest.mark.parametrize("task", TASK_IDS)
+def test_scripted_commands_give_the_adult_loops_poses_inputs_rewards_and_trial_ends(task):
+    """Step by step and bit for bit, against kernel.adulthood (one step per call) and
+    reference.adulthood (its trace), including a target hit (terminated, reward 1) and a
+    timeout (truncated); and against the reference body's see and move."""
+    rows = _scripted_run(task)
+    kinds = [(term, trunc) for *_, term, trunc in rows]
+    assert kinds.count((True, False)) == 1 and kinds.count((False, True)) == 1, "no hit or no timeout"
+    assert [r for *_, r, _, _ in rows].count(1.0) == 1
+    assert kinds.index((False, True)) - kinds.index((True, False)) == TIMEOUT  # a whole trial after the hit
+    world = World.build(_cfg())
+    n = len(rows)
+    z = np.array([a for a, *_ in rows]) - 0.5
+    u = np.zeros(n)
+
+    brain, p, start, carry = _loop_state(world, task)
+    rec = AdultRecord.empty(n, 1)
+    for i, (a, obs, _, pose_after, *_) in enumerate(rows):
+        kernel.adulthood(world, brain, carry, rec, p, start, u[i : i + 1], z[i : i + 1], i)
+        assert carry.a_prev.tolist() == list(a), f"step {i}: the loop executed another command"
+        assert np.array_equal(carry.x_prev, obs), f"step {i}: other inputs than the kernel's"
+        assert np.array_equal(carry.pose, pose_after), f"step {i}: another pose than the kernel's"
+    # the loop tests the pose a command reached at the next step: window i + 1 counts step i's end
+    for i, (*_, r, term, trunc) in enumerate(rows[:-1]):
+        assert (rec.rewards[i + 1], rec.trials[i + 1]) == (r, float(term or trunc)), f"step {i}"
+
+    brain, p, start, carry = _loop_state(world, task)
+    rec = AdultRecord.empty(n, 1)
+    seen = []
+    reference.adulthood(
+        world, brain, carry, rec, p, start, u, z, 0, trace=lambda t, pose, k, prob, x, *_: seen.append((pose.copy(), x))
+    )
+    for i, (_, obs, pose_before, *_) in enumerate(rows):
+        assert np.array_equal(seen[i][1], obs) and np.array_equal(seen[i][0], pose_before), f"step {i}"
+    assert np.array_equal(carry.pose, rows[-1][3])
+    for i, (*_, r, term, trunc) in enumerate(rows[:-1]):
+        assert (rec.rewards[i + 1], rec.trials[i + 1]) == (r, float(term or trunc)), f"step {i}"
+
+    body, floor = world.body, world.geo.floor
+    for i, (a, obs, pose_before, pose_after, *_) in enumerate(rows):
+        assert np.array_equal(body.see(pose_before, floor), obs), f"step {i}"
+        assert np.array_equal(body.move(pose_before, *a), pose_after), f"step {i}"
+
+
+def test_gymnasium_env_checker_passes_without_a_warning():
+    env = gym.make(ENV_ID, render_mode="rgb_array")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped)
+    assert env.spec.id == ENV_ID and env.spec.max_episode_steps is None  # the env truncates itself
+
+
+def test_the_env_is_registered_and_made_with_its_module_prefix_too():
+    assert ENV_ID in gym.registry
+    env = gym.make(f"tdcbim.env:{ENV_ID}", task=2, config={"life": {"trial_timeout": 7}})
+    assert isinstance(env.unwrapped, HexArenaEnv) and env.unwrapped.cfg.life.trial_timeout == 7
+    env.reset(seed=1)
+    ends = [env.step([0.0, 1.0])[3] for _ in range(7)]
+    assert ends == [False] * 6 + [True]
+
+
+def _trajectory(seed, steps=300):
+    env = HexArenaEnv()
+    rng = np.random.default_rng(5)
+    obs, info = env.reset(seed=seed)
+    out = [(obs, info["task"])]
+    for _ in range(steps):
+        obs, r, term, trunc, info = env.step(rng.random(2))
+        out.append((obs, info["task"], info["pose"], r, term, trunc))
+        if term or trunc:
+            obs, info = env.reset()
+            out.append((obs, info["task"]))
+    return out
+
+
+def _same(a, b):
+    return len(a) == len(b) and all(
+        all(np.array_equal(u, v) for u, v in zip(row_a, row_b)) and len(row_a) == len(row_b)
+        for row_a, row_b in zip(a, b)
+    )
+
+
+def test_a_seeded_reset_gives_the_same_tasks_and_trajectory():
+    assert _same(_trajectory(3), _trajectory(3))
+    env = HexArenaEnv()
+    draws = {seed: [env.reset(seed=seed)[1]["task"]] + [env.reset()[1]["task"] for _ in range(11)] for seed in (3, 4)}
+    assert draws[3] != draws[4]
+    assert set(draws[3]) <= set(TASK_IDS) and len(set(draws[3] + draws[4])) > 2
+
+
+@pytest.mark.parametrize("task", TASK_IDS)
+def test_each_sub_task_is_selected_by_the_option_or_by_the_env(task):
+    world = World.build(Config())
+    start = np.array(world.tasks[TASK_IDS.index(task)].start)
+    obs, info = HexArenaEnv().reset(seed=0, options={"task": task})
+    assert info["task"] == task and info["steps"] == 0 and np.array_equal(info["pose"], start)
+    assert np.array_equal(obs, world.body.see(start, world.geo.floor))
+    other = TASK_IDS[task % len(TASK_IDS)]
+    env = HexArenaEnv(task=task)
+    assert [env.reset()[1]["task"] for _ in range(3)] == [task] * 3
+    assert env.reset(options={"task": other})[1]["task"] == other  # the option is for this episode
+    assert env.reset()[1]["task"] == task
+
+
+def test_render_draws_the_floor_the_target_and_the_robot():
+    env = HexArenaEnv(task=1, render_mode="rgb_array", render_size=200)
+    _, info = env.reset(seed=0)
+    img = env.render()
+    assert img.shape == (200, 200, 3) and img.dtype == np.uint8
+    colours = {tuple(c) for c in img.reshape(-1, 3)}
+    assert {(0, 0, 0), *(tuple(round(v * 255) for v in rgb) for rgb in TRACK_RGB.values())} <= colours
+    x, y, _ = info["pose"]
+    assert tuple(img[200 - 1 - int(y * 200), int(x * 200)]) in {(235, 235, 235), (40, 40, 40)}  # the robot
+    env.step([1.0, 0.5])
+    assert not np.array_equal(img, env.render())  # the robot moved
+    with pytest.warns(UserWarning, match="render_mode"):
+        assert HexArenaEnv().render() is None
+
+
+@pytest.mark.parametrize(
+    "options, error",
+    [
+        ({"task": 0}, r"options\['task'\]: 0 is not a sub-task \(allowed: 1, 2, 3, 4, 5, 6"),
+        ({"task": 7}, "7 is not a sub-task"),
+        ({"task": "3"}, "'3' is not a sub-task"),
+        ({"task": 2.0}, "2.0 is not a sub-task"),
+        ({"task": True}, "True is not a sub-task"),
+        ({"tsak": 1}, r"options: unknown key 'tsak' \(allowed: task\)"),
+    ],
+)
+def test_bad_options_are_refused_naming_the_key(options, error):
+    with pytest.raises(ValueError, match=error):
+        HexArenaEnv().reset(options=options)
+
+
+def test_bad_arguments_and_calls_are_refused_clearly():
+    with pytest.raises(TypeError, match="options: expected a mapping"):
+        HexArenaEnv().reset(options=[("task", 1)])
+    with pytest.raises(ValueError, match=r"task: 9 is not a sub-task"):
+        HexArenaEnv(task=9)
+    with pytest.raises(ValueError, match="render_mode: 'human' is not supported"):
+        HexArenaEnv(render_mode="human")
+    with pytest.raises(ValueError, match="life.trial_timeout"):
+        HexArenaEnv(config={"life": {"trial_timeout": 0}})
+    env = HexArenaEnv(task=1, config={"life": {"trial_timeout": 1}})
+    with pytest.raises(RuntimeError, match=r"step\(\) before reset\(\)"):
+        env.step([0.5, 0.5])
+    env.reset()
+    with pytest.raises(ValueError, match=r"action: expected shape \(2,\)"):
+        env.step([0.5, 0.5, 0.5])
+    with pytest.raises(ValueError, match="is not finite"):
+        env.step([math.nan, 0.5])
+    assert env.step([0.5, 0.5])[3]  # truncated after the one step the config allows
+    with pytest.raises(RuntimeError, match="the episode has ended"):
+        env.step([0.5, 0.5])
