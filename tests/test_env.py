@@ -3,6 +3,7 @@ reset is deterministic, and a scripted command sequence gives, step by step, the
 poses, inputs, rewards and trial ends of the model's adult loops (kernel and reference)."""
 
 import math
+import re
 import warnings
 
 import gymnasium as gym
@@ -10,6 +11,7 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
+from helpers import ROOT
 from tdcbim.config import Config
 from tdcbim.constants import N_INPUTS, TASK_IDS, TRACK_RGB
 from tdcbim.env import ENV_ID, HexArenaEnv
@@ -226,3 +228,12 @@ def test_bad_arguments_and_calls_are_refused_clearly():
     assert env.step([0.5, 0.5])[3]  # truncated after the one step the config allows
     with pytest.raises(RuntimeError, match="the episode has ended"):
         env.step([0.5, 0.5])
+
+
+def test_the_readme_learner_runs_and_reaches_the_target():
+    text = (ROOT / "README.md").read_text()
+    section = text.split("## The arena as a Gymnasium environment", 1)[1]
+    code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    scope = {}
+    exec(compile(code, "README.md", "exec"), scope)
+    assert scope["best"] > 0.0  # the learnt policy reaches the target
