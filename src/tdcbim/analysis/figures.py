@@ -9,6 +9,7 @@ same files.
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +18,7 @@ import pandas as pd
 from tdcbim.analysis.stats import ORDER, best_curves
 from tdcbim.config import ArenaConfig
 from tdcbim.constants import TASK_IDS, TRACK_RGB
-from tdcbim.data.files import atomic_path
+from tdcbim.data.files import write_all
 
 LABELS = {
     "reinforcers": "evolved reinforcers",
@@ -48,16 +49,16 @@ def _pyplot():
 def save(fig, stem: str | Path) -> list[Path]:
     """`stem`.png and `stem`.pdf, without creation dates."""
     stem = Path(stem)
-    paths = []
+    files = {}
     for ext, meta in (
         (".png", {"Software": None}),
         (".pdf", {"CreationDate": None, "Creator": None, "Producer": None}),
     ):
-        path = stem.with_suffix(ext)
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, format=ext[1:], dpi=200, metadata=meta, bbox_inches="tight")
-        paths.append(path)
-    return paths
+        buf = io.BytesIO()
+        fig.savefig(buf, format=ext[1:], dpi=200, metadata=meta, bbox_inches="tight")
+        files[stem.with_suffix(ext)] = buf.getvalue()
+    write_all(files)  # both or, a write failing, neither
+    return list(files)
 
 
 def fig3a(evo: pd.DataFrame, stem: str | Path, scale: str = "") -> list[Path]:

@@ -4,13 +4,18 @@ Everything tdcbim writes goes to a temporary sibling (`.name.<pid>.tmp`), is flu
 disk, and is then renamed over the final name, so an interrupted job leaves either the
 old file or nothing, never a half-written file that looks complete. A write that fails
 (read-only folder, full disk) raises OutputError naming the file, and leaves any earlier
-file of that name untouched.
+file of that name untouched. An output that exists and is not a regular file (a device,
+a FIFO, a folder) is refused, never replaced. A temporary sibling left by a killed writer
+(its process gone) is removed by the next write of that file. `write_all` writes several
+files all or nothing: every one under its temporary name first, then the renames.
 """
 
 from __future__ import annotations
 
 import contextlib
+import glob
 import os
+import stat
 from pathlib import Path
 
 
@@ -22,13 +27,63 @@ def _tmp_name(path: Path) -> Path:
     return path.with_name(f".{path.name}.{os.getpid()}.tmp")
 
 
+def _kind(mode: int) -> str:
+    kinds = [
+        (stat.S_ISDIR, "a folder"),
+        (stat.S_ISCHR, "a character device"),
+        (stat.S_ISBLK, "a block device"),
+        (stat.S_ISFIFO, "a FIFO"),
+        (stat.S_ISSOCK, "a socket"),
+    ]
+    return next((what for test, what in kinds if test(mode)), "not a regular file")
+
+
+def check_output(path: str | Path) -> Path:
+    """`path` as an output: not empty, and a regular file if it exists; else OutputError."""
+    if str(path) == "":
+        raise OutputError("cannot write '': an empty path")
+    path = Path(path)
+    try:
+        mode = path.stat().st_mode
+    except FileNotFoundError:
+        return path
+    except OSError as exc:
+        raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None
+    if not stat.S_ISREG(mode):
+        raise OutputError(f"cannot write {path}: it is {_kind(mode)}, not a regular file")
+    return path
+
+
+def remove_stale_tmp(path: Path) -> None:
+    """Remove the temporary siblings of `path` whose writing process is gone (killed)."""
+    with contextlib.suppress(OSError):
+        for tmp in path.parent.glob(f".{glob.escape(path.name)}.*.tmp"):
+            pid = tmp.name[len(path.name) + 2 : -4]
+            if pid.isdigit() and not _alive(int(pid)):
+                with contextlib.suppress(OSError):
+                    tmp.unlink()
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:
+        return True
+    return True
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | Path):
     """Yield a temporary path to write; on success it is renamed to `path`."""
-    path = Path(path)
+    path = check_output(path)
     tmp = _tmp_name(path)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
+        remove_stale_tmp(path)
         yield tmp
         with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())
@@ -43,6 +98,40 @@ def atomic_path(path: str | Path):
 def write_bytes(path: str | Path, data: bytes) -> None:
     with atomic_path(path) as tmp:
         tmp.write_bytes(data)
+
+
+def write_all(files: dict[Path, bytes]) -> None:
+    """Write every file (path -> bytes), all or nothing: each is written and flushed under
+    its temporary name first; only when all are, they are renamed to their final names.
+    A failure leaves every earlier file as it was and no temporary file."""
+    paths = [check_output(p) for p in files]
+    with contextlib.ExitStack() as stack:
+        tmps = [stack.enter_context(_written(p, data)) for p, data in zip(paths, files.values())]
+        for tmp, path in zip(tmps, paths):
+            try:
+                os.replace(tmp, path)
+            except OSError as exc:
+                raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None
+
+
+@contextlib.contextmanager
+def _written(path: Path, data: bytes):
+    """`data` in `path`'s temporary sibling, flushed; the sibling is removed on the way out."""
+    tmp = _tmp_name(path)
+    try:
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            remove_stale_tmp(path)
+            with open(tmp, "wb") as fh:
+                fh.write(data)
+                fh.flush()
+                os.fsync(fh.fileno())
+        except OSError as exc:
+            raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None
+        yield tmp
+    finally:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
 
 
 def write_text(path: str | Path, text: str) -> None:

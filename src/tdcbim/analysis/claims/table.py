@@ -13,13 +13,15 @@ digits; a sweep over settings compares points by it (`tdcbim sweep-summary`).
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pandas as pd
 
 from tdcbim.analysis.claims import c1, c2, c3_c4, c5
 from tdcbim.analysis.claims.common import CONTROL, METRIC_COLUMNS
 from tdcbim.config import Config
 from tdcbim.constants import N_TASKS
-from tdcbim.data.files import write_text
+from tdcbim.data.files import write_all
 from tdcbim.data.tables import to_csv
 
 # The table's rows, in this order: C1-C5 of the evolved learners, then C3-C5 of the
@@ -77,8 +79,11 @@ def write(tables: dict[str, pd.DataFrame], cfg: Config, md_path, csv_path, metri
         rows += claim.rows(result)
         details.append(claim.details(result))
         metrics += claim.metrics(result)
-    write_text(md_path, markdown(rows, details, cfg))
-    write_text(csv_path, to_csv(pd.DataFrame(rows, columns=COLUMNS)))
+    files = {
+        Path(md_path): markdown(rows, details, cfg).encode(),
+        Path(csv_path): to_csv(pd.DataFrame(rows, columns=COLUMNS)).encode(),
+    }
     if metrics_path is not None:
-        write_text(metrics_path, to_csv(pd.DataFrame(metrics, columns=METRIC_COLUMNS)))
+        files[Path(metrics_path)] = to_csv(pd.DataFrame(metrics, columns=METRIC_COLUMNS)).encode()
+    write_all(files)  # all of them or, a write failing, none
     return rows
