@@ -9,7 +9,8 @@ from mcap.writer import Writer
 from helpers import TINY, tdcbim
 from tdcbim.data import audit
 from tdcbim.data.logs import SCHEMAS, Message, write_log
-from tdcbim.data.tables import evolution_tables, to_csv
+from tdcbim.data.provenance import sha256_file
+from tdcbim.data.tables import build, to_csv, write_tables
 
 BEST = {"generation": 0, "individual": 1, "fitness": 0.5, "genome": [0.25, -1.0]}
 
@@ -25,7 +26,8 @@ def log(tmp_path_factory):
 @pytest.fixture(scope="module")
 def table(log, tmp_path_factory):
     path = tmp_path_factory.mktemp("tables") / "evolution.csv"
-    path.write_text(to_csv(evolution_tables([log])[0]))
+    df, record = build(["evolution"], [log])["evolution"]
+    write_tables({"evolution": (df, record, path)})
     return path
 
 
@@ -56,13 +58,19 @@ def flip(data: bytes, at: int) -> bytes:
     return data[:at] + bytes([data[at] ^ 0x10]) + data[at + 1 :]
 
 
-def test_a_sound_log_passes_and_its_counts_agree_with_the_summary(tmp_path):
+def test_a_sound_log_passes_and_its_counts_agree_with_the_summary(tmp_path, log):
+    """A whole log without provenance metadata passes the file checks, but the command
+    calls it BAD: made before provenance fingerprints; a job's log is OK, with its sha256."""
     path = best_log(tmp_path / "best.mcap", BEST, BEST | {"generation": 1})
     found = audit.audit_log(path)
     assert found == [] and (found.messages, found.channels) == (2, 1)
     out = tdcbim("audit", path)
+    assert out.returncode == 1, out.stdout + out.stderr
+    said = "made before provenance fingerprints (no fingerprint in its metadata); re-run it"
+    assert out.stdout == f"BAD {path}: {said}\n"
+    out = tdcbim("audit", log)
     assert out.returncode == 0, out.stdout + out.stderr
-    assert out.stdout == f"OK  {path}  (2 messages on 1 channels)\n"
+    assert out.stdout == f"OK  {log}  (7 messages on 3 channels, sha256 {sha256_file(log)})\n"
 
 
 def test_an_evolution_log_is_whole_indexed_and_its_statistics_and_times_are_right(log):
@@ -219,16 +227,23 @@ def test_a_saved_table_must_be_what_the_logs_give(log, table, tmp_path):
     )
     assert out.returncode == 1 and "Traceback" not in out.stderr
     lines = out.stdout.splitlines()[1:]
-    assert lines[0] == f"OK  table evolution = {table}"
+    assert lines[0] == f"OK  table evolution = {table}  (sha256 {sha256_file(table)})"
     assert lines[1].startswith(f"BAD table evolution: {changed} differs") and "line 3" in lines[1]
     assert lines[2].startswith("BAD table elites:") and "line 1" in lines[2]
 
 
 def test_json_output_is_one_line_per_item(tmp_path, log, table):
     path = best_log(tmp_path / "best.mcap", BEST)
-    out = tdcbim("audit", path, tmp_path / "best.mcap", "--table", f"evolution={table}", "--json")
+    out = tdcbim("audit", log, path, "--table", f"evolution={table}", "--json")
     items = [json.loads(line) for line in out.stdout.splitlines()]
-    assert items[0] == {"log": str(path), "ok": True, "problems": [], "messages": 1, "channels": 1}
+    assert items[0] == {
+        "log": str(log),
+        "ok": True,
+        "problems": [],
+        "messages": 7,
+        "channels": 3,
+        "sha256": sha256_file(log),
+    }
     assert len(items) == 3 and items[2]["table"] == "evolution"
     assert items[2]["ok"] is False and "cannot compare" in items[2]["problems"][0]
 

@@ -114,15 +114,14 @@ def test_a_bad_point_gives_one_line_naming_it_and_exit_2(tmp_path, case, needle)
 
 def test_summarize_metrics_leaves_the_summary_byte_identical(tmp_path):
     """`summarize --metrics` writes the same summary.md and summary.csv as without it, and
-    the metrics of each claim of the summary."""
-    table = tmp_path / "learning.csv"
-    _learning({"reinforcers": 2, "experts": 3, "flat": 8, "flat_tuned": 6}, units=3).to_csv(table, index=False)
-    plain = run("summarize", "--learning", table, "--md", tmp_path / "a.md", "--csv", tmp_path / "a.csv")
-    with_metrics = run(
-        "summarize", "--learning", table, "--md", tmp_path / "b.md", "--csv", tmp_path / "b.csv",
-        "--metrics", tmp_path / "m.csv",
-    )  # fmt: skip
-    assert plain.returncode == 0 and with_metrics.returncode == 0, with_metrics.stderr
+    the metrics of each claim of the summary (claims.write, which summarize runs once the
+    tables' provenance holds; test_provenance.py runs the command on aggregated tables)."""
+    from tdcbim.analysis import claims
+    from tdcbim.config import Config
+
+    tables = {"learning": _learning({"reinforcers": 2, "experts": 3, "flat": 8, "flat_tuned": 6}, units=3)}
+    claims.write(tables, Config(), tmp_path / "a.md", tmp_path / "a.csv")
+    claims.write(tables, Config(), tmp_path / "b.md", tmp_path / "b.csv", metrics_path=tmp_path / "m.csv")
     assert (tmp_path / "a.md").read_bytes() == (tmp_path / "b.md").read_bytes()
     assert (tmp_path / "a.csv").read_bytes() == (tmp_path / "b.csv").read_bytes()
     metrics = read_csv(tmp_path / "m.csv")

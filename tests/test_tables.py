@@ -64,7 +64,7 @@ def test_aggregate_command_refuses_a_bad_log_with_one_line(logs, tmp_path):
     out = tdcbim(
         "aggregate", logs[1], bad, "--out", f"evolution={tmp_path / 'e.csv'}", "--out", f"elites={tmp_path / 'x.csv'}"
     )
-    assert out.returncode == 2 and "bad.mcap" in out.stderr and "Traceback" not in out.stderr
+    assert out.returncode == 1 and "bad.mcap" in out.stderr and "Traceback" not in out.stderr
     assert not (tmp_path / "e.csv").exists()
     out = tdcbim(
         "aggregate",
@@ -82,5 +82,6 @@ def test_aggregate_command_refuses_a_bad_log_with_one_line(logs, tmp_path):
 def test_two_logs_of_one_run_are_refused(logs, tmp_path):
     copy = tmp_path / "copy.mcap"
     copy.write_bytes(logs[0].read_bytes())
-    with pytest.raises(LogError, match="two logs hold"):
+    with pytest.raises(LogError, match="hold the same rows") as said:
         evolution_tables([logs[0], copy])
+    assert str(logs[0]) in str(said.value) and str(copy) in str(said.value)  # both logs named

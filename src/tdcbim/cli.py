@@ -5,7 +5,7 @@
     tdcbim evolve --config FILE --condition C --run R --out PATH.mcap
     tdcbim learn --config FILE --condition L --run R [--evolution LOG] --out PATH.mcap
     tdcbim trace --config FILE --out PATH.mcap EVOLUTION_LOG...    (or --learner handmade, no logs)
-    tdcbim aggregate LOG.mcap... --out NAME=CSV [--out NAME=CSV ...]
+    tdcbim aggregate LOG.mcap... --out NAME=CSV [--out NAME=CSV ...] [--config FILE]
     tdcbim figure {fig3a,fig3b,fig4} --evolution|--learning|--traces CSV --out STEM [--config FILE]
                   [--condition reinforcers|handmade]   (fig4: whose trace)
     tdcbim summarize --config FILE [--evolution CSV --elites CSV] [--learning CSV] [--childhood CSV]
@@ -16,8 +16,12 @@
     tdcbim oracle [--config FILE]
     tdcbim schema [--yaml]
     tdcbim audit LOG.mcap... [--table NAME=CSV ...] [--logs LOG.mcap... [--table NAME=CSV ...]]... [--json]
-                 [--out FILE]
-Bad arguments end with one line on stderr naming the argument, and exit status 2.
+                 [--out FILE] [--config FILE]
+Bad arguments end with one line on stderr naming the argument, and exit status 2; bad
+data (a log or table that is damaged, of another config or job, or not what was asked
+for) one line naming the file, and exit status 1; Ctrl-C one line, and exit status 130.
+An output that is one of the inputs, that two outputs share, or that exists and is not
+a regular file (a device, a FIFO, a folder) is refused before anything is run.
 """
 
 from __future__ import annotations
@@ -169,8 +173,12 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "aggregate",
         help="build tables from logs",
-        description="Read logs (only them) into tables. A damaged, incomplete or foreign "
-        f"log is refused by name. Tables: {', '.join(TABLES)}.",
+        description="Read logs (only them) into tables, each with its provenance record "
+        "beside it (CSV.provenance.json: the logs' sha256, condition, run and config "
+        "fingerprint), all of them or none. A log that the audit calls BAD, that has no "
+        "provenance fingerprint, that is of another kind of job, or (with --config) made "
+        "with another config is refused by name, as are logs of two configs in one table. "
+        f"Tables: {', '.join(TABLES)}.",
     )
     p.add_argument("logs", nargs="+", type=Path, help="MCAP logs")
     p.add_argument(
@@ -180,8 +188,19 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="NAME=CSV",
         help="a table to build and where to write it (repeatable)",
     )
+    p.add_argument(
+        "--config",
+        type=_existing_file("--config"),
+        help="refuse any log not made with this config (the sections its stage reads)",
+    )
 
-    p = sub.add_parser("figure", help="draw a figure from the saved tables")
+    p = sub.add_parser(
+        "figure",
+        help="draw a figure from the saved tables",
+        description="Draw a figure from a table made by tdcbim aggregate: a table without "
+        "its provenance record, changed since it was built, or (with --config) built from "
+        "logs of another config is refused by name.",
+    )
     p.add_argument("name", choices=("fig3a", "fig3b", "fig4"), help="which figure")
     p.add_argument("--evolution", type=_existing_file("--evolution"), help="evolution.csv (fig3a)")
     p.add_argument("--learning", type=_existing_file("--learning"), help="learning.csv (fig3b)")
@@ -197,7 +216,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="write the claims table from the saved tables",
         description="Write the claims table from whichever tables are given: C1 needs "
         "evolution and elites, C2 learning, C3-C4 childhood and traces, C5 "
-        "learning and traces.",
+        "learning and traces. Each table must carry its provenance record (tdcbim "
+        "aggregate), be unchanged since it was built and come from logs of this config; "
+        "evolution and elites from the same logs, as learning and childhood. The files "
+        "are written all or none.",
     )
     p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
     for name in TABLES:
@@ -261,7 +283,9 @@ def build_parser() -> argparse.ArgumentParser:
         "holds, log times in order, every message valid against its schema. "
         "Each --table NAME=CSV is rebuilt from all the logs of its group and compared "
         "byte for byte: the positional logs, or those of the --logs before it, which "
-        "starts a further group. Exit status 1 if anything is BAD.",
+        "starts a further group; its provenance record must name those logs. Each log "
+        "must carry its provenance fingerprint, and with --config be made with that config. "
+        "Each OK line names the file's sha256. Exit status 1 if anything is BAD.",
     )
     p.add_argument("logs", nargs="+", type=_existing_file("LOG"), help="MCAP logs")
     p.add_argument(
@@ -282,13 +306,52 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--json", action="store_true", help="one JSON line per log and table")
     p.add_argument("--out", type=Path, help="write the report to this file (atomically), not to stdout")
+    p.add_argument(
+        "--config",
+        type=_existing_file("--config"),
+        help="every log must be made with this config (its stage's sections)",
+    )
     return ap
 
 
-def _fail(message: str):
-    """One line on stderr and exit status 2, as argparse does for bad arguments."""
-    print(f"tdcbim: error: {message}", file=sys.stderr)
-    raise SystemExit(2)
+def _fail(message: str, status: int = 2):
+    """One line on stderr and exit status 2, as argparse does for bad arguments (1: bad data)."""
+    print(f"tdcbim: error: {' '.join(str(message).split())}", file=sys.stderr)
+    raise SystemExit(status)
+
+
+def _bad_data(message: str):
+    _fail(message, 1)
+
+
+def _outputs(outputs: list[tuple[str, Path]], inputs: list[Path | None]) -> None:
+    """Refuse (exit 2) an output that is empty, not a regular file, one of the inputs, or
+    the same as another output."""
+    from tdcbim.data.files import OutputError, check_output
+
+    seen = {}
+    ins = {_same(p): p for p in inputs if p is not None}
+    for option, path in outputs:
+        try:
+            check_output(path)
+        except OutputError as exc:
+            _fail(f"{option}: {exc}")
+        key = _same(path)
+        if key in ins:
+            _fail(f"{option}: {path} is also an input; write the output elsewhere")
+        if key in seen:
+            _fail(f"{option}: {path} is also {seen[key]}; two outputs cannot share one file")
+        seen[key] = f"{option} {path}"
+
+
+def _config_name(path) -> str:
+    return str(path) if path else "the built-in config"
+
+
+def _same(path) -> str:
+    import os
+
+    return os.path.realpath(path)
 
 
 def _load_config(path):
@@ -304,11 +367,14 @@ def _load_genome(path: Path | None):
     if path is None:
         return None
     try:
-        if path.suffix == ".npy":
-            return np.load(path)
-        return np.array(json.loads(path.read_text()), dtype=np.float64)
-    except (ValueError, OSError) as exc:
+        genome = np.load(path) if path.suffix == ".npy" else np.array(json.loads(path.read_text()), dtype=np.float64)
+        genome = np.asarray(genome, dtype=np.float64)
+    except (ValueError, OSError, TypeError, EOFError) as exc:  # a bad .npy, bad JSON, not numbers
         _fail(f"--genome: cannot read {path}: {exc}")
+    bad = np.flatnonzero(~np.isfinite(genome.ravel())) if genome.ndim else []
+    if len(bad):
+        _fail(f"--genome: {path}: gene {bad[0]} is {genome.ravel()[bad[0]]}; every gene must be a finite number")
+    return genome
 
 
 def cmd_life(args) -> int:
@@ -380,7 +446,8 @@ def cmd_evolve(args) -> int:
     from tdcbim.data.files import OutputError
     from tdcbim.experiments.jobs import evolve
 
-    cfg = _load_config(args.config)
+    cfg = _experiment_config(args.config, "evolve")
+    _outputs([("--out", args.out)], [args.config])
     try:
         evolve(cfg, args.condition, args.run, args.out, progress=None if args.quiet else sys.stderr)
     except OutputError as exc:
@@ -412,6 +479,7 @@ def cmd_config(args) -> int:
     from tdcbim.data.files import OutputError, write_text
 
     cfg = _load_config(args.config)
+    _outputs([("--out", args.out)], [args.config])
     if args.json:
         try:
             data = json.loads(args.json)
@@ -440,14 +508,17 @@ def _merge(base: dict, extra: dict) -> dict:
 
 
 def _guard(fn):
-    """Turn a bad log, a missing table or an unwritable output into one line and exit 2."""
+    """Turn a bad log or table into one line and exit 1, a missing file or an unwritable
+    output into one line and exit 2."""
     from tdcbim.data.files import OutputError
     from tdcbim.data.logs import LogError
 
     def run(args):
         try:
             return fn(args)
-        except (LogError, OutputError, FileNotFoundError) as exc:
+        except LogError as exc:
+            _bad_data(str(exc))
+        except (OutputError, FileNotFoundError) as exc:
             _fail(str(exc))
 
     return run
@@ -465,42 +536,67 @@ def _experiment_config(path, stage: str):
 
 @_guard
 def cmd_learn(args) -> int:
+    from tdcbim.data.logs import LogError
     from tdcbim.experiments.jobs import learn
 
     cfg = _experiment_config(args.config, "learn")
+    _outputs([("--out", args.out)], [args.config, args.evolution])
     try:
-        learn(cfg, args.condition, args.run, args.out, args.evolution, progress=None if args.quiet else sys.stderr)
-    except ValueError as exc:
-        _fail(str(exc))
+        learn(
+            cfg,
+            args.condition,
+            args.run,
+            args.out,
+            args.evolution,
+            progress=None if args.quiet else sys.stderr,
+            config_name=_config_name(args.config),
+        )
+    except ValueError as exc:  # a LogError (bad data) is one too
+        _fail(str(exc), 1 if isinstance(exc, LogError) else 2)
     return 0
 
 
 @_guard
 def cmd_trace(args) -> int:
+    from tdcbim.data.logs import LogError
     from tdcbim.experiments.jobs import trace
 
     cfg = _experiment_config(args.config, "trace")
+    _outputs([("--out", args.out)], [args.config, *args.logs])
     try:
-        trace(cfg, args.logs, args.out, progress=None if args.quiet else sys.stderr, learner=args.learner)
-    except ValueError as exc:
-        _fail(str(exc))
+        trace(
+            cfg,
+            args.logs,
+            args.out,
+            progress=None if args.quiet else sys.stderr,
+            learner=args.learner,
+            config_name=_config_name(args.config),
+        )
+    except ValueError as exc:  # a LogError (bad data) is one too
+        _fail(str(exc), 1 if isinstance(exc, LogError) else 2)
     return 0
 
 
 @_guard
 def cmd_aggregate(args) -> int:
-    from tdcbim.data.tables import BUILDERS, write_csv
+    from tdcbim.data.provenance import sidecar
+    from tdcbim.data.tables import BUILDERS, build, write_tables
 
-    outs = []
+    outs = {}
     for text in args.out:
         name, eq, csv = text.partition("=")
         if not eq or not csv or name not in BUILDERS:
             _fail(f"--out: expected NAME=CSV with NAME one of {', '.join(BUILDERS)}, got {text!r}")
-        outs.append((name, Path(csv)))
-    tables = [(name, csv, BUILDERS[name](args.logs)) for name, csv in outs]  # all built before any is written
-    for name, csv, df in tables:
-        write_csv(df, csv)
-        print(f"{len(args.logs)} logs -> {name}: {len(df)} rows -> {csv}", file=sys.stderr)
+        if name in outs:
+            _fail(f"--out: the {name} table is asked for twice")
+        outs[name] = Path(csv)
+    files = [(f"--out {n}", p) for n, p in outs.items()] + [(f"--out {n}", sidecar(p)) for n, p in outs.items()]
+    _outputs(files, [*args.logs, args.config])
+    cfg = _load_config(args.config) if args.config else None
+    built = build(list(outs), args.logs, cfg, _config_name(args.config))  # all built before any is written
+    write_tables({name: (df, record, outs[name]) for name, (df, record) in built.items()})
+    for name, (df, _) in built.items():
+        print(f"{len(args.logs)} logs -> {name}: {len(df)} rows -> {outs[name]}", file=sys.stderr)
     return 0
 
 
@@ -508,7 +604,7 @@ def cmd_aggregate(args) -> int:
 def cmd_figure(args) -> int:
     from tdcbim.analysis import figures
     from tdcbim.analysis.claims import scale_text
-    from tdcbim.data.tables import read_csv
+    from tdcbim.data.provenance import read_table
     from tdcbim.model.arena import Floor
 
     cfg = _load_config(args.config)
@@ -517,7 +613,11 @@ def cmd_figure(args) -> int:
     table = getattr(args, need)
     if table is None:
         _fail(f"{args.name} needs --{need}")
-    df = read_csv(table)
+    stem = str(args.out)
+    if not stem or stem.endswith("/"):
+        _fail(f"--out: expected a file stem (STEM.png and STEM.pdf are written), got {stem!r}")
+    _outputs([("--out", args.out.with_suffix(".png")), ("--out", args.out.with_suffix(".pdf"))], [table, args.config])
+    df, _ = read_table(table, need, cfg if args.config else None, _config_name(args.config))
     if args.name == "fig3a":
         figures.fig3a(df, args.out, scale=scale)
     elif args.name == "fig3b":
@@ -543,12 +643,19 @@ def cmd_figure(args) -> int:
 @_guard
 def cmd_summarize(args) -> int:
     from tdcbim.analysis import claims
-    from tdcbim.data.tables import read_csv
+    from tdcbim.data.provenance import read_table, same_logs
 
     cfg = _load_config(args.config)
     if (args.evolution is None) != (args.elites is None):
         _fail("--evolution and --elites go together")
-    tables = {name: read_csv(path) for name in TABLES if (path := getattr(args, name)) is not None}
+    given = {name: path for name in TABLES if (path := getattr(args, name)) is not None}
+    outs = [("--md", args.md), ("--csv", args.csv)] + ([("--metrics", args.metrics)] if args.metrics else [])
+    _outputs(outs, [*given.values(), args.config])
+    read = {name: read_table(path, name, cfg, _config_name(args.config)) for name, path in given.items()}
+    for pair in (("evolution", "elites"), ("learning", "childhood")):
+        if all(name in read for name in pair):
+            same_logs([(f"--{name}", given[name], read[name][1]) for name in pair])
+    tables = {name: df for name, (df, _) in read.items()}
     rows = claims.write(tables, cfg, args.md, args.csv, metrics_path=args.metrics)
     for r in rows:
         print(f"{r['id']}: reproduced {r['reproduced']}", file=sys.stderr)
@@ -567,6 +674,14 @@ def cmd_sweep_summary(args) -> int:
         if not eq or not name or not csv:
             _fail(f"--point: expected NAME=CSV, got {text!r}")
         points.append((name, Path(csv)))
+    _outputs(
+        [
+            ("--table", args.table),
+            ("--figure", args.figure.with_suffix(".png")),
+            ("--figure", args.figure.with_suffix(".pdf")),
+        ],
+        [p for _, p in points],
+    )
     if args.baseline is not None and args.baseline not in [name for name, _ in points]:
         _fail(f"--baseline: {args.baseline!r} is not one of the points ({', '.join(n for n, _ in points)})")
     try:
@@ -580,18 +695,26 @@ def cmd_sweep_summary(args) -> int:
 
 
 def cmd_audit(args) -> int:
-    from tdcbim.data.audit import audit_log, audit_table, parse_table_arg
+    from tdcbim.data.audit import audit_log, audit_provenance, audit_table, parse_table_arg
     from tdcbim.data.files import OutputError, write_text
+    from tdcbim.data.provenance import sha256_file
 
     groups = args.groups or [([], [])]  # (logs, tables): the positional logs, then each --logs
     try:
         groups = [(logs or args.logs, [parse_table_arg(t) for t in tables]) for logs, tables in groups]
     except ValueError as exc:
         _fail(str(exc))
+    if args.out is not None:
+        inputs = [p for logs, tables in groups for p in [*logs, *(csv for _, csv in tables)]]
+        _outputs([("--out", args.out)], [*inputs, args.config])
+    cfg = _load_config(args.config) if args.config else None
     report = []  # (ok, line)
     for logs, tables in groups:
         for path in logs:
             found = audit_log(path)
+            if not found:
+                found += audit_provenance(path, cfg, _config_name(args.config))
+            digest = sha256_file(path) if not found else None
             if args.json:
                 line = json.dumps(
                     {
@@ -600,23 +723,29 @@ def cmd_audit(args) -> int:
                         "problems": list(found),
                         "messages": found.messages,
                         "channels": found.channels,
+                        "sha256": digest,
                     }
                 )
             else:
                 line = (
                     f"BAD {path}: {'; '.join(found)}"
                     if found
-                    else f"OK  {path}  ({found.messages} messages on {found.channels} channels)"
+                    else f"OK  {path}  ({found.messages} messages on {found.channels} channels, sha256 {digest})"
                 )
             report.append((not found, line))
             if args.out is None:
                 print(line)
         for name, csv in tables:
-            found = audit_table(name, csv, logs)
+            found = audit_table(name, csv, logs, cfg, _config_name(args.config))
+            digest = sha256_file(csv) if not found else None
             if args.json:
-                line = json.dumps({"table": name, "csv": str(csv), "ok": not found, "problems": found})
+                line = json.dumps(
+                    {"table": name, "csv": str(csv), "ok": not found, "problems": found, "sha256": digest}
+                )
             else:
-                line = f"BAD table {name}: {'; '.join(found)}" if found else f"OK  table {name} = {csv}"
+                line = (
+                    f"BAD table {name}: {'; '.join(found)}" if found else f"OK  table {name} = {csv}  (sha256 {digest})"
+                )
             report.append((not found, line))
             if args.out is None:
                 print(line)
@@ -631,8 +760,39 @@ def cmd_audit(args) -> int:
     return 0 if all(ok for ok, _ in report) else 1
 
 
+_MODEL_COMMANDS = ("life", "bench", "evolve", "learn", "trace", "oracle")
+
+
+def _numba_cache() -> None:
+    """Compile the kernel with a cache; where no cache folder is writable (numba finds
+    none), fall back to a temporary one, with a one-line warning."""
+    try:
+        import tdcbim.model.kernel  # noqa: F401
+    except RuntimeError as exc:
+        if "cannot cache" not in str(exc):
+            raise
+        import tempfile
+
+        import numba
+
+        folder = tempfile.mkdtemp(prefix="tdcbim-numba-")
+        numba.config.CACHE_DIR = folder
+        print(f"tdcbim: warning: no writable numba cache folder; compiling into {folder}", file=sys.stderr)
+        import tdcbim.model.kernel  # noqa: F401, F811
+
+
 def main(argv=None) -> int:
-    args = build_parser().parse_args(argv)
+    try:
+        args = build_parser().parse_args(argv)
+        if args.command in _MODEL_COMMANDS:
+            _numba_cache()
+        return _run(args)
+    except KeyboardInterrupt:
+        print("tdcbim: interrupted", file=sys.stderr)
+        return 130
+
+
+def _run(args) -> int:
     commands = {
         "life": cmd_life,
         "bench": cmd_bench,

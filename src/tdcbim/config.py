@@ -185,8 +185,12 @@ class Config:
             raise ConfigError(f"config file not found: {path}")
         try:
             data = yaml.safe_load(path.read_text())
+        except UnicodeDecodeError:
+            raise ConfigError(f"config file {path} is not text (not UTF-8); expected YAML") from None
+        except OSError as exc:
+            raise ConfigError(f"config file {path} cannot be read: {exc.strerror or exc}") from None
         except yaml.YAMLError as exc:
-            raise ConfigError(f"config file {path} is not valid YAML: {exc}") from None
+            raise ConfigError(f"config file {path} is not valid YAML: {_yaml_reason(exc)}") from None
         if data is not None and not isinstance(data, dict):
             raise ConfigError(f"config file {path} must hold a mapping at its top level")
         return cls.from_dict(data)
@@ -226,6 +230,46 @@ class Config:
             raise ValueError(f"unknown stage {stage!r} (allowed: {', '.join(STAGES)})")
         full = self.to_dict()
         return {k: v for k, v in full.items() if k in STAGES[stage]}
+
+    def fingerprint(self, stage: str) -> str:
+        """The provenance fingerprint of a stage's logs: sha256 of the canonical JSON of
+        the sections the stage reads, less what does not change one run's numbers
+        (experiment.runs: how many runs there are)."""
+        return fingerprint_of(self.stage_dict(stage))
+
+
+def fingerprint_of(sections: dict[str, Any]) -> str:
+    """sha256 (hex) of canonical JSON of typed config sections (see Config.fingerprint)."""
+    import hashlib
+    import json
+
+    text = json.dumps(_results_only(sections), sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _results_only(sections: dict[str, Any]) -> dict[str, Any]:
+    """Config sections less experiment.runs, which changes no run's numbers."""
+    data = {k: dict(v) if isinstance(v, dict) else v for k, v in sections.items()}
+    if isinstance(data.get("experiment"), dict):
+        data["experiment"].pop("runs", None)
+    return data
+
+
+def first_difference(mine: dict[str, Any], other: dict[str, Any], prefix: str = "") -> tuple[str, Any, Any] | None:
+    """(dotted key, value in `mine`, value in `other`) of the first key where two config
+    mappings differ (a key missing on one side: None there; experiment.runs does not
+    count, as in the fingerprint), or None if they agree."""
+    if not prefix:
+        mine, other = _results_only(mine), _results_only(other)
+    for key in sorted(set(mine) | set(other), key=str):
+        a, b = mine.get(key), other.get(key)
+        if isinstance(a, dict) and isinstance(b, dict):
+            found = first_difference(a, b, f"{prefix}{key}.")
+            if found:
+                return found
+        elif a != b:
+            return f"{prefix}{key}", a, b
+    return None
 
 
 # Stage -> the sections it reads. Each stage's jobs see (and log, and are re-run by
@@ -277,6 +321,14 @@ def _check_value(key: str, value, typ, meta) -> Any:
     if (lo is not None and value < lo) or (hi is not None and value > hi):
         raise ConfigError(f"{key}: {value!r} is outside the allowed range {_range(meta)}")
     return value
+
+
+def _yaml_reason(exc) -> str:
+    """A YAML error in one line: what is wrong and where."""
+    mark = getattr(exc, "problem_mark", None)
+    problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+    where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+    return f"{problem}{where}"
 
 
 def _range(meta) -> str:

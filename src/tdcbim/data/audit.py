@@ -12,14 +12,22 @@ Checks on one log (`audit_log`), each problem one line:
                 `Infinity` and `1e999`; they are refused here) and is valid against its
                 channel's JSON Schema as stored in the file
     encodings   message encoding "json", schema encoding "jsonschema"; one definition per id
-A table (`audit_table`): tables.BUILDERS[name](logs) written by tables.to_csv is the saved
-CSV, byte for byte.
+Provenance (`audit_provenance`, data/provenance.py): the log carries a fingerprint
+(a log made before them is BAD: re-run it), its config attachment gives that fingerprint,
+its messages say the condition and run its metadata says, and (with a config) it was
+made with that config.
+A table (`audit_table`): the table rebuilt from the logs (tables.build) is the saved CSV,
+byte for byte, and its provenance record names those logs (sha256, condition, run) and
+their config.
+A report (`--out`) names the sha256 of every file it calls OK; `stale_report` says
+whether any of them has changed or gone since (the workflow then runs the audit again).
 """
 
 from __future__ import annotations
 
 import json
 import math
+import re
 import struct
 import zlib
 from collections import Counter, defaultdict
@@ -242,21 +250,86 @@ def _first_difference(saved: str, rebuilt: str) -> str:
     return f"saved has {len(a)} lines, the logs give {len(b)}" if len(a) != len(b) else "line endings or encoding"
 
 
-def audit_table(name: str, csv_path: str | Path, logs: list[str | Path]) -> list[str]:
-    """The table `name` rebuilt from `logs` against the saved CSV; problems (empty: OK)."""
-    from tdcbim.data.tables import BUILDERS, to_csv
+def audit_provenance(path: str | Path, cfg=None, config_name: str = "the config given") -> list[str]:
+    """The provenance checks on one log that passes `audit_log` (problems; empty: OK)."""
+    from tdcbim.data.provenance import log_meta, read_log
+
+    path = Path(path)
+    try:
+        read_log(path, log_meta(path)["kind"], cfg, config_name)
+    except LogError as exc:
+        return [_reason(exc, path)]
+    return []
+
+
+def _record_view(record: dict) -> tuple:
+    return (
+        record.get("table"),
+        record.get("kind"),
+        record.get("fingerprint"),
+        [(x.get("sha256"), x.get("condition"), x.get("run")) for x in record.get("logs", [])],
+    )
+
+
+def audit_table(name: str, csv_path: str | Path, logs: list[str | Path], cfg=None, config_name: str = "") -> list[str]:
+    """The table `name` rebuilt from `logs` against the saved CSV and its provenance
+    record; problems (empty: OK)."""
+    from tdcbim.data.provenance import sidecar
+    from tdcbim.data.tables import build, to_csv
 
     try:
         saved = Path(csv_path).read_bytes()
-        rebuilt = to_csv(BUILDERS[name](logs)).encode()
+        df, record = build([name], logs, cfg, config_name)[name]
+        rebuilt = to_csv(df).encode()
     except (LogError, OSError) as exc:
         return [f"cannot compare: {exc}"]
-    if saved == rebuilt:
-        return []
-    return [
-        f"{csv_path} differs from the table the logs give, first at "
-        f"{_first_difference(saved.decode(errors='replace'), rebuilt.decode())}"
-    ]
+    if saved != rebuilt:
+        return [
+            f"{csv_path} differs from the table the logs give, first at "
+            f"{_first_difference(saved.decode(errors='replace'), rebuilt.decode())}"
+        ]
+    side = sidecar(csv_path)
+    try:
+        said = json.loads(side.read_text())
+    except FileNotFoundError:
+        return [f"{csv_path}: no provenance record {side.name} beside it"]
+    except (OSError, ValueError) as exc:
+        return [f"{side}: not a provenance record ({type(exc).__name__})"]
+    if not isinstance(said, dict) or _record_view(said) != _record_view(json.loads(record)):
+        return [f"{side}: does not name the logs the table is built from, or their config"]
+    if said.get("csv_sha256") != json.loads(record)["csv_sha256"]:
+        return [f"{side}: its sha256 is not the table's"]
+    return []
+
+
+def stale_report(report: str | Path) -> str | None:
+    """Why an audit report no longer holds (a BAD line; a file it calls OK changed or
+    gone since), or None; None too if there is no report."""
+    from tdcbim.data.provenance import sha256_file
+
+    report = Path(report)
+    try:
+        lines = report.read_text().splitlines()
+    except FileNotFoundError:
+        return None
+    except (OSError, UnicodeDecodeError) as exc:
+        return f"unreadable ({exc})"
+    for line in lines:
+        if not line.startswith("OK  "):
+            return "it reports a problem"
+        found = DIGEST.search(line)
+        if found is None:
+            return "it names no sha256 (written by an earlier tdcbim)"
+        path, digest = Path(found["path"]), found["sha256"]
+        if not path.is_file():
+            return f"{path} is gone since it was written"
+        if sha256_file(path) != digest:
+            return f"{path} changed since it was written"
+    return None
+
+
+# the file and its sha256 in an OK line of a report
+DIGEST = re.compile(r"^OK  (?:table \w+ = )?(?P<path>.+?)  \(.*sha256 (?P<sha256>[0-9a-f]{64})\)$")
 
 
 def parse_table_arg(text: str) -> tuple[str, Path]:

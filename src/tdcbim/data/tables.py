@@ -12,10 +12,14 @@
     traces      one row per traced step: segment, run, t, x, y, heading, expert, floor,
                 view, td_expert, td_selector, reward, prob_1.., reinforcer_1..
 
-A log that cannot be read, or that lacks what a complete evolution log holds, is
-refused with its file name and the reason (LogError): no table is made from part of
-the data. CSVs are written atomically with exact float values (repr), so re-aggregating
-the same logs gives byte-identical tables.
+Every log is read through provenance.read_log: one the audit calls BAD, one without a
+fingerprint, of another kind of job, or (given a config) made with another config is
+refused with its file name and the reason (LogError), as is a log that lacks what a
+complete log of its kind holds, and logs of different configs in one table: no table is
+made from part of the data or from mixed data. CSVs are written atomically with exact
+float values (repr), so re-aggregating the same logs gives byte-identical tables; each
+with its provenance record beside it (provenance.table_record), all of one command's
+files or none.
 """
 
 from __future__ import annotations
@@ -25,18 +29,34 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from tdcbim.config import Config
 from tdcbim.constants import TASK_IDS
-from tdcbim.data.files import write_text
-from tdcbim.data.logs import LogError, read_messages
+from tdcbim.data.files import write_all
+from tdcbim.data.logs import LogError
+from tdcbim.data.provenance import TABLE_KIND, read_log, same_config, sidecar, table_record
 
 PERF = [f"perf_{k}" for k in TASK_IDS]
 EVOLUTION_COLUMNS = ["condition", "run", "generation", "individual", "fitness", *PERF, "parent", "seed", "best"]
 ELITE_COLUMNS = ["condition", "run", "rep", "seed", "fitness", *PERF]
 
 
-def _evolution_rows(path: Path):
+class _Read:
+    """Logs read for a table: [(path, meta, messages)], sorted by path, one config."""
+
+    def __init__(self, paths, kind: str, cfg: Config | None = None, config_name: str = "", topics=None):
+        self.logs = []
+        for path in sorted(Path(p) for p in paths):
+            meta, msgs = read_log(path, kind, cfg, config_name or "the config given", topics=topics)
+            self.logs.append((path, meta, msgs))
+        same_config([(p, m) for p, m, _ in self.logs])
+
+    def metas(self):
+        return [(p, m) for p, m, _ in self.logs]
+
+
+def _evolution_rows(path: Path, messages):
     gens, reeval = [], None
-    for m in read_messages(path):
+    for m in messages:
         if m.topic == "/evolution/generation":
             gens.append(m.payload)
         elif m.topic == "/evolution/reevaluation":
@@ -74,26 +94,30 @@ def _evolution_rows(path: Path):
     return rows, elites
 
 
-def evolution_tables(paths: list[str | Path]) -> tuple[pd.DataFrame, pd.DataFrame]:
+def evolution_tables(paths, cfg: Config | None = None, config_name: str = "") -> tuple[pd.DataFrame, pd.DataFrame]:
     """(evolution, elites) tables from evolution logs, sorted by condition and run."""
+    return _evolution_tables(_Read(paths, "evolve", cfg, config_name))
+
+
+def _evolution_tables(read: _Read) -> tuple[pd.DataFrame, pd.DataFrame]:
     rows, elites = [], []
-    for path in sorted(Path(p) for p in paths):
-        r, e = _evolution_rows(path)
-        rows += r
-        elites += e
-    evo = pd.DataFrame(rows, columns=EVOLUTION_COLUMNS).sort_values(
+    for path, _, messages in read.logs:
+        r, e = _evolution_rows(path, messages)
+        rows += [[*row, path] for row in r]
+        elites += [[*row, path] for row in e]
+    evo = pd.DataFrame(rows, columns=[*EVOLUTION_COLUMNS, _LOG]).sort_values(
         ["condition", "run", "generation", "individual"], kind="stable", ignore_index=True
     )
-    eli = pd.DataFrame(elites, columns=ELITE_COLUMNS).sort_values(
+    eli = pd.DataFrame(elites, columns=[*ELITE_COLUMNS, _LOG]).sort_values(
         ["condition", "run", "rep"], kind="stable", ignore_index=True
     )
-    return _unique(evo, EVOLUTION_COLUMNS[:4]), eli
+    return _unique(evo, EVOLUTION_COLUMNS[:4]), _unique(eli, ELITE_COLUMNS[:3])
 
 
-def _payloads(paths, topic: str, what: str):
+def _payloads(read: _Read, topic: str, what: str):
     """(path, payload) of every `topic` message of the logs; refuses a log without any."""
-    for path in sorted(Path(p) for p in paths):
-        msgs = [m.payload for m in read_messages(path, [topic])]
+    for path, _, messages in read.logs:
+        msgs = [m.payload for m in messages if m.topic == topic]
         if not msgs:
             raise LogError(f"{path}: holds no {topic} messages (not a {what} log?)")
         yield from ((path, p) for p in msgs)
@@ -103,33 +127,48 @@ LEARNING_COLUMNS = ["condition", "run", "test", "task", "window", "step_end", "r
 CHILDHOOD_COLUMNS = ["condition", "run", "test", "window", "colour", "expert", "picks"]
 
 
-def learning_table(paths) -> pd.DataFrame:
+def learning_table(paths, cfg: Config | None = None, config_name: str = "") -> pd.DataFrame:
+    return _learning_table(_Read(paths, "learn", cfg, config_name))
+
+
+def _learning_table(read: _Read) -> pd.DataFrame:
     rows = []
-    for _, p in _payloads(paths, "/learning/curve", "learning-test"):
+    for path, p in _payloads(read, "/learning/curve", "learning-test"):
         for w, (r, n, perf) in enumerate(zip(p["rewards"], p["trials"], p["performance"])):
-            rows.append(
-                [p["condition"], p["run"], p["test"], p["task"], w, min((w + 1) * p["window"], p["steps"]), r, n, perf]
-            )
-    df = pd.DataFrame(rows, columns=LEARNING_COLUMNS)
+            step_end = min((w + 1) * p["window"], p["steps"])
+            rows.append([p["condition"], p["run"], p["test"], p["task"], w, step_end, r, n, perf, path])
+    df = pd.DataFrame(rows, columns=[*LEARNING_COLUMNS, _LOG])
     return _unique(df.sort_values(LEARNING_COLUMNS[:5], kind="stable", ignore_index=True), LEARNING_COLUMNS[:5])
 
 
-def childhood_table(paths) -> pd.DataFrame:
+def childhood_table(paths, cfg: Config | None = None, config_name: str = "") -> pd.DataFrame:
     """Childhood records of the reinforcers' learning tests (other learners have none)."""
+    return _childhood_table(_Read(paths, "learn", cfg, config_name))
+
+
+def _childhood_table(read: _Read) -> pd.DataFrame:
     rows = []
-    for path in sorted(Path(p) for p in paths):
-        for m in read_messages(path, ["/learning/childhood"]):
+    for path, _, messages in read.logs:
+        for m in messages:
+            if m.topic != "/learning/childhood":
+                continue
             p = m.payload
             for w, by_colour in enumerate(p["picks"]):
                 for colour, by_expert in enumerate(by_colour):
-                    rows += [[p["condition"], p["run"], p["test"], w, colour, e, n] for e, n in enumerate(by_expert)]
-    df = pd.DataFrame(rows, columns=CHILDHOOD_COLUMNS)
+                    rows += [
+                        [p["condition"], p["run"], p["test"], w, colour, e, n, path] for e, n in enumerate(by_expert)
+                    ]
+    df = pd.DataFrame(rows, columns=[*CHILDHOOD_COLUMNS, _LOG])
     return _unique(df.sort_values(CHILDHOOD_COLUMNS[:6], kind="stable", ignore_index=True), CHILDHOOD_COLUMNS[:6])
 
 
-def traces_table(paths) -> pd.DataFrame:
+def traces_table(paths, cfg: Config | None = None, config_name: str = "") -> pd.DataFrame:
+    return _traces_table(_Read(paths, "trace", cfg, config_name))
+
+
+def _traces_table(read: _Read) -> pd.DataFrame:
     frames = []
-    for _, p in _payloads(paths, "/trace/steps", "trace"):
+    for path, p in _payloads(read, "/trace/steps", "trace"):
         cols = {k: v for k, v in p.items() if k not in ("prob", "reinforcer", "condition", "segment", "run")}
         df = pd.DataFrame(cols)
         for key in ("prob", "reinforcer"):
@@ -139,6 +178,7 @@ def traces_table(paths) -> pd.DataFrame:
         df.insert(0, "run", p["run"])
         df.insert(0, "segment", p["segment"])
         df.insert(0, "condition", p["condition"])
+        df[_LOG] = path
         frames.append(df)
     out = pd.concat(frames, ignore_index=True)
     for key in ("td_expert", "td_selector", "reward"):
@@ -147,21 +187,62 @@ def traces_table(paths) -> pd.DataFrame:
     return _unique(out.sort_values(key, kind="stable", ignore_index=True), key)
 
 
+_LOG = "_log"  # the log a row comes from, while a table is built
+
+
 def _unique(df: pd.DataFrame, key: list[str]) -> pd.DataFrame:
-    dup = df.duplicated(key)
+    """The table without its _log column, once no two rows share `key`; else LogError
+    naming the logs."""
+    dup = df.duplicated(key, keep=False)
     if dup.any():
-        raise LogError(f"two logs hold the same rows ({dict(df.loc[dup.idxmax(), key])}); each must come from one log")
-    return df
+        rows = df[dup]
+        first = rows.iloc[0]
+        same = rows[(rows[key] == first[key]).all(axis=1)]
+        logs = sorted({str(p) for p in same[_LOG]})
+        where = f"{logs[0]} and {logs[1]}" if len(logs) > 1 else f"{logs[0]} (twice)"
+        ident = ", ".join(f"{k} {first[k]}" for k in key)
+        raise LogError(f"{where}: hold the same rows ({ident}); each row must come from one log")
+    return df.drop(columns=_LOG)
 
 
-# name -> function(logs) -> the table, for `tdcbim audit` to rebuild a saved table
+# name -> function(logs, cfg=None, config_name="") -> the table, for `tdcbim audit` to
+# rebuild a saved table
 BUILDERS = {
-    "evolution": lambda logs: evolution_tables(logs)[0],
-    "elites": lambda logs: evolution_tables(logs)[1],
+    "evolution": lambda logs, cfg=None, config_name="": evolution_tables(logs, cfg, config_name)[0],
+    "elites": lambda logs, cfg=None, config_name="": evolution_tables(logs, cfg, config_name)[1],
     "learning": learning_table,
     "childhood": childhood_table,
     "traces": traces_table,
 }
+_FROM_READ = {
+    "evolution": lambda read: _evolution_tables(read)[0],
+    "elites": lambda read: _evolution_tables(read)[1],
+    "learning": _learning_table,
+    "childhood": _childhood_table,
+    "traces": _traces_table,
+}
+COLUMNS = {
+    "evolution": EVOLUTION_COLUMNS,
+    "elites": ELITE_COLUMNS,
+    "learning": LEARNING_COLUMNS,
+    "childhood": CHILDHOOD_COLUMNS,
+    "traces": ["condition", "segment", "run", "t", "x", "y", "heading", "expert", "floor", "view"],
+}
+NULLABLE = {"traces": ("td_expert", "td_selector", "reward")}  # empty where undefined
+
+
+def build(names, paths, cfg: Config | None = None, config_name: str = "") -> dict[str, tuple[pd.DataFrame, str]]:
+    """name -> (table, its provenance record) for each of `names`, from `paths`; the logs
+    are read once per kind of log."""
+    reads: dict[str, _Read] = {}
+    out = {}
+    for name in names:
+        kind = TABLE_KIND[name]
+        if kind not in reads:
+            reads[kind] = _Read(paths, kind, cfg, config_name)
+        df = _FROM_READ[name](reads[kind])
+        out[name] = (df, table_record(name, to_csv(df), reads[kind].metas()))
+    return out
 
 
 def to_csv(df: pd.DataFrame) -> str:
@@ -169,8 +250,14 @@ def to_csv(df: pd.DataFrame) -> str:
     return df.to_csv(index=False, float_format=None, lineterminator="\n")
 
 
-def write_csv(df: pd.DataFrame, path: str | Path) -> None:
-    write_text(path, to_csv(df))
+def write_tables(tables: dict[str, tuple[pd.DataFrame, str, str | Path]]) -> None:
+    """Write each table (name -> (table, record, csv path)) and its provenance record:
+    all of them, or (a write fails) none."""
+    files = {}
+    for df, record, path in tables.values():
+        files[Path(path)] = to_csv(df).encode()
+        files[sidecar(path)] = record.encode()
+    write_all(files)
 
 
 def read_csv(path: str | Path) -> pd.DataFrame:

@@ -11,8 +11,15 @@ and the next population; started again with the same arguments after an interrup
 at any moment, it goes on from the last checkpoint and writes exactly the log an
 uninterrupted run writes (every random number comes from a seed named by what it is
 for, see evolution.py). The log appears under its final name only when complete; the
-checkpoint is then removed. A checkpoint made with another config, condition or run is
-ignored (and said so on stderr), never trusted.
+checkpoint is then removed. A checkpoint made with another config, condition or run, or
+whose checksum does not hold (edited or damaged), is ignored (and said so on stderr),
+never trusted.
+
+Every log's `run` metadata holds its job (kind, condition, run) and the fingerprint of
+the config sections its stage reads (data/provenance.py). `learn` and `trace` read an
+evolution log only if it passes the audit and is of the job asked for (an evolution log
+of that condition and run, made with this config); else LogError naming the file and
+the key that differs.
 """
 
 from __future__ import annotations
@@ -30,7 +37,8 @@ import yaml
 from tdcbim.config import Config
 from tdcbim.constants import N_TASKS
 from tdcbim.data.files import write_text
-from tdcbim.data.logs import SECOND, Message, pose_in_frame, provenance, read_metadata, scene_update, write_log
+from tdcbim.data.logs import SECOND, LogError, Message, pose_in_frame, provenance, scene_update, write_log
+from tdcbim.data.provenance import read_log
 from tdcbim.experiments import evolution as ga
 
 
@@ -132,7 +140,7 @@ def evolve(cfg: Config, condition: str, run: int, out: str | Path, progress: Tex
             state["population"], state["parent"] = children.tolist(), parent.tolist()
         state["fitness"] = fitness.tolist()
         state["generation"] = g + 1
-        write_text(ckpt, json.dumps(state))
+        _save_checkpoint(ckpt, state)
         bar.step(g + 1, f"best {fitness.max():.3f}  mean {fitness.mean():.3f}", steps_per_generation)
 
     population = np.array(state["population"], dtype=np.float64)
@@ -165,13 +173,28 @@ def evolve(cfg: Config, condition: str, run: int, out: str | Path, progress: Tex
     return out
 
 
+def _checksum(state: dict) -> str:
+    body = {k: v for k, v in state.items() if k != "checksum"}
+    return hashlib.sha256(json.dumps(body, sort_keys=True, allow_nan=False).encode()).hexdigest()
+
+
+def _save_checkpoint(ckpt: Path, state: dict) -> None:
+    state["checksum"] = _checksum(state)
+    write_text(ckpt, json.dumps(state, allow_nan=False))
+
+
 def _load_checkpoint(ckpt: Path, fingerprint: str, bar: Progress) -> dict | None:
     if not ckpt.is_file():
         return None
     try:
         state = json.loads(ckpt.read_text())
+        if not isinstance(state, dict):
+            raise ValueError("not a JSON object")
     except (OSError, ValueError) as exc:
         bar.say(f"ignoring unreadable checkpoint {ckpt} ({exc}); starting over")
+        return None
+    if state.get("checksum") != _checksum(state):
+        bar.say(f"ignoring checkpoint {ckpt}: its checksum does not hold (edited or damaged); starting over")
         return None
     if state.get("fingerprint") != fingerprint:
         bar.say(f"ignoring checkpoint {ckpt}: it was made with another config or job; starting over")
@@ -182,17 +205,26 @@ def _load_checkpoint(ckpt: Path, fingerprint: str, bar: Progress) -> dict | None
 def _write(out: Path, messages: list[dict], cfg: Config, **meta: str) -> None:
     """The log, with the config sections its job reads as the `config.yaml` attachment."""
     msgs = [Message(m["topic"], m["log_time"], m["payload"]) for m in messages]
-    run_meta = {"run": provenance(cfg.experiment.seed) | meta}
+    run_meta = {"run": provenance(cfg.experiment.seed) | meta | {"fingerprint": cfg.fingerprint(meta["kind"])}}
     config_yaml = yaml.safe_dump(cfg.stage_dict(meta["kind"]), sort_keys=True).encode()
     write_log(out, msgs, run_meta, {"config.yaml": ("application/yaml", config_yaml)})
 
 
-def elite(log: str | Path) -> tuple[np.ndarray, float]:
-    """The final elite's genome of an evolution log and its mean re-evaluated fitness."""
-    from tdcbim.data.logs import LogError, read_messages
-
-    for m in read_messages(log, ["/evolution/reevaluation"]):
-        return np.array(m.payload["genome"], dtype=np.float64), float(np.mean(m.payload["fitness"]))
+def elite(
+    log: str | Path,
+    cfg: Config | None = None,
+    condition: str | None = None,
+    run: int | None = None,
+    config_name: str = "the config given",
+) -> tuple[np.ndarray, float, dict[str, str]]:
+    """The final elite's genome of an evolution log, its mean re-evaluated fitness and the
+    log's metadata; the log read by provenance.read_log (of `condition` and `run`, made
+    with `cfg`, where given)."""
+    meta, messages = read_log(
+        log, "evolve", cfg, config_name, condition=condition, run=run, topics=["/evolution/reevaluation"]
+    )
+    for m in messages:
+        return np.array(m.payload["genome"], dtype=np.float64), float(np.mean(m.payload["fitness"])), meta
     raise LogError(f"{log}: incomplete evolution log (no /evolution/reevaluation message)")
 
 
@@ -203,6 +235,7 @@ def learn(
     out: str | Path,
     evolution_log: str | Path | None = None,
     progress: TextIO | None = sys.stderr,
+    config_name: str = "the config given",
 ) -> Path:
     """Learning tests of one run (learning.py): the elite of `evolution_log`, or the flat
     learner. Checkpointed after every test, resumable like `evolve`."""
@@ -216,7 +249,8 @@ def learn(
             + ("needs --evolution (the run's evolution log)" if evolution_log is None else "takes no evolution log")
         )
     out = Path(out)
-    genome = learning.learner_genome(cfg, condition, elite(evolution_log)[0] if evolution_log else None)
+    evolved = elite(evolution_log, cfg, condition, run, config_name)[0] if evolution_log else None
+    genome = learning.learner_genome(cfg, condition, evolved)
     lt = cfg.learning_test
     ckpt = checkpoint_path(out)
     fingerprint = _fingerprint(
@@ -269,7 +303,7 @@ def learn(
             )
         state["messages"].sort(key=lambda m: m["log_time"])
         state["done"] = test + 1
-        write_text(ckpt, json.dumps(state))
+        _save_checkpoint(ckpt, state)
         last = np.mean([c.performance[-1] for c in curves])
         bar.step(test + 1, f"last-window performance {last:.3f}", steps)
     _write(out, state["messages"], cfg, kind="learn", condition=condition, run=str(run))
@@ -290,6 +324,7 @@ def trace(
     out: str | Path,
     progress: TextIO | None = sys.stderr,
     learner: str = "reinforcers",
+    config_name: str = "the config given",
 ) -> Path:
     """Behaviour traces (traces.py) of the best final elite among reinforcers runs, or,
     for learner `handmade`, of the hand-made reinforcers (run 0, no evolution log)."""
@@ -309,13 +344,13 @@ def trace(
     else:
         if not logs:
             raise ValueError("trace needs at least one reinforcers evolution log")
-        elites = [elite(p) for p in logs]
-        best = int(np.argmax([f for _, f in elites]))
-        genome, run, source = (
-            elites[best][0],
-            int(read_metadata(logs[best])["run"]["run"]),
-            {"evolution_log": logs[best].name},
-        )
+        elites = [elite(p, cfg, "reinforcers", config_name=config_name) for p in logs]
+        runs = [int(meta["run"]) for _, _, meta in elites]
+        for i, r in enumerate(runs):
+            if r in runs[:i]:
+                raise LogError(f"{logs[i]}: is reinforcers run {r}, as is {logs[runs.index(r)]}")
+        best = int(np.argmax([f for _, f, _ in elites]))
+        genome, run, source = elites[best][0], runs[best], {"evolution_log": logs[best].name}
         bar.say(f"tracing the elite of {logs[best]} (re-evaluated fitness {elites[best][1]:.3f})")
     segments = traces.trace_life(cfg, genome, run)
     C, S = cfg.life.childhood_steps, cfg.learning_test.steps

@@ -1,0 +1,245 @@
+"""Provenance, checked at every read: which config and job a log comes from, and which
+logs a table comes from.
+
+A log's `run` metadata holds its job (`kind`: evolve, learn or trace; `condition`;
+`run`) and `fingerprint`, the sha256 of the canonical JSON of the config sections its
+stage reads (Config.fingerprint; experiment.runs left out, as it changes no run's
+numbers). `read_log` is how every command reads a log: the log must pass the whole audit
+(audit.audit_log: CRCs, index, statistics, schemas, no NaN), carry a fingerprint, be of
+the job asked for (kind, condition, run), agree with the config given (a mismatch names
+the first key that differs, from the config the log holds as its attachment), and its
+messages must say the condition and run its metadata says.
+
+A table is written with a provenance record beside it, `<table>.csv.provenance.json`:
+the table's name, the sha256 of the CSV, the logs' kind, fingerprint and config, and
+each log (path, sha256, condition, run). `read_table` refuses a table without one, or
+whose bytes or config do not match it.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tdcbim.config import Config, ConfigError, first_difference
+from tdcbim.data.logs import LogError, Message, read_messages
+
+KINDS = {"evolve": "an evolution", "learn": "a learning-test", "trace": "a trace"}
+# each table: the kind of log it is built from, and its columns that must be numbers
+TABLE_KIND = {"evolution": "evolve", "elites": "evolve", "learning": "learn", "childhood": "learn", "traces": "trace"}
+
+
+def sha256_file(path: str | Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+@functools.lru_cache(maxsize=256)
+def _audited(path: str, stamp: tuple) -> tuple[str, ...]:
+    from tdcbim.data.audit import audit_log
+
+    return tuple(audit_log(path))
+
+
+def audit_problems(path: str | Path) -> tuple[str, ...]:
+    """audit.audit_log's problems of a log, once per version of the file in a process."""
+    path = Path(path)
+    if not path.is_file():
+        raise LogError(f"{path}: no such log file")
+    st = path.stat()
+    return _audited(str(path), (st.st_ino, st.st_size, st.st_mtime_ns))
+
+
+def log_meta(path: str | Path) -> dict[str, str]:
+    """The `run` metadata of a log that passes the audit and carries a fingerprint."""
+    from tdcbim.data.logs import read_metadata
+
+    problems = audit_problems(path)
+    if problems:
+        raise LogError(f"{path}: {problems[0]}" + (f" (and {len(problems) - 1} more problems)" if problems[1:] else ""))
+    meta = read_metadata(path).get("run")
+    if meta is None or "fingerprint" not in meta or meta.get("kind") not in KINDS:
+        raise LogError(f"{path}: made before provenance fingerprints (no fingerprint in its metadata); re-run it")
+    return meta
+
+
+def log_config(path: str | Path) -> dict[str, Any]:
+    """The config sections a log holds as its `config.yaml` attachment."""
+    import yaml
+    from mcap.reader import make_reader
+
+    with open(path, "rb") as fh:
+        for att in make_reader(fh).iter_attachments():
+            if att.name == "config.yaml":
+                data = yaml.safe_load(att.data)
+                if isinstance(data, dict):
+                    return data
+    raise LogError(f"{path}: holds no config.yaml attachment")
+
+
+def _config_mismatch(path, theirs: dict, mine: dict, mine_name: str) -> str:
+    found = first_difference(theirs, mine)
+    key, a, b = found if found else ("the fingerprint", "another", "this one")
+    return f"{path}: made with another config than {mine_name} ({key}: {a!r} in the log, {b!r} in {mine_name})"
+
+
+def check_fingerprint(path, meta: dict[str, str], cfg: Config, config_name: str) -> None:
+    """A log's fingerprint must be the one `cfg` gives its stage; else LogError naming the key."""
+    kind = meta["kind"]
+    if meta["fingerprint"] != cfg.fingerprint(kind):
+        raise LogError(_config_mismatch(path, log_config(path), cfg.stage_dict(kind), config_name))
+    try:  # the attachment must be what the fingerprint says
+        held = Config.from_dict(log_config(path))
+    except ConfigError as exc:
+        raise LogError(f"{path}: its config.yaml attachment is not a valid config ({exc})") from None
+    if held.fingerprint(kind) != meta["fingerprint"]:
+        raise LogError(f"{path}: its config.yaml attachment does not give the fingerprint in its metadata")
+
+
+def read_log(
+    path: str | Path,
+    kind: str,
+    cfg: Config | None = None,
+    config_name: str = "the config given",
+    condition: str | tuple[str, ...] | None = None,
+    run: int | None = None,
+    topics: list[str] | None = None,
+) -> tuple[dict[str, str], list[Message]]:
+    """(run metadata, messages) of a log checked as the module docstring says; LogError
+    naming the file and what does not match."""
+    path = Path(path)
+    meta = log_meta(path)
+    if meta["kind"] != kind:
+        got = KINDS[meta["kind"]]
+        raise LogError(f"{path}: is {got} log ({meta['condition']} run {meta['run']}), not {KINDS[kind]} log")
+    allowed = (condition,) if isinstance(condition, str) else condition
+    if allowed is not None and meta["condition"] not in allowed:
+        raise LogError(
+            f"{path}: is a log of {meta['condition']} run {meta['run']}, not of {' or '.join(allowed)}"
+            + (f" run {run}" if run is not None else "")
+        )
+    if run is not None and meta["run"] != str(run):
+        raise LogError(f"{path}: is a log of {meta['condition']} run {meta['run']}, not of run {run}")
+    if cfg is not None:
+        check_fingerprint(path, meta, cfg, config_name)
+        if int(meta["run"]) >= cfg.experiment.runs:
+            raise LogError(f"{path}: is run {meta['run']}, but {config_name} has experiment.runs {cfg.experiment.runs}")
+    messages = list(read_messages(path, topics))
+    for m in messages:
+        for key in ("condition", "run"):
+            if key in m.payload and str(m.payload[key]) != meta[key]:
+                raise LogError(f"{path}: a {m.topic} message says {key} {m.payload[key]!r}, its metadata {meta[key]!r}")
+    return meta, messages
+
+
+def same_config(metas: list[tuple[Path, dict[str, str]]]) -> None:
+    """Logs read together (into one table) must share one fingerprint; else LogError naming
+    the first log that differs from the first and the key."""
+    if not metas:
+        return
+    first, fp = metas[0][0], metas[0][1]["fingerprint"]
+    for path, meta in metas[1:]:
+        if meta["fingerprint"] != fp:
+            found = first_difference(log_config(path), log_config(first))
+            key, a, b = found if found else ("the fingerprint", meta["fingerprint"][:12], fp[:12])
+            raise LogError(f"{path}: made with another config than {first} ({key}: {a!r} here, {b!r} there)")
+
+
+# ---- tables
+
+
+def sidecar(csv: str | Path) -> Path:
+    csv = Path(csv)
+    return csv.with_name(csv.name + ".provenance.json")
+
+
+def table_record(name: str, csv_text: str, logs: list[tuple[Path, dict[str, str]]]) -> str:
+    """The provenance record of table `name` (its CSV text) built from `logs` ((path, meta))."""
+    record = {
+        "table": name,
+        "csv_sha256": hashlib.sha256(csv_text.encode()).hexdigest(),
+        "kind": TABLE_KIND[name],
+        "fingerprint": logs[0][1]["fingerprint"] if logs else None,
+        "config": log_config(logs[0][0]) if logs else None,
+        "logs": [
+            {"log": str(p), "sha256": sha256_file(p), "condition": m["condition"], "run": m["run"]} for p, m in logs
+        ],
+    }
+    return json.dumps(record, sort_keys=True, indent=1) + "\n"
+
+
+def read_record(csv: str | Path, name: str) -> dict[str, Any]:
+    """A table's provenance record, checked against the table's bytes; LogError naming the file."""
+    csv, side = Path(csv), sidecar(csv)
+    if not csv.is_file():
+        raise LogError(f"{csv}: no such table")
+    if not side.is_file():
+        raise LogError(f"{csv}: no provenance record {side.name} beside it; build the table with tdcbim aggregate")
+    try:
+        record = json.loads(side.read_text())
+        table = record["table"]
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise LogError(f"{side}: not a provenance record ({type(exc).__name__}: {exc})") from None
+    if table != name:
+        raise LogError(f"{csv}: is the {table} table, not the {name} table ({side.name})")
+    if record.get("csv_sha256") != sha256_file(csv):
+        raise LogError(f"{csv}: changed since tdcbim aggregate built it (its sha256 is not the one in {side.name})")
+    return record
+
+
+def check_record(csv, record: dict[str, Any], cfg: Config, config_name: str) -> None:
+    kind = record["kind"]
+    if record.get("fingerprint") != cfg.fingerprint(kind):
+        found = first_difference(record.get("config") or {}, cfg.stage_dict(kind))
+        key, a, b = found if found else ("the fingerprint", "another", "this one")
+        raise LogError(
+            f"{csv}: built from logs of another config than {config_name} ({key}: {a!r} in its logs, "
+            f"{b!r} in {config_name})"
+        )
+
+
+def read_table(csv: str | Path, name: str, cfg: Config | None = None, config_name: str = "the config given"):
+    """(table, provenance record): the CSV as a DataFrame once its record holds (and, with
+    `cfg`, its logs' config is `cfg`), its columns are the table's and its numbers finite."""
+    import pandas as pd
+
+    from tdcbim.data.tables import COLUMNS, NULLABLE
+
+    record = read_record(csv, name)
+    if cfg is not None:
+        check_record(csv, record, cfg, config_name)
+    try:
+        df = pd.read_csv(csv)
+    except (ValueError, UnicodeDecodeError) as exc:
+        raise LogError(f"{csv}: not a readable CSV ({type(exc).__name__}: {str(exc).splitlines()[0]})") from None
+    want = COLUMNS[name]
+    cols = list(df.columns)
+    if cols[: len(want)] != want:
+        raise LogError(f"{csv}: columns {cols[:12]} are not those of the {name} table ({', '.join(want)})")
+    if df.empty:
+        raise LogError(f"{csv}: the {name} table holds no rows")
+    for col in cols:
+        if col in ("condition", "segment") or col in NULLABLE.get(name, ()):
+            continue
+        values = pd.to_numeric(df[col], errors="coerce").astype(float)
+        bad = ~np.isfinite(values.to_numpy())
+        if bad.any():
+            row = int(bad.nonzero()[0][0])
+            raise LogError(f"{csv}: column {col} row {row + 1} is {df[col].iloc[row]!r}, not a finite number")
+    return df, record
+
+
+def same_logs(pairs: list[tuple[str, str | Path, dict[str, Any]]]) -> None:
+    """Tables read together (evolution and elites; learning and childhood) must come
+    from the same logs: (option, csv, record) each; LogError naming both."""
+    for (opt_a, a, rec_a), (opt_b, b, rec_b) in zip(pairs, pairs[1:]):
+        if [(x["log"], x["sha256"]) for x in rec_a["logs"]] != [(x["log"], x["sha256"]) for x in rec_b["logs"]]:
+            raise LogError(f"{opt_b} {b}: built from other logs than {opt_a} {a}")
