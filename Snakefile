@@ -8,13 +8,18 @@
 # The config is validated as loaded against workflow/schemas/config.schema.yaml, and
 # then by tdcbim itself (cross-key checks), before any job starts. Every rule calls the
 # `tdcbim` command, so every job also runs by hand.
+#
+# The default config is found beside this Snakefile (workflow.basedir), wherever it is
+# run from; the outputs go to the working directory (or --directory).
+
+import os
 
 from snakemake.utils import min_version
 
 min_version("9.0")
 
 
-configfile: "config/config.yaml"
+configfile: os.path.join(workflow.basedir, "config/config.yaml")
 
 
 # the user's config against the schema, then tdcbim's typed config (one line naming the

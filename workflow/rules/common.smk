@@ -11,6 +11,7 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 from tdcbim.config import STAGES, Config, ConfigError, number_from_text, schema
+from tdcbim.data.audit import stale_report
 from tdcbim.experiments.evolution import EVOLVED, run_steps
 from tdcbim.experiments.jobs import TRACED
 from tdcbim.experiments.sweep import points as sweep_points
@@ -67,6 +68,16 @@ CFG = checked_config(config)
 # from here on the config is typed and complete (--config gives nested values as text)
 config.update(CFG.to_dict())
 
+# results/audit.txt names the sha256 of every file it calls OK. If one has changed or
+# gone since, the report no longer holds: it is removed, so that the audit (and what
+# depends on it) runs again, and a missing log or table is made again on the way
+# (Snakemake alone would not re-make a missing intermediate file).
+AUDIT = "results/audit.txt"
+_stale = stale_report(AUDIT)
+if _stale:
+    os.remove(AUDIT)
+    print(f"{AUDIT}: {_stale}; removed, the audit runs again", file=sys.stderr)
+
 
 # Jobs run `tdcbim` from the environment that runs Snakemake (the bin folder of its
 # Python goes first on PATH, whatever PATH held); with --use-conda the activated
@@ -88,6 +99,11 @@ try:  # the sweep's points (target `sweep`), checked like any config before any 
     SWEEP = sweep_points(os.path.join(workflow.basedir, "config/sweep.yaml"))
 except ConfigError as exc:
     raise WorkflowError(f"config/sweep.yaml: {exc}")
+
+
+def provenance_records(*tables):
+    """The provenance records that `tdcbim aggregate` writes beside its tables."""
+    return [f"results/tables/{name}.csv.provenance.json" for name in tables]
 
 
 def learn_inputs(wildcards):

@@ -1,6 +1,7 @@
 # ---- Figure 3a: best fitness per generation, mean +/- sd over runs
 rule fig3a:
     input:
+        audit=rules.audit.output.report,
         config=expand(rules.settings.output.config, stage="report"),
         evolution=rules.aggregate_evolution.output.evolution,
     output:
@@ -24,6 +25,7 @@ rule fig3a:
 # ---- Figure 3b: adult learning curves of the hierarchy and the flat learners
 rule fig3b:
     input:
+        audit=rules.audit.output.report,
         config=expand(rules.settings.output.config, stage="report"),
         learning=rules.aggregate_learning.output.learning,
     output:
@@ -48,6 +50,7 @@ rule fig3b:
 # evolved reinforcers' (fig4) and the hand-made ones' (fig4_handmade)
 rule fig4:
     input:
+        audit=rules.audit.output.report,
         config=expand(rules.settings.output.config, stage="report"),
         traces=rules.aggregate_traces.output.traces,
     output:

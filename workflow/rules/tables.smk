@@ -1,10 +1,13 @@
-# ---- the evolution logs (only them) into pandas tables
+# ---- the evolution logs (only them) into pandas tables, each with its provenance record
+#      (<table>.csv.provenance.json); a log of another config is refused by name
 rule aggregate_evolution:
     input:
+        config=expand(rules.settings.output.config, stage="evolve"),
         logs=expand(rules.evolve.output.log, condition=CONDITIONS, run=RUNS),
     output:
         evolution="results/tables/evolution.csv",
         elites="results/tables/elites.csv",
+        provenance=provenance_records("evolution", "elites"),
     log:
         "results/logs/aggregate_evolution.log",
     benchmark:
@@ -14,17 +17,19 @@ rule aggregate_evolution:
     resources:
         mem_mb=1000,
     shell:
-        "tdcbim aggregate {input.logs} --out evolution={output.evolution}"
+        "tdcbim aggregate {input.logs} --config {input.config} --out evolution={output.evolution}"
         " --out elites={output.elites} 2> {log}"
 
 
 # ---- the learning-test logs into the learning curves and the childhood records
 rule aggregate_learning:
     input:
+        config=expand(rules.settings.output.config, stage="learn"),
         logs=expand(rules.learn.output.log, learner=LEARNERS, run=RUNS),
     output:
         learning="results/tables/learning.csv",
         childhood="results/tables/childhood.csv",
+        provenance=provenance_records("learning", "childhood"),
     log:
         "results/logs/aggregate_learning.log",
     benchmark:
@@ -34,16 +39,18 @@ rule aggregate_learning:
     resources:
         mem_mb=2000,
     shell:
-        "tdcbim aggregate {input.logs} --out learning={output.learning}"
+        "tdcbim aggregate {input.logs} --config {input.config} --out learning={output.learning}"
         " --out childhood={output.childhood} 2> {log}"
 
 
 # ---- the trace log into one row per traced step
 rule aggregate_traces:
     input:
+        config=expand(rules.settings.output.config, stage="trace"),
         logs=expand(rules.trace.output.log, traced=TRACED),
     output:
         traces="results/tables/traces.csv",
+        provenance=provenance_records("traces"),
     log:
         "results/logs/aggregate_traces.log",
     benchmark:
@@ -51,12 +58,50 @@ rule aggregate_traces:
     conda:
         ENV
     shell:
-        "tdcbim aggregate {input.logs} --out traces={output.traces} 2> {log}"
+        "tdcbim aggregate {input.logs} --config {input.config} --out traces={output.traces} 2> {log}"
 
 
-# ---- the claims table, from the tables
+# ---- every log audited (and made with this config), and every table checked against a
+#      rebuild from its logs and its provenance record. Nothing downstream (summary,
+#      figures) is built unless it passes; and results/audit.txt names each file's sha256:
+#      the Snakefile removes it when one has changed or gone since, so the audit runs again.
+rule audit:
+    input:
+        config=expand(rules.settings.output.config, stage="report"),
+        evolution=rules.aggregate_evolution.input.logs,
+        learning=rules.aggregate_learning.input.logs,
+        trace=rules.aggregate_traces.input.logs,
+        evolution_table=rules.aggregate_evolution.output.evolution,
+        elites=rules.aggregate_evolution.output.elites,
+        learning_table=rules.aggregate_learning.output.learning,
+        childhood=rules.aggregate_learning.output.childhood,
+        traces=rules.aggregate_traces.output.traces,
+        provenance=[
+            rules.aggregate_evolution.output.provenance,
+            rules.aggregate_learning.output.provenance,
+            rules.aggregate_traces.output.provenance,
+        ],
+    output:
+        report="results/audit.txt",
+    log:
+        "results/logs/audit.log",
+    benchmark:
+        "results/benchmarks/audit.tsv"
+    conda:
+        ENV
+    shell:
+        "tdcbim audit {input.evolution} --table evolution={input.evolution_table}"
+        " --table elites={input.elites}"
+        " --logs {input.learning} --table learning={input.learning_table}"
+        " --table childhood={input.childhood}"
+        " --logs {input.trace} --table traces={input.traces}"
+        " --config {input.config} --out {output.report} 2> {log}"
+
+
+# ---- the claims table, from the tables, once the audit has passed them
 rule summary:
     input:
+        audit=rules.audit.output.report,
         config=expand(rules.settings.output.config, stage="report"),
         evolution=rules.aggregate_evolution.output.evolution,
         elites=rules.aggregate_evolution.output.elites,
@@ -80,31 +125,3 @@ rule summary:
         " --elites {input.elites} --learning {input.learning} --childhood {input.childhood}"
         " --traces {input.traces} --md {output.md} --csv {output.csv}"
         " --metrics {output.metrics} 2> {log}"
-
-
-# ---- every log audited, and every table checked against a rebuild from its logs
-rule audit:
-    input:
-        evolution=rules.aggregate_evolution.input.logs,
-        learning=rules.aggregate_learning.input.logs,
-        trace=rules.aggregate_traces.input.logs,
-        evolution_table=rules.aggregate_evolution.output.evolution,
-        elites=rules.aggregate_evolution.output.elites,
-        learning_table=rules.aggregate_learning.output.learning,
-        childhood=rules.aggregate_learning.output.childhood,
-        traces=rules.aggregate_traces.output.traces,
-    output:
-        report="results/audit.txt",
-    log:
-        "results/logs/audit.log",
-    benchmark:
-        "results/benchmarks/audit.tsv"
-    conda:
-        ENV
-    shell:
-        "tdcbim audit {input.evolution} --table evolution={input.evolution_table}"
-        " --table elites={input.elites}"
-        " --logs {input.learning} --table learning={input.learning_table}"
-        " --table childhood={input.childhood}"
-        " --logs {input.trace} --table traces={input.traces}"
-        " --out {output.report} 2> {log}"
