@@ -10,7 +10,7 @@ from helpers import TINY, tdcbim
 from tdcbim.data import audit
 from tdcbim.data.logs import SCHEMAS, Message, write_log
 from tdcbim.data.provenance import sha256_file
-from tdcbim.data.tables import build, to_csv, write_tables
+from tdcbim.data.tables import build, write_tables
 
 BEST = {"generation": 0, "individual": 1, "fitness": 0.5, "genome": [0.25, -1.0]}
 

@@ -278,3 +278,75 @@ def test_a_change_re_runs_only_the_stages_that_read_it(tiny_run, tmp_path, chang
     assert plan.get(reruns, 0) > 0, plan
     if keeps:
         assert keeps not in plan, plan
+
+
+def test_the_snakefile_finds_its_own_config_when_run_from_elsewhere(tmp_path):
+    """-s path/Snakefile from another folder reads path/config/config.yaml under the
+    --configfile, as from the project's own folder: the same jobs and commands."""
+    (tmp_path / "project").mkdir()
+    folder = copy_workflow(tmp_path / "project")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+
+    def plan(cwd, *args):
+        out = snakemake(cwd, "-n", "-p", "--cores", "1", *args)
+        assert out.returncode == 0, out.stderr[-2000:]
+        return [line for line in (out.stdout + out.stderr).splitlines() if "tdcbim config --stage" in line]
+
+    here = plan(folder, *TINY_RUN)
+    there = plan(elsewhere, "-s", folder / "Snakefile", "--configfile", folder / "config/tiny.yaml")
+    assert here and there == here
+
+
+def test_a_changed_table_stops_the_workflow_before_the_summary(tiny_run, tmp_path):
+    folder = tmp_path / "copy"
+    shutil.copytree(tiny_run[0], folder, symlinks=True)
+    table = folder / "results/tables/evolution.csv"
+    lines = table.read_text().splitlines(keepends=True)
+    fields = lines[1].split(",")
+    fields[4] = "0.99"  # one fitness
+    table.write_text("".join([lines[0], ",".join(fields), *lines[2:]]))
+    summary = (folder / "results/summary.md").read_bytes()
+    out = snakemake(folder, "--cores", "1", *TINY_RUN)
+    assert out.returncode != 0
+    assert "results/audit.txt: results/tables/evolution.csv changed since it was written" in out.stderr
+    assert "BAD table evolution" in (folder / "results/logs/audit.log").read_text()
+    assert not (folder / "results/audit.txt").exists()  # it never says OK about the edited table
+    assert (folder / "results/summary.md").read_bytes() == summary  # not rebuilt from it
+
+
+def test_a_deleted_log_is_made_again_and_audited(tiny_run, tmp_path):
+    """Snakemake alone would not re-make a missing intermediate file ("Nothing to be
+    done"): the audit report names it, so it is removed and the audit runs again."""
+    folder = tmp_path / "copy"
+    shutil.copytree(tiny_run[0], folder, symlinks=True)
+    (folder / "results/evolution/experts/run1.mcap").unlink()
+    out = snakemake(folder, "-n", *TINY_RUN)
+    assert out.returncode == 0, out.stderr[-2000:]
+    said = "results/audit.txt: results/evolution/experts/run1.mcap is gone since it was written; removed"
+    assert said in out.stderr
+    plan = _planned(out)
+    assert plan.get("evolve") == 1 and plan.get("audit") == 1 and plan.get("summary") == 1, plan
+
+
+def test_a_log_of_another_config_stops_the_workflow_naming_it(tiny_run, tmp_path):
+    folder = tmp_path / "copy"
+    shutil.copytree(tiny_run[0], folder, symlinks=True)
+    seed1 = yaml.safe_load((folder / "results/config/evolve.yaml").read_text())  # the run's resolved config
+    seed = seed1["experiment"]["seed"]
+    seed1["experiment"]["seed"] = seed + 1
+    (tmp_path / "seed1.yaml").write_text(yaml.safe_dump(seed1))
+    log = folder / "results/evolution/experts/run1.mcap"
+    args = ("--config", tmp_path / "seed1.yaml", "--condition", "experts", "--run", 1, "--out", tmp_path / "s1.mcap")
+    assert tdcbim("evolve", *args, "--quiet").returncode == 0
+    shutil.copy(tmp_path / "s1.mcap", log)
+    summary = (folder / "results/summary.md").read_bytes()
+    out = snakemake(folder, "--cores", "1", "--keep-going", *TINY_RUN)
+    assert out.returncode != 0
+    said = (
+        f"tdcbim: error: {log.relative_to(folder)}: made with another config than results/config/evolve.yaml "
+        f"(experiment.seed: {seed + 1} in the log, {seed} in results/config/evolve.yaml)\n"
+    )
+    assert (folder / "results/logs/aggregate_evolution.log").read_text() == said
+    assert "made with another config" in (folder / "results/logs/learn/experts_run1.log").read_text()
+    assert (folder / "results/summary.md").read_bytes() == summary and not (folder / "results/audit.txt").exists()

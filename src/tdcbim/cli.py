@@ -66,6 +66,13 @@ def _pos_int(name):
     return parse
 
 
+def _out_path(text: str) -> Path:
+    """An output path: not empty (Path('') would be the current folder)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("an empty path; expected a file name")
+    return Path(text)
+
+
 def _existing_file(name):
     def parse(text):
         if not Path(text).is_file():
@@ -80,7 +87,7 @@ def _job_arguments(p, conditions, what: str) -> None:
     p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
     p.add_argument("--condition", required=True, choices=conditions, help=what)
     p.add_argument("--run", required=True, type=_nonneg_int("--run"), help="index of the run")
-    p.add_argument("--out", required=True, type=Path, help="the MCAP log to write")
+    p.add_argument("--out", required=True, type=_out_path, help="the MCAP log to write")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
@@ -167,7 +174,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("logs", nargs="*", type=_existing_file("LOG"), help="reinforcers evolution logs")
     p.add_argument("--learner", choices=("reinforcers", "handmade"), default="reinforcers", help="whose life to trace")
     p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
-    p.add_argument("--out", required=True, type=Path, help="the MCAP log to write")
+    p.add_argument("--out", required=True, type=_out_path, help="the MCAP log to write")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
     p = sub.add_parser(
@@ -208,7 +215,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--condition", choices=("reinforcers", "handmade"), default="reinforcers", help="fig4: whose trace to draw"
     )
-    p.add_argument("--out", required=True, type=Path, help="output stem: STEM.png and STEM.pdf")
+    p.add_argument("--out", required=True, type=_out_path, help="output stem: STEM.png and STEM.pdf")
     p.add_argument("--config", type=_existing_file("--config"), help="config, for the scale and the arena")
 
     p = sub.add_parser(
@@ -224,11 +231,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
     for name in TABLES:
         p.add_argument(f"--{name}", type=_existing_file(f"--{name}"), help=f"{name}.csv")
-    p.add_argument("--md", required=True, type=Path, help="the Markdown summary to write")
-    p.add_argument("--csv", required=True, type=Path, help="its CSV twin")
+    p.add_argument("--md", required=True, type=_out_path, help="the Markdown summary to write")
+    p.add_argument("--csv", required=True, type=_out_path, help="its CSV twin")
     p.add_argument(
         "--metrics",
-        type=Path,
+        type=_out_path,
         metavar="CSV",
         help="also write the claims' headline numbers, one row per metric (claim, metric, value, "
         "lo, hi, n, verdict, bound), the same numbers as the rows",
@@ -250,8 +257,8 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="NAME=CSV",
         help="a point of the sweep and its metrics file (repeatable; the order is kept)",
     )
-    p.add_argument("--table", required=True, type=Path, metavar="OUT.csv", help="the combined table to write")
-    p.add_argument("--figure", required=True, type=Path, metavar="STEM", help="output stem: STEM.png and STEM.pdf")
+    p.add_argument("--table", required=True, type=_out_path, metavar="OUT.csv", help="the combined table to write")
+    p.add_argument("--figure", required=True, type=_out_path, metavar="STEM", help="output stem: STEM.png and STEM.pdf")
     p.add_argument("--baseline", metavar="NAME", help="the point to highlight (default: the first)")
 
     p = sub.add_parser(
@@ -268,7 +275,7 @@ def build_parser() -> argparse.ArgumentParser:
         default="report",
         help="write only the sections this stage reads (default: all of them)",
     )
-    p.add_argument("--out", required=True, type=Path, help="the YAML file to write")
+    p.add_argument("--out", required=True, type=_out_path, help="the YAML file to write")
 
     p = sub.add_parser("oracle", help="print the oracle's trial lengths per sub-task")
     p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
@@ -305,7 +312,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="a further group of MCAP logs (repeatable)",
     )
     p.add_argument("--json", action="store_true", help="one JSON line per log and table")
-    p.add_argument("--out", type=Path, help="write the report to this file (atomically), not to stdout")
+    p.add_argument("--out", type=_out_path, help="write the report to this file (atomically), not to stdout")
     p.add_argument(
         "--config",
         type=_existing_file("--config"),
