@@ -442,3 +442,21 @@ def test_an_audit_report_goes_stale_when_a_file_it_calls_ok_changes_or_goes(made
     assert stale_report(report) == f"{log} changed since it was written"
     log.unlink()
     assert stale_report(report) == f"{log} is gone since it was written"
+
+
+def test_an_unsolvable_arena_is_refused_before_any_job(tmp_path):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("arena: {side: 0.2}\n")
+    said = (
+        "--config: arena: the oracle cannot solve sub-task '1 outer loop' in this arena (side 0.2, hex_side 0.14, "
+        "wall_margin 0.02, target_radius 0.04); change the arena"
+    )
+    one_line(tdcbim("oracle", "--config", cfg), 2, said)
+    out = tdcbim("evolve", "--config", cfg, "--condition", "experts", "--run", 0, "--out", tmp_path / "e.mcap")
+    one_line(out, 2, said)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.yaml"]
+
+
+def test_bench_steps_are_bounded():
+    out = tdcbim("bench", "--steps", "10000000000")
+    one_line(out, 2, "argument --steps: --steps must be at most 100,000,000, got '10000000000'")

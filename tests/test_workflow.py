@@ -108,6 +108,7 @@ def test_lint_and_format_are_clean():
         ("experiment: {runs: 2.5}", "experiment.runs: expected an integer"),
         ("evolution: {population: 20, parents: 3}", "evolution.parents: 3 must divide"),
         ("evolution: {elites: 9, parents: 5}", "evolution.elites: 9 is more than evolution.parents"),
+        ("arena: {side: 0.2}", "config: arena: the oracle cannot solve sub-task '1 outer loop' in this arena"),
     ],
 )
 def test_bad_config_is_refused_before_any_job_and_results_stay(workdir, bad, key):

@@ -56,11 +56,13 @@ def _nonneg_int(name):
     return parse
 
 
-def _pos_int(name):
+def _pos_int(name, most: int | None = None):
     def parse(text):
         value = _nonneg_int(name)(text)
         if value == 0:
             raise argparse.ArgumentTypeError(f"{name} must be a positive integer, got {text!r}")
+        if most is not None and value > most:
+            raise argparse.ArgumentTypeError(f"{name} must be at most {most:,}, got {text!r}")
         return value
 
     return parse
@@ -139,8 +141,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("bench", help="time the numba kernel against the numpy reference")
     p.add_argument("--json", action="store_true", help="print one JSON line")
-    p.add_argument("--steps", type=_pos_int("--steps"), default=2_000_000, help="kernel steps per repeat")
-    p.add_argument("--reference-steps", type=_pos_int("--reference-steps"), default=5_000, help="reference steps")
+    p.add_argument("--steps", type=_pos_int("--steps", 100_000_000), default=2_000_000, help="kernel steps per repeat")
+    p.add_argument(
+        "--reference-steps", type=_pos_int("--reference-steps", 10_000_000), default=5_000, help="reference steps"
+    )
 
     p = sub.add_parser(
         "evolve",
@@ -793,10 +797,26 @@ def main(argv=None) -> int:
         args = build_parser().parse_args(argv)
         if args.command in _MODEL_COMMANDS:
             _numba_cache()
+            _solvable(args)
         return _run(args)
     except KeyboardInterrupt:
         print("tdcbim: interrupted", file=sys.stderr)
         return 130
+    except MemoryError:
+        print("tdcbim: error: out of memory", file=sys.stderr)
+        return 1
+
+
+def _solvable(args) -> None:
+    """A config whose arena makes a sub-task unsolvable is refused before the job runs."""
+    from tdcbim.model.oracle import Unsolvable, reward_rates
+
+    if getattr(args, "config", None) is None or args.command == "bench":
+        return
+    try:
+        reward_rates(_load_config(args.config))
+    except Unsolvable as exc:
+        _fail(f"--config: {exc}")
 
 
 def _run(args) -> int:

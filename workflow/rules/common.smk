@@ -14,6 +14,7 @@ from tdcbim.config import STAGES, Config, ConfigError, number_from_text, schema
 from tdcbim.data.audit import stale_report
 from tdcbim.experiments.evolution import EVOLVED, run_steps
 from tdcbim.experiments.jobs import TRACED
+from tdcbim.model.oracle import reward_rates
 from tdcbim.experiments.sweep import points as sweep_points
 from tdcbim.experiments.learning_tests import (
     EVOLVED_LEARNERS,
@@ -57,6 +58,7 @@ def checked_config(raw):
         refused = f"{said} (workflow/schemas/config.schema.yaml)"
     try:
         cfg = Config.from_dict(raw).check_experiment()
+        reward_rates(cfg)  # every sub-task solvable in this arena
     except ConfigError as exc:
         raise WorkflowError(f"config: {exc}")
     if refused:
@@ -75,7 +77,10 @@ config.update(CFG.to_dict())
 AUDIT = "results/audit.txt"
 _stale = stale_report(AUDIT)
 if _stale:
-    os.remove(AUDIT)
+    try:
+        os.remove(AUDIT)
+    except OSError as exc:
+        raise WorkflowError(f"{AUDIT}: {_stale}, and it cannot be removed ({exc.strerror})")
     print(f"{AUDIT}: {_stale}; removed, the audit runs again", file=sys.stderr)
 
 

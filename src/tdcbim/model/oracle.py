@@ -21,7 +21,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from tdcbim.config import Config
+from tdcbim.config import Config, ConfigError
 from tdcbim.constants import COLS
 from tdcbim.model.arena import Floor, SubTask, rasterise
 from tdcbim.model.body import Body
@@ -81,14 +81,23 @@ def trial(cfg: Config, task: SubTask, hand: int, sequence: str | None = None) ->
     return OracleTrial(None, tuple(path), tuple(used))
 
 
+class Unsolvable(ConfigError):
+    """A config (a valid one, key by key) whose arena makes a sub-task unsolvable."""
+
+
 @lru_cache(maxsize=16)
 def reward_rates(cfg: Config) -> tuple[float, ...]:
-    """Best oracle rewards per step for each sub-task (the performance normaliser)."""
+    """Best oracle rewards per step for each sub-task (the performance normaliser);
+    Unsolvable if the oracle cannot solve one (no performance could be normalised)."""
     rates = []
     for task in Floor(cfg.arena).subtasks():
         lengths = [t.steps for h in (1, -1) if (t := trial(cfg, task, h)).steps]
         if not lengths:
-            raise RuntimeError(f"the oracle cannot solve sub-task {task.name!r}")
+            raise Unsolvable(
+                f"arena: the oracle cannot solve sub-task {task.name!r} in this arena "
+                f"(side {cfg.arena.side}, hex_side {cfg.arena.hex_side}, wall_margin {cfg.arena.wall_margin}, "
+                f"target_radius {cfg.arena.target_radius}); change the arena"
+            )
         # the step that sees the target also starts the next trial from the start pose
         # (reference.adulthood), so a trial of L moves gives a reward every L steps
         rates.append(1.0 / min(lengths))
