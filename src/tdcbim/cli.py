@@ -782,11 +782,13 @@ def _numba_cache() -> None:
     except RuntimeError as exc:
         if "cannot cache" not in str(exc):
             raise
+        import os
         import tempfile
 
         import numba
 
-        folder = tempfile.mkdtemp(prefix="tdcbim-numba-")
+        folder = os.path.join(tempfile.gettempdir(), f"tdcbim-numba-{os.getuid()}")  # reused by later runs
+        os.makedirs(folder, exist_ok=True)
         numba.config.CACHE_DIR = folder
         print(f"tdcbim: warning: no writable numba cache folder; compiling into {folder}", file=sys.stderr)
         import tdcbim.model.kernel  # noqa: F401, F811
@@ -794,9 +796,9 @@ def _numba_cache() -> None:
 
 def main(argv=None) -> int:
     try:
+        _numba_cache()  # the parser imports the model (its condition names), so first
         args = build_parser().parse_args(argv)
         if args.command in _MODEL_COMMANDS:
-            _numba_cache()
             _solvable(args)
         return _run(args)
     except KeyboardInterrupt:
