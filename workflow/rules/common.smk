@@ -80,7 +80,9 @@ if _stale:
     try:
         os.remove(AUDIT)
     except OSError as exc:
-        raise WorkflowError(f"{AUDIT}: {_stale}, and it cannot be removed ({exc.strerror})")
+        raise WorkflowError(
+            f"{AUDIT}: {_stale}, and it cannot be removed ({exc.strerror})"
+        )
     print(f"{AUDIT}: {_stale}; removed, the audit runs again", file=sys.stderr)
 
 
