@@ -239,7 +239,7 @@ def test_a_claim_whose_tables_are_missing_is_left_out(tmp_path):
     rows = write(
         {"learning": _learning({"reinforcers": 2, "flat": 8})}, Config(), tmp_path / "s.md", tmp_path / "s.csv"
     )
-    assert [r["id"] for r in rows] == ["C2"] == list(read_csv(tmp_path / "s.csv").id)
+    assert [r["id"] for r in rows] == ["C2"] == list(read_csv(tmp_path / "s.csv").id.unique())
     assert "| C2 |" in (tmp_path / "s.md").read_text() and "| C1 |" not in (tmp_path / "s.md").read_text()
 
 

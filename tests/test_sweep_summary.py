@@ -7,7 +7,7 @@ import pytest
 from helpers import learning_table as _learning
 from helpers import tdcbim
 from tdcbim.analysis import sweep
-from tdcbim.analysis.claims import METRIC_COLUMNS
+from tdcbim.analysis.claims import METRIC_COLUMNS, SUMMARY_COLUMNS
 from tdcbim.data.tables import read_csv
 
 
@@ -127,4 +127,9 @@ def test_summarize_metrics_leaves_the_summary_byte_identical(tmp_path):
     assert (tmp_path / "a.csv").read_bytes() == (tmp_path / "b.csv").read_bytes()
     metrics = read_csv(tmp_path / "m.csv")
     assert list(metrics.columns) == METRIC_COLUMNS and set(metrics.claim) == {"C2"}
-    assert set(metrics.verdict) == set(read_csv(tmp_path / "a.csv").reproduced)
+    summary = read_csv(tmp_path / "a.csv")
+    assert set(metrics.verdict) == set(summary.verdict)
+    # summary.csv: the same numbers, each beside its claim
+    assert list(summary.columns) == SUMMARY_COLUMNS and list(summary.id) == list(metrics.claim)
+    for mine, theirs in (("estimate", "value"), ("ci_low", "lo"), ("ci_high", "hi"), ("n", "n")):
+        assert summary[mine].equals(metrics[theirs]), mine

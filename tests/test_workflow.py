@@ -14,6 +14,7 @@ import pytest
 import yaml
 
 from helpers import ROOT, tdcbim
+from tdcbim.analysis.claims import SUMMARY_COLUMNS
 from tdcbim.config import Config, schema_yaml
 from tdcbim.data import TABLES
 from tdcbim.data.logs import read_messages
@@ -157,8 +158,9 @@ def test_tiny_config_end_to_end(tiny_run):
     assert evo.equals(evolution_tables(logs)[0])
     assert all(next(read_messages(p)).topic.startswith("/evolution/") for p in logs)
     summary = read_csv(workdir / "results/summary.csv")
-    assert list(summary.id) == ["C1", "C2", "C3", "C4", "C5", "C3 control", "C4 control", "C5 control"]
-    assert all(v.split()[0] in ("yes", "partly", "no") for v in summary.reproduced)
+    assert list(summary.id.unique()) == ["C1", "C2", "C3", "C4", "C5", "C3 control", "C4 control", "C5 control"]
+    assert list(summary.columns) == SUMMARY_COLUMNS and set(summary.verdict) <= {"yes", "partly", "no"}
+    assert summary.estimate.dtype == float and summary.n.dtype == int
     assert "| C1 |" in (workdir / "results/summary.md").read_text()
     bench = workdir / "results/benchmarks"
     assert len(list((bench / "evolve").glob("*.tsv"))) == 6

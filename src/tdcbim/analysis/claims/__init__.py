@@ -19,11 +19,12 @@ Each module exposes the same small interface:
                             NaN; n; verdict, the row's; bound, ">=" for a lower bound), read
                             from the same result as its rows
 
-`table` holds the registry (CLAIMS), the columns, the Markdown and CSV writers and
+`table` holds the registry (CLAIMS), the columns, the Markdown and CSV writers (markdown,
+numbers) and
 `write`, which `tdcbim summarize` calls.
 """
 
 from tdcbim.analysis.claims.common import METRIC_COLUMNS
-from tdcbim.analysis.claims.table import CLAIMS, COLUMNS, markdown, scale_text, write
+from tdcbim.analysis.claims.table import CLAIMS, COLUMNS, SUMMARY_COLUMNS, markdown, numbers, scale_text, write
 
-__all__ = ["CLAIMS", "COLUMNS", "METRIC_COLUMNS", "markdown", "scale_text", "write"]
+__all__ = ["CLAIMS", "COLUMNS", "METRIC_COLUMNS", "SUMMARY_COLUMNS", "markdown", "numbers", "scale_text", "write"]

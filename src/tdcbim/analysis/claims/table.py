@@ -1,9 +1,12 @@
 """The claims table: each of the paper's claims beside our number, reproduced or not.
 
-`results/summary.md` (and its CSV twin) has one row per claim: claim, paper value, ours
+`results/summary.md`, for people, has one row per claim: claim, paper value, ours
 (mean, 95% CI, N), reproduced (yes / partly / no), and the commands that made it,
-followed by the details behind each row. Built from the tables only, by the claim
-modules in CLAIMS, in that order (see the package docstring for their interface).
+followed by the details behind each row. `results/summary.csv`, for programs, holds the
+same claims as numbers: one row per headline number of a claim (SUMMARY_COLUMNS: id,
+claim, paper, metric, estimate, ci_low, ci_high, n, bound, verdict). Both are built from
+the tables only, by the claim modules in CLAIMS, in that order (see the package
+docstring for their interface).
 
 The metrics file (`tdcbim summarize --metrics`, optional) holds the same claims as
 numbers: each claim module's `metrics(result)`, one row per headline number (columns
@@ -32,7 +35,11 @@ CLAIMS = (
     (c3_c4, {"condition": CONTROL}),
     (c5, {"condition": CONTROL}),
 )
-COLUMNS = ["id", "claim", "paper", "ours", "N", "reproduced", "command"]
+COLUMNS = ["id", "claim", "paper", "ours", "N", "reproduced", "command"]  # summary.md
+# summary.csv: a claim's row of summary.md (id, claim, paper) beside each of its metrics,
+# named for a reader of the file alone (the metrics file's value, lo, hi: estimate, ci_low,
+# ci_high); verdict is the claim's (yes / partly / no).
+SUMMARY_COLUMNS = ["id", "claim", "paper", "metric", "estimate", "ci_low", "ci_high", "n", "bound", "verdict"]
 
 
 def scale_text(cfg: Config, short: bool = False) -> str:
@@ -60,6 +67,27 @@ def markdown(rows: list[dict], details: list[str], cfg: Config) -> str:
     return "\n".join(head + body + ["", "## Details", ""] + ["\n\n".join(details), ""])
 
 
+def numbers(rows: list[dict], metrics: list[dict]) -> pd.DataFrame:
+    """summary.csv: each metric (METRIC_COLUMNS) beside its claim's id, claim and paper."""
+    by_id = {r["id"]: r for r in rows}
+    out = [
+        {
+            "id": m["claim"],
+            "claim": by_id[m["claim"]]["claim"],
+            "paper": by_id[m["claim"]]["paper"],
+            "metric": m["metric"],
+            "estimate": m["value"],
+            "ci_low": m["lo"],
+            "ci_high": m["hi"],
+            "n": m["n"],
+            "bound": m["bound"],
+            "verdict": m["verdict"],
+        }
+        for m in metrics
+    ]
+    return pd.DataFrame(out, columns=SUMMARY_COLUMNS)
+
+
 def write(tables: dict[str, pd.DataFrame], cfg: Config, md_path, csv_path, metrics_path=None) -> list[dict]:
     """The claims table from whichever tables exist: a claim whose tables (its module's
     NEEDS) are not all given is left out, and so is a claim about a condition that one of
@@ -78,7 +106,7 @@ def write(tables: dict[str, pd.DataFrame], cfg: Config, md_path, csv_path, metri
         details.append(claim.details(result))
         metrics += claim.metrics(result)
     write_text(md_path, markdown(rows, details, cfg))
-    write_text(csv_path, to_csv(pd.DataFrame(rows, columns=COLUMNS)))
+    write_text(csv_path, to_csv(numbers(rows, metrics)))
     if metrics_path is not None:
         write_text(metrics_path, to_csv(pd.DataFrame(metrics, columns=METRIC_COLUMNS)))
     return rows
