@@ -15,7 +15,7 @@ import yaml
 
 from helpers import ROOT, tdcbim
 from tdcbim.analysis.claims import SUMMARY_COLUMNS
-from tdcbim.config import Config, schema_yaml
+from tdcbim.config import Config, config_markdown, recon_table, schema_yaml
 from tdcbim.data import TABLES
 from tdcbim.data.logs import read_messages
 from tdcbim.data.tables import evolution_tables, read_csv
@@ -67,19 +67,31 @@ def test_schema_file_is_the_one_the_typed_config_makes():
     assert (ROOT / "workflow/schemas/config.schema.yaml").read_text() == schema_yaml()
 
 
-def test_conda_environment_pins_what_the_lock_pins():
-    lock = dict(re.findall(r"^([a-z0-9_.-]+)==(\S+)", (ROOT / "environment.lock").read_text(), re.M))
+def test_config_readme_is_the_one_the_typed_config_makes():
+    """config/README.md (the workflow catalog's config description) lists every key; the
+    catalog's usage file has the keys the catalog reads."""
+    text = (ROOT / "config/README.md").read_text()
+    assert text == config_markdown()
+    assert all(f"| `{key}` | {default} |" in text for key, default, _, _ in recon_table())
+    catalog = yaml.safe_load((ROOT / ".snakemake-workflow-catalog.yml").read_text())["usage"]
+    assert set(catalog) == {"mandatory-flags", "software-stack-deployment", "report"}
+    assert set(catalog["mandatory-flags"]) == {"desc", "flags"} and catalog["report"] is True
+
+
+def test_conda_environment_pins_exactly_what_the_lock_pins():
+    """workflow/envs/tdcbim.yaml is tools/conda_env.py's rendering of environment.lock:
+    every package of the lock, at its version, and nothing else."""
+    sys.path.insert(0, str(ROOT / "tools"))
+    try:
+        import conda_env
+    finally:
+        sys.path.pop(0)
+    lock_text = (ROOT / "environment.lock").read_text()
+    assert (ROOT / "workflow/envs/tdcbim.yaml").read_text() == conda_env.render(lock_text)
     env = yaml.safe_load((ROOT / "workflow/envs/tdcbim.yaml").read_text())
     pins = [p for d in env["dependencies"] if isinstance(d, dict) for p in d["pip"] if "==" in p]
-    direct = [
-        re.split(r"[<>=]", line)[0].strip()
-        for line in (ROOT / "requirements.in").read_text().splitlines()
-        if line.strip() and not line.startswith("#")
-    ]
-    assert sorted(p.split("==")[0] for p in pins) == sorted(direct)
-    for p in pins:
-        name, version = p.split("==")
-        assert lock[name] == version, name
+    lock = dict(re.findall(r"^([a-z0-9_.-]+)==(\S+)", lock_text, re.M))
+    assert dict(p.split("==") for p in pins) == lock and len(lock) > 50
 
 
 def test_paper_config_restores_the_full_protocol_over_the_default():

@@ -14,7 +14,7 @@
                          [--baseline NAME]   (each CSV: a point's summarize --metrics)
     tdcbim config [--config FILE] [--json TEXT] [--stage S] --out FILE
     tdcbim oracle [--config FILE]
-    tdcbim schema [--yaml]
+    tdcbim schema [--yaml | --markdown]
     tdcbim audit LOG.mcap... [--table NAME=CSV ...] [--logs LOG.mcap... [--table NAME=CSV ...]]... [--json]
                  [--out FILE]
 Bad arguments end with one line on stderr naming the argument, and exit status 2.
@@ -253,6 +253,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("schema", help="print the config's JSON Schema (from the typed config)")
     p.add_argument("--yaml", action="store_true", help="as YAML, as workflow/schemas/config.schema.yaml holds it")
+    p.add_argument("--markdown", action="store_true", help="every key as a table, as config/README.md holds it")
 
     p = sub.add_parser(
         "audit",
@@ -399,8 +400,11 @@ def cmd_oracle(args) -> int:
 
 
 def cmd_schema(args) -> int:
-    from tdcbim.config import schema, schema_yaml
+    from tdcbim.config import config_markdown, schema, schema_yaml
 
+    if args.markdown:
+        print(config_markdown(), end="")
+        return 0
     print(schema_yaml() if args.yaml else json.dumps(schema(), indent=2), end="\n" if not args.yaml else "")
     return 0
 
