@@ -59,3 +59,33 @@ def learning_table(speed: dict, units=5, windows=20, seed=0):
     return pd.DataFrame(
         rows, columns=["condition", "run", "test", "task", "window", "step_end", "rewards", "trials", "performance"]
     )
+
+
+def documented_columns(table: str) -> list[str]:
+    """The columns docs/tables.md lists for `table` (its "## `table`" section), in order;
+    `<k>` stands for a number."""
+    import re
+
+    text = (ROOT / "docs/tables.md").read_text()
+    section = text.split(f"\n## `{table}`\n", 1)[1].split("\n## ", 1)[0]
+    rows = [line for line in section.splitlines() if line.startswith("| `")]
+    return [name for row in rows for name in re.findall(r"`([^`]+)`", row.split("|")[1])]
+
+
+def undocumented(table: str, columns) -> list[str]:
+    """`columns` (a written table's) against docs/tables.md: what differs, [] if nothing."""
+    import re
+
+    columns, out = list(columns), []
+    for name in documented_columns(table):
+        pattern = re.compile(re.escape(name).replace("<k>", r"\d+") + r"\Z")
+        if "<k>" in name:
+            n = next((i for i, c in enumerate(columns) if not pattern.match(c)), len(columns))
+            if n == 0:
+                out.append(f"{name}: not written")
+            columns = columns[n:]
+        elif columns and pattern.match(columns[0]):
+            columns = columns[1:]
+        else:
+            out.append(f"{name}: not written here (next written: {columns[:1]})")
+    return out + [f"{c}: written but not in docs/tables.md" for c in columns]

@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 
 from helpers import learning_table as _learning
-from helpers import tdcbim
+from helpers import tdcbim, undocumented
 from tdcbim.analysis import sweep
 from tdcbim.analysis.claims import METRIC_COLUMNS, SUMMARY_COLUMNS
 from tdcbim.data.tables import read_csv
@@ -52,6 +52,7 @@ def test_sweep_summary_writes_the_points_in_the_order_given_and_a_figure(tmp_pat
     assert out.returncode == 0, out.stderr
     table = read_csv(tmp_path / "sweep.csv")
     assert list(table.columns) == ["point", *METRIC_COLUMNS]
+    assert undocumented("sweep", table.columns) == []  # docs/tables.md
     assert list(dict.fromkeys(table.point)) == list(points)
     for name in points:
         mine = table[table.point == name].drop(columns="point").reset_index(drop=True)

@@ -13,7 +13,7 @@ import time
 import pytest
 import yaml
 
-from helpers import ROOT, tdcbim
+from helpers import ROOT, tdcbim, undocumented
 from tdcbim.analysis.claims import SUMMARY_COLUMNS
 from tdcbim.config import Config, config_markdown, recon_table, schema_yaml
 from tdcbim.data import TABLES
@@ -181,6 +181,15 @@ def test_tiny_config_end_to_end(tiny_run):
     assert report.returncode == 0 and (workdir / "report.html").stat().st_size > 100_000, report.stderr[-2000:]
     again = snakemake(workdir, "--cores", "2", "--configfile", "config/tiny.yaml")
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
+
+
+def test_every_column_of_every_table_is_in_the_data_dictionary(tiny_run):
+    """docs/tables.md lists exactly the columns each table of the tiny run has, in order."""
+    folder = tiny_run[0]
+    files = {name: f"results/tables/{name}.csv" for name in TABLES}
+    files |= {"summary": "results/summary.csv", "metrics": "results/metrics.csv"}
+    for name, path in files.items():
+        assert undocumented(name, read_csv(folder / path).columns) == [], name
 
 
 def test_one_core_killed_twice_and_resumed_gives_the_same_bytes_as_two_cores_whole(tiny_run, tmp_path):

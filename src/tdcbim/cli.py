@@ -5,6 +5,7 @@
     tdcbim evolve --config FILE --condition C --run R --out PATH.mcap
     tdcbim learn --config FILE --condition L --run R [--evolution LOG] --out PATH.mcap
     tdcbim trace --config FILE --out PATH.mcap EVOLUTION_LOG...    (or --learner handmade, no logs)
+    tdcbim genome EVOLUTION_LOG... [--run-best] [--generation G] [--out GENES.json]
     tdcbim aggregate LOG.mcap... --out NAME=CSV [--out NAME=CSV ...]
     tdcbim figure {fig3a,fig3b,fig4} --evolution|--learning|--traces CSV --out STEM [--config FILE]
                   [--condition reinforcers|handmade]   (fig4: whose trace)
@@ -165,6 +166,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
     p.add_argument("--out", required=True, type=Path, help="the MCAP log to write")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+    p = sub.add_parser(
+        "genome",
+        help="write an elite's genes from an evolution log, as `life --genome` reads them",
+        description="Write the genes of the final elite of an evolution log (the one it "
+        "re-evaluated), or with --generation G the best genome of generation G, as a JSON "
+        "list: the file `tdcbim life --genome` reads. With several logs, --run-best picks "
+        "the log whose final elite re-evaluated best, as `tdcbim trace` does. The log, the "
+        "condition and a `tdcbim life` command that re-runs the elite's first re-evaluation "
+        "life go to stderr.",
+    )
+    p.add_argument("logs", nargs="+", type=_existing_file("LOG"), help="evolution logs")
+    p.add_argument("--run-best", action="store_true", help="of several logs, the one whose elite re-evaluated best")
+    p.add_argument("--generation", type=_nonneg_int("--generation"), help="the best genome of this generation")
+    p.add_argument("--out", type=Path, help="the JSON file to write (default: stdout)")
 
     p = sub.add_parser(
         "aggregate",
@@ -492,6 +508,44 @@ def cmd_trace(args) -> int:
 
 
 @_guard
+def cmd_genome(args) -> int:
+    from tdcbim.data.files import write_text
+    from tdcbim.data.logs import LogError, read_messages, read_metadata
+    from tdcbim.experiments.jobs import best_elite
+
+    if len(args.logs) > 1 and not args.run_best:
+        _fail(f"{len(args.logs)} logs given: add --run-best to pick the run whose elite re-evaluated best")
+    log, genome, fitness = best_elite(args.logs)
+    meta = read_metadata(log).get("run", {})
+    condition = meta.get("condition", "?")
+    if args.generation is None:
+        (reeval,) = [m.payload for m in read_messages(log, ["/evolution/reevaluation"])]
+        what = f"final elite, re-evaluated fitness {fitness:.4f} over {len(reeval['fitness'])} lives"
+        hint = (
+            f"; its first re-evaluation life: tdcbim life --condition {condition} --seed {reeval['seeds'][0]} "
+            f"--genome {args.out or 'GENES.json'} --config <the run's evolve config>"
+        )
+    else:
+        best = [
+            m.payload for m in read_messages(log, ["/evolution/best"]) if m.payload["generation"] == args.generation
+        ]
+        if not best:
+            raise LogError(f"{log}: holds no best genome of generation {args.generation}")
+        genome, what, hint = (
+            best[0]["genome"],
+            f"best of generation {args.generation}, fitness {best[0]['fitness']:.4f}",
+            "",
+        )
+    text = json.dumps([float(g) for g in genome]) + "\n"
+    if args.out is None:
+        print(text, end="")
+    else:
+        write_text(args.out, text)
+    print(f"{log}: {condition} run {meta.get('run', '?')}, {what}{hint}", file=sys.stderr)
+    return 0
+
+
+@_guard
 def cmd_aggregate(args) -> int:
     from tdcbim.data.tables import BUILDERS, write_csv
 
@@ -643,6 +697,7 @@ def main(argv=None) -> int:
         "evolve": cmd_evolve,
         "learn": cmd_learn,
         "trace": cmd_trace,
+        "genome": cmd_genome,
         "aggregate": cmd_aggregate,
         "figure": cmd_figure,
         "summarize": cmd_summarize,

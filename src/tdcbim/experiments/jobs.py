@@ -196,6 +196,15 @@ def elite(log: str | Path) -> tuple[np.ndarray, float]:
     raise LogError(f"{log}: incomplete evolution log (no /evolution/reevaluation message)")
 
 
+def best_elite(logs: list[str | Path]) -> tuple[Path, np.ndarray, float]:
+    """(log, genome, mean re-evaluated fitness) of the final elite that re-evaluated best
+    among evolution logs (the first of equal fitness, logs in name order)."""
+    logs = sorted(Path(p) for p in logs)
+    elites = [elite(p) for p in logs]
+    best = int(np.argmax([f for _, f in elites]))
+    return logs[best], *elites[best]
+
+
 def learn(
     cfg: Config,
     condition: str,
@@ -309,14 +318,9 @@ def trace(
     else:
         if not logs:
             raise ValueError("trace needs at least one reinforcers evolution log")
-        elites = [elite(p) for p in logs]
-        best = int(np.argmax([f for _, f in elites]))
-        genome, run, source = (
-            elites[best][0],
-            int(read_metadata(logs[best])["run"]["run"]),
-            {"evolution_log": logs[best].name},
-        )
-        bar.say(f"tracing the elite of {logs[best]} (re-evaluated fitness {elites[best][1]:.3f})")
+        log, genome, fitness = best_elite(logs)
+        run, source = int(read_metadata(log)["run"]["run"]), {"evolution_log": log.name}
+        bar.say(f"tracing the elite of {log} (re-evaluated fitness {fitness:.3f})")
     segments = traces.trace_life(cfg, genome, run)
     C, S = cfg.life.childhood_steps, cfg.learning_test.steps
     floor = Floor(cfg.arena)
