@@ -52,4 +52,4 @@ def test_hand_made_trace_needs_no_evolution_log(tmp_path):
     """`trace --learner handmade` traces run 0 of the hand-made reinforcers and records whose trace it is."""
     out = trace(Config.from_dict(TINY), [], tmp_path / "h.mcap", progress=None, learner="handmade")
     assert read_metadata(out)["run"]["condition"] == "handmade"
-    assert {m.payload["condition"] for m in read_messages(out, ["/trace/steps"])} == {"handmade"}
+    assert {m.payload["condition"] for m in read_messages(out, ["/trace/step"])} == {"handmade"}

@@ -52,3 +52,54 @@ def test_segments_hold_the_steps_the_config_names(cfg):
     assert np.all(np.abs(start["reinforcer"]) <= 1) and set(np.unique(start["floor"])) <= {0, 1, 2, 3}
     # childhood TD-CB-IM: the selector's reward is the acting expert's TD error (eq. 3)
     assert np.array_equal(start["reward"][1:], start["td_expert"][1:])
+
+
+def test_trace_log_puts_the_segments_back_to_back_and_names_each(cfg, tmp_path):
+    """In the trace log the segments follow each other in log time (a step 0.1 s, at most
+    GAP_NS between two), each named on /trace/segment at its first step; every step has
+    one /trace/step, /robot/pose and /robot message at the same time, and the robot's
+    colour is its selected expert's."""
+    from tdcbim.constants import EXPERT_RGB
+    from tdcbim.data.logs import read_messages
+    from tdcbim.experiments.jobs import trace
+    from tdcbim.experiments.traces import GAP_NS, STEP_NS
+
+    out = trace(cfg, [], tmp_path / "h.mcap", progress=None, learner="handmade")
+    msgs = list(read_messages(out))
+    by_topic = {}
+    for m in msgs:
+        by_topic.setdefault(m.topic, []).append(m)
+    steps = by_topic["/trace/step"]
+    n = 2 * cfg.trace.childhood_steps + 6 * cfg.trace.adult_steps
+    assert len(steps) == len(by_topic["/robot/pose"]) == len(by_topic["/robot"]) == n
+    times = [m.log_time for m in steps]
+    assert times == [m.log_time for m in by_topic["/robot"]] == [m.log_time for m in by_topic["/robot/pose"]]
+    gaps = set(np.diff(times))
+    assert gaps == {STEP_NS, STEP_NS + GAP_NS}  # back to back, a short gap between segments
+    assert times[-1] == (n - 1) * STEP_NS + (len(SEGMENTS) - 1) * GAP_NS
+    names = [m.payload["message"].split(":")[0] for m in by_topic["/trace/segment"]]
+    assert names == list(SEGMENTS)
+    firsts = {m.payload["segment"]: m.log_time for m in reversed(steps)}
+    assert [m.log_time for m in by_topic["/trace/segment"]] == [firsts[s] for s in SEGMENTS]
+    for step, robot in zip(steps[:50], by_topic["/robot"][:50]):
+        colour = robot.payload["entities"][0]["cylinders"][0]["color"]
+        assert (colour["r"], colour["g"], colour["b"]) == EXPERT_RGB[step.payload["expert"]]
+
+
+def test_the_foxglove_layout_shows_what_the_trace_log_holds():
+    """docs/foxglove-layout.json: every panel is placed, every topic it names is a trace
+    log's, and every plotted field is one of /trace/step's."""
+    import json
+    import re
+
+    from helpers import ROOT
+    from tdcbim.data.logs import SCHEMAS, TOPICS
+
+    layout = json.loads((ROOT / "docs/foxglove-layout.json").read_text())
+    placed = re.findall(r'"([A-Za-z0-9]+![a-z]+)"', json.dumps(layout["layout"]))
+    assert sorted(placed) == sorted(layout["configById"])
+    text = json.dumps(layout["configById"])
+    topics = set(re.findall(r'"(/[a-z/]+)[".\[]', text)) - {"/move_base_simple/goal", "/clicked_point", "/initialpose"}
+    assert topics and topics <= set(TOPICS), topics - set(TOPICS)
+    fields = set(re.findall(r"/trace/step\.([a-z_]+)", text))
+    assert fields and fields <= set(SCHEMAS["tdcbim.TraceStep"]["properties"])

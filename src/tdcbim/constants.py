@@ -14,6 +14,8 @@ BLACK, RED, GREEN, BLUE = 0, 1, 2, 3  # colour index of a floor pixel
 COLOUR_NAMES = ("black", "red", "green", "blue")
 N_COLOURS = len(COLOUR_NAMES)  # the colour that dominates a view is one of these
 TRACK_RGB = {RED: (0.9, 0.1, 0.1), GREEN: (0.1, 0.7, 0.1), BLUE: (0.1, 0.2, 0.9)}  # drawn track (0-1)
+# the robot drawn by its selected expert (expert e: EXPERT_RGB[e % len]), none a track colour
+EXPERT_RGB = ((1.0, 0.6, 0.0), (0.6, 0.2, 0.8), (0.0, 0.75, 0.8), (0.55, 0.35, 0.2), (0.9, 0.4, 0.7), (0.5, 0.5, 0.5))
 
 # ---------------------------------------------------------------- adulthood (FACT: six sub-tasks)
 N_TASKS = 6

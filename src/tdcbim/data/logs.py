@@ -16,13 +16,17 @@ Channels so far (schema name: fields):
                              rewards, trials and normalised performance per window
     /learning/childhood      tdcbim.ChildhoodRecord: a learning test's childhood, picks of
                              each expert by the colour in view, per window
-    /trace/steps             tdcbim.TraceChunk: traced steps in arrays (pose, picked
-                             expert, selector probabilities, colours, rewards, TD errors)
+    /trace/step              tdcbim.TraceStep: one traced step (pose, selected expert,
+                             selector probabilities, colours, reward, TD errors), one
+                             message per step, so each number plots over time
+    /trace/segment           foxglove.Log: the name of each traced segment, at its start
     /robot/pose              foxglove.PoseInFrame: the robot, one message per traced step
-    /arena                   foxglove.SceneUpdate: the coloured track and the targets
-Foxglove's well-known schemas are written as JSON Schema with the fields we use, and
-their messages are made here (pose_in_frame, scene_update), so Foxglove draws the arena
-and the robot from a trace log.
+    /robot                   foxglove.SceneUpdate: the robot coloured by its selected expert
+    /arena                   foxglove.SceneUpdate: the walls, the coloured track, the targets
+The foxglove.* schemas are Foxglove's official ones, verbatim from @foxglove/schemas
+(foxglove_schemas.json), so Foxglove reads the messages made here (pose_in_frame,
+log_entry, arena_scene, robot_scene) as its own, and `tdcbim audit` checks them against
+the official schemas stored in the file.
 """
 
 from __future__ import annotations
@@ -63,109 +67,110 @@ def _record(title: str, description: str, **props) -> dict[str, Any]:
     }
 
 
-def _obj(**props) -> dict[str, Any]:
-    return {"type": "object", "properties": props, "required": list(props)}
+def _foxglove_schemas() -> dict[str, dict[str, Any]]:
+    """Foxglove's official JSON Schemas of the message types we write (foxglove.Log,
+    foxglove.PoseInFrame, foxglove.SceneUpdate), as published in @foxglove/schemas and
+    kept verbatim in foxglove_schemas.json (tools/foxglove_schemas.py brings them)."""
+    return json.loads(Path(__file__).with_name("foxglove_schemas.json").read_text())["schemas"]
 
 
-_time = _obj(sec={"type": "integer", "minimum": 0}, nsec={"type": "integer", "minimum": 0, "maximum": 999_999_999})
-_vec3 = _obj(x=_num, y=_num, z=_num)
-_pose = _obj(position=_vec3, orientation=_obj(x=_num, y=_num, z=_num, w=_num))
-_colour = _obj(r=_num, g=_num, b=_num, a=_num)
+def _stamp(ns: int) -> dict[str, int]:
+    return {"sec": ns // SECOND, "nsec": ns % SECOND}
 
 
-def _foxglove_pose() -> dict[str, Any]:
-    """Foxglove's well-known PoseInFrame (the fields we write), so Foxglove shows the robot."""
-    return {
-        "title": "foxglove.PoseInFrame",
-        "description": "A timestamped pose in a reference frame",
-        **_obj(timestamp=_time, frame_id={"type": "string"}, pose=_pose),
-    }
+def _pose(x: float, y: float, z: float = 0.0, heading: float = 0.0) -> dict[str, Any]:
+    """A foxglove.Pose: position (m), heading (rad) as a rotation about z."""
+    orientation = {"x": 0.0, "y": 0.0, "z": float(np.sin(heading / 2)), "w": float(np.cos(heading / 2))}
+    return {"position": {"x": float(x), "y": float(y), "z": float(z)}, "orientation": orientation}
 
 
-def _foxglove_scene() -> dict[str, Any]:
-    """Foxglove's well-known SceneUpdate, restricted to the primitives we draw (line
-    lists for the track, cylinders for the targets)."""
-    line = _obj(
-        type={"type": "integer"},
-        pose=_pose,
-        thickness=_num,
-        scale_invariant={"type": "boolean"},
-        points={"type": "array", "items": _vec3},
-        color=_colour,
-        colors={"type": "array", "items": _colour},
-        indices={"type": "array", "items": {"type": "integer"}},
-    )
-    cylinder = _obj(pose=_pose, size=_vec3, bottom_scale=_num, top_scale=_num, color=_colour)
-    entity = _obj(
-        timestamp=_time,
-        frame_id={"type": "string"},
-        id={"type": "string"},
-        lifetime=_time,
-        frame_locked={"type": "boolean"},
-        lines={"type": "array", "items": line},
-        cylinders={"type": "array", "items": cylinder},
-    )
-    return {
-        "title": "foxglove.SceneUpdate",
-        "description": "The arena: track lines and target disks",
-        **_obj(deletions={"type": "array", "items": {"type": "object"}}, entities={"type": "array", "items": entity}),
-    }
+def _rgba(rgb, a: float = 1.0) -> dict[str, float]:
+    return {"r": float(rgb[0]), "g": float(rgb[1]), "b": float(rgb[2]), "a": float(a)}
 
 
 def pose_in_frame(ns: int, x: float, y: float, heading: float) -> dict[str, Any]:
     """A foxglove.PoseInFrame of the robot at log time `ns`: position (m), heading (rad)
     as a rotation about z."""
+    return {"timestamp": _stamp(ns), "frame_id": "arena", "pose": _pose(x, y, heading=heading)}
+
+
+def log_entry(ns: int, message: str, name: str = "tdcbim") -> dict[str, Any]:
+    """A foxglove.Log line at log time `ns` (level INFO), e.g. the name of a traced segment."""
+    return {"timestamp": _stamp(ns), "level": 2, "message": message, "name": name, "file": "", "line": 0}
+
+
+def entity(ns: int, ident: str, metadata: dict[str, str] | None = None, **primitives) -> dict[str, Any]:
+    """A foxglove.SceneEntity in the arena's frame, shown until replaced (same id), with the
+    given primitives (lines=[...], cylinders=[...], ...) and every other list empty."""
+    kinds = ("arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts", "models")
     return {
-        "timestamp": {"sec": ns // SECOND, "nsec": ns % SECOND},
+        "timestamp": _stamp(ns),
         "frame_id": "arena",
-        "pose": {
-            "position": {"x": x, "y": y, "z": 0.0},
-            "orientation": {"x": 0.0, "y": 0.0, "z": float(np.sin(heading / 2)), "w": float(np.cos(heading / 2))},
-        },
+        "id": ident,
+        "lifetime": {"sec": 0, "nsec": 0},
+        "frame_locked": False,
+        "metadata": [{"key": k, "value": v} for k, v in (metadata or {}).items()],
+        **{k: primitives.get(k, []) for k in kinds},
     }
 
 
-def scene_update(segments, targets, line_width: float, target_radius: float) -> dict[str, Any]:
-    """The arena as a foxglove.SceneUpdate: one line list per track colour (segments:
-    (a, b, colour) with a, b points in m), a cylinder per target (targets: centres in m)."""
-    ident = {"position": {"x": 0.0, "y": 0.0, "z": 0.0}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}}
-    zero = {"sec": 0, "nsec": 0}
-    lines = []
-    for colour, (r, g, b) in TRACK_RGB.items():
-        pts = [{"x": float(p[0]), "y": float(p[1]), "z": 0.0} for a, b_, c in segments if c == colour for p in (a, b_)]
-        lines.append(
-            {
-                "type": 2,
-                "pose": ident,
-                "thickness": line_width,
-                "scale_invariant": False,
-                "points": pts,
-                "color": {"r": r, "g": g, "b": b, "a": 1.0},
-                "colors": [],
-                "indices": [],
-            }
-        )
-    d = 2 * target_radius
-    cylinders = [
-        {
-            "pose": {"position": {"x": tx, "y": ty, "z": 0.0}, "orientation": ident["orientation"]},
-            "size": {"x": d, "y": d, "z": 0.005},
-            "bottom_scale": 1.0,
-            "top_scale": 1.0,
-            "color": {"r": 1.0, "g": 0.8, "b": 0.0, "a": 0.6},
-        }
-        for tx, ty in targets
+def _lines(points, rgba, width: float, kind: int = 2) -> dict[str, Any]:
+    """A foxglove.LinePrimitive: kind 2 a list of segments (pairs of points), 1 a loop."""
+    return {
+        "type": kind,
+        "pose": _pose(0.0, 0.0),
+        "thickness": float(width),
+        "scale_invariant": False,
+        "points": [{"x": float(p[0]), "y": float(p[1]), "z": 0.0} for p in points],
+        "color": rgba,
+        "colors": [],
+        "indices": [],
+    }
+
+
+def _disk(x: float, y: float, diameter: float, height: float, rgba) -> dict[str, Any]:
+    size = {"x": float(diameter), "y": float(diameter), "z": float(height)}
+    return {"pose": _pose(x, y, height / 2), "size": size, "bottom_scale": 1.0, "top_scale": 1.0, "color": rgba}
+
+
+def _text(x: float, y: float, text: str, size: float) -> dict[str, Any]:
+    return {
+        "pose": _pose(x, y, 0.02),
+        "billboard": True,
+        "font_size": float(size),
+        "scale_invariant": False,
+        "color": _rgba((1.0, 1.0, 1.0)),
+        "text": text,
+    }
+
+
+def arena_scene(segments, targets, side: float, line_width: float, target_radius: float) -> dict[str, Any]:
+    """The arena as a foxglove.SceneUpdate at log time 0: the walls (the square [0, side]^2),
+    one line list per track colour (segments: (a, b, colour), points in m), and each
+    target disk (targets: centres in m) with its sub-task's number."""
+    walls = _lines([(0, 0), (side, 0), (side, side), (0, side)], _rgba((0.8, 0.8, 0.8)), 0.01, kind=1)
+    track = [
+        _lines([p for a, b, c in segments if c == colour for p in (a, b)], _rgba(rgb), line_width)
+        for colour, rgb in TRACK_RGB.items()
     ]
-    entity = {
-        "timestamp": zero,
-        "frame_id": "arena",
-        "id": "arena",
-        "lifetime": zero,
-        "frame_locked": True,
-        "lines": lines,
-        "cylinders": cylinders,
+    disks = [_disk(x, y, 2 * target_radius, 0.005, _rgba((1.0, 0.8, 0.0), 0.6)) for x, y in targets]
+    labels = [_text(x, y, str(k), 0.05) for k, (x, y) in enumerate(targets, start=1)]
+    return {"deletions": [], "entities": [entity(0, "arena", lines=[walls, *track], cylinders=disks, texts=labels)]}
+
+
+def robot_scene(ns: int, x: float, y: float, heading: float, diameter: float, rgb, metadata) -> dict[str, Any]:
+    """The robot at log time `ns` as a foxglove.SceneUpdate: a disk of colour `rgb` (its
+    selected expert's) with an arrow along its heading; `metadata` names what it shows."""
+    arrow = {
+        "pose": _pose(x, y, 0.012, heading),
+        "shaft_length": float(diameter) * 0.6,
+        "shaft_diameter": float(diameter) * 0.15,
+        "head_length": float(diameter) * 0.4,
+        "head_diameter": float(diameter) * 0.4,
+        "color": _rgba((1.0, 1.0, 1.0)),
     }
-    return {"deletions": [], "entities": [entity]}
+    body = _disk(x, y, diameter, 0.01, _rgba(rgb))
+    return {"deletions": [], "entities": [entity(ns, "robot", metadata, cylinders=[body], arrows=[arrow])]}
 
 
 SCHEMAS: dict[str, dict[str, Any]] = {
@@ -226,28 +231,27 @@ SCHEMAS: dict[str, dict[str, Any]] = {
             r_sum={"type": "array", "items": _nums},
         ),
         _record(
-            "tdcbim.TraceChunk",
-            "Consecutive traced steps of one segment (arrays; null where undefined)",
+            "tdcbim.TraceStep",
+            "One traced step of one segment (null where a value is undefined)",
             condition={"type": "string"},
             segment={"type": "string"},
             run={"type": "integer"},
-            t=_ints,
-            x=_nums,
-            y=_nums,
-            heading=_nums,
-            expert=_ints,
-            floor=_ints,
-            view=_ints,
-            td_expert=_opt_nums,
-            td_selector=_opt_nums,
-            reward=_opt_nums,
-            prob={"type": "array", "items": _nums},
-            reinforcer={"type": "array", "items": _nums},
+            t={"type": "integer", "description": "step of its phase (childhood, or adult learning of the sub-task)"},
+            x=_num,
+            y=_num,
+            heading=_num,
+            expert={"type": "integer", "description": "the selected expert, from 0"},
+            floor={"type": "integer"},
+            view={"type": "integer"},
+            td_expert={"type": ["number", "null"]},
+            td_selector={"type": ["number", "null"]},
+            reward={"type": ["number", "null"]},
+            prob=_nums,
+            reinforcer=_nums,
         ),
-        _foxglove_pose(),
-        _foxglove_scene(),
     )
 }
+SCHEMAS |= _foxglove_schemas()
 
 TOPICS = {
     "/evolution/generation": "tdcbim.Generation",
@@ -255,8 +259,10 @@ TOPICS = {
     "/evolution/reevaluation": "tdcbim.Reevaluation",
     "/learning/curve": "tdcbim.LearningCurve",
     "/learning/childhood": "tdcbim.ChildhoodRecord",
-    "/trace/steps": "tdcbim.TraceChunk",
+    "/trace/step": "tdcbim.TraceStep",
+    "/trace/segment": "foxglove.Log",
     "/robot/pose": "foxglove.PoseInFrame",
+    "/robot": "foxglove.SceneUpdate",
     "/arena": "foxglove.SceneUpdate",
 }
 
@@ -401,11 +407,13 @@ __all__ = [
     "SCHEMAS",
     "SECOND",
     "TOPICS",
+    "arena_scene",
+    "log_entry",
     "pose_in_frame",
     "provenance",
     "read_messages",
     "read_metadata",
-    "scene_update",
+    "robot_scene",
     "verify",
     "write_log",
 ]

@@ -128,19 +128,15 @@ def childhood_table(paths) -> pd.DataFrame:
 
 
 def traces_table(paths) -> pd.DataFrame:
-    frames = []
-    for _, p in _payloads(paths, "/trace/steps", "trace"):
-        cols = {k: v for k, v in p.items() if k not in ("prob", "reinforcer", "condition", "segment", "run")}
-        df = pd.DataFrame(cols)
-        for key in ("prob", "reinforcer"):
-            arr = np.array(p[key], dtype=float).reshape(len(df), -1)
-            for e in range(arr.shape[1]):
-                df[f"{key}_{e + 1}"] = arr[:, e]
-        df.insert(0, "run", p["run"])
-        df.insert(0, "segment", p["segment"])
-        df.insert(0, "condition", p["condition"])
-        frames.append(df)
-    out = pd.concat(frames, ignore_index=True)
+    """One row per /trace/step message (one per traced step)."""
+    steps = [p for _, p in _payloads(paths, "/trace/step", "trace")]
+    head = ["condition", "segment", "run"]
+    scalars = [k for k in steps[0] if k not in (*head, "prob", "reinforcer")]
+    out = pd.DataFrame({k: [p[k] for p in steps] for k in head + scalars})
+    for key in ("prob", "reinforcer"):
+        arr = np.array([p[key] for p in steps], dtype=float).reshape(len(steps), -1)
+        for e in range(arr.shape[1]):
+            out[f"{key}_{e + 1}"] = arr[:, e]
     for key in ("td_expert", "td_selector", "reward"):
         out[key] = out[key].astype(float)
     key = ["condition", "segment", "t"]

@@ -30,7 +30,7 @@ import yaml
 from tdcbim.config import Config
 from tdcbim.constants import N_TASKS
 from tdcbim.data.files import write_text
-from tdcbim.data.logs import SECOND, Message, pose_in_frame, provenance, read_metadata, scene_update, write_log
+from tdcbim.data.logs import SECOND, Message, provenance, read_metadata, write_log
 from tdcbim.experiments import evolution as ga
 
 
@@ -287,9 +287,6 @@ def learn(
     return out
 
 
-STEP_NS = 100_000_000  # a traced step lasts 0.1 s of log time
-
-
 TRACED = ("reinforcers", "handmade")  # the learners a trace job traces
 
 
@@ -304,7 +301,6 @@ def trace(
     for learner `handmade`, of the hand-made reinforcers (run 0, no evolution log)."""
     from tdcbim.experiments import traces
     from tdcbim.experiments.handmade import handmade_genome
-    from tdcbim.model.arena import Floor
 
     if learner not in TRACED:
         raise ValueError(f"unknown learner {learner!r} to trace (allowed: {', '.join(TRACED)})")
@@ -322,32 +318,7 @@ def trace(
         run, source = int(read_metadata(log)["run"]["run"]), {"evolution_log": log.name}
         bar.say(f"tracing the elite of {log} (re-evaluated fitness {fitness:.3f})")
     segments = traces.trace_life(cfg, genome, run)
-    C, S = cfg.life.childhood_steps, cfg.learning_test.steps
-    floor = Floor(cfg.arena)
-    scene = scene_update(
-        floor.segments(), [t.target for t in floor.subtasks()], cfg.arena.line_width, cfg.arena.target_radius
-    )
-    messages = [{"topic": "/arena", "log_time": 0, "payload": scene}]
-    for name, arr in segments.items():
-        offset = 0 if name.startswith("childhood") else C + (int(name[-1]) - 1) * S
-        for i, t in enumerate(arr["t"]):
-            ns = (offset + int(t)) * STEP_NS
-            h = float(arr["heading"][i])
-            payload = pose_in_frame(ns, float(arr["x"][i]), float(arr["y"][i]), h)
-            messages.append({"topic": "/robot/pose", "log_time": ns, "payload": payload})
-        for lo in range(0, len(arr["t"]), 1000):
-            sl = slice(lo, lo + 1000)
-            payload = {"condition": learner, "segment": name, "run": run}
-            for key, col in arr.items():
-                vals = col[sl].tolist()
-                payload[key] = (
-                    [None if isinstance(v, float) and not np.isfinite(v) else v for v in vals]
-                    if col.ndim == 1
-                    else vals
-                )
-            messages.append(
-                {"topic": "/trace/steps", "log_time": (offset + int(arr["t"][lo])) * STEP_NS, "payload": payload}
-            )
+    messages = traces.log_messages(cfg, segments, learner, run)
     messages.sort(key=lambda m: m["log_time"])
     _write(out, messages, cfg, kind="trace", condition=learner, run=str(run), **source)
     bar.say(f"done: {len(messages)} messages; wrote {out}")
