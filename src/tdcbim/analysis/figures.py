@@ -88,9 +88,9 @@ def fig3a(evo: pd.DataFrame, stem: str | Path, scale: str = "") -> list[Path]:
 LEARNER_LABELS = {
     "reinforcers": "evolved reinforcers (childhood, then adult)",
     "experts": "evolved experts + learning selector",
-    "flat": "flat learner (rates matched)",
-    "flat_tuned": "flat learner (tuned rates)",
-    "handmade": "hand-made reinforcers (positive control)",
+    "flat": "flat learner, rates matched",
+    "flat_tuned": "flat learner, tuned rates",
+    "handmade": "hand-made reinforcers (control)",
 }
 LEARNER_STYLES = {
     "reinforcers": ("black", "-"),
@@ -107,7 +107,8 @@ def fig3b(learning: pd.DataFrame, stem: str | Path, scale: str = "") -> list[Pat
     from tdcbim.analysis.stats import learning_units
 
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(4.6, 3.2))
+    fig, ax = plt.subplots(figsize=(4.6, 4.4))
+    fig.subplots_adjust(bottom=0.38)
     for c in LEARNER_LABELS:
         if c not in set(learning.condition):
             continue
@@ -120,12 +121,29 @@ def fig3b(learning: pd.DataFrame, stem: str | Path, scale: str = "") -> list[Pat
     ax.set_ylabel("performance (normalised rewards)")
     ax.set_ylim(bottom=0)
     ax.xaxis.set_major_formatter(lambda v, _: f"{v / 1e6:g}M" if v >= 1e6 else f"{v / 1e3:g}k" if v else "0")
-    ax.legend(frameon=False, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, fontsize=7)
+    # one column below the axes, no wider than they are, in the axes' own font size, so the
+    # legend reads as well as the axes at any print size
+    ax.legend(frameon=False, loc="upper left", bbox_to_anchor=(-0.02, -0.16), ncol=1, handlelength=2.6)
     if scale:
         ax.set_title(f"Figure 3b ({scale}): mean +/- sd over tests", fontsize=9)
     paths = save(fig, stem)
     plt.close(fig)
     return paths
+
+
+def _scale_bar(ax, side: float) -> None:
+    """A bar of a round length (about a fifth of the arena's side) in the lower left
+    corner inside the walls, labelled with its length."""
+    from matplotlib.patches import Rectangle
+
+    length = float(f"{side / 5:.0g}")
+    x0, y0 = 0.05 * side, 0.05 * side
+    ax.add_patch(
+        Rectangle((x0 - 0.02 * side, y0 - 0.03 * side), length + 0.04 * side, 0.12 * side, color="white", zorder=6)
+    )
+    ax.plot([x0, x0 + length], [y0, y0], color="black", lw=2.0, solid_capstyle="butt", zorder=7)
+    label = f"{length * 100:g} cm" if length < 1 else f"{length:g} m"
+    ax.text(x0 + length / 2, y0 + 0.015 * side, label, ha="center", va="bottom", fontsize=7, zorder=7)
 
 
 PANELS = {
@@ -144,9 +162,10 @@ def fig4(
     arena: ArenaConfig,
     mark_every: int,
 ) -> list[Path]:
-    """Eight panels: each traced path on the drawn arena, the selected expert marked every
-    `mark_every` steps with one marker style per expert; adult panels show the start
-    (triangle) and the target (circle of the target radius)."""
+    """Eight panels: each traced path on the drawn arena inside its walls, the selected
+    expert marked every `mark_every` steps with one marker style per expert; adult panels
+    show the start (triangle) and the target (circle of the target radius); panel (a) has
+    a scale bar."""
     line_width, side, target_radius = arena.line_width, arena.side, arena.target_radius
     plt = _pyplot()
     fig, axes = plt.subplots(2, 4, figsize=(10, 5.4))
@@ -181,11 +200,13 @@ def fig4(
             )
             ax.add_patch(plt.Circle(t.target, target_radius, fill=False, lw=1.2, color="black", zorder=4))
         ax.set_title(title, fontsize=8)
-        ax.set_xlim(0, side)
-        ax.set_ylim(0, side)
+        pad = 0.02 * side
+        ax.set_xlim(-pad, side + pad)
+        ax.set_ylim(-pad, side + pad)
         ax.set_aspect("equal")
-        ax.set_xticks([])
-        ax.set_yticks([])
+        ax.set_axis_off()
+        ax.add_patch(plt.Rectangle((0, 0), side, side, fill=False, lw=2.0, color="0.3", zorder=5))  # the walls
+    _scale_bar(axes.ravel()[0], side)
     handles, labels = axes.ravel()[1].get_legend_handles_labels()
     if handles:
         fig.legend(handles, labels, loc="lower center", ncol=len(handles), frameon=False, fontsize=8)
