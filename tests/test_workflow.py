@@ -13,8 +13,9 @@ import time
 import pytest
 import yaml
 
-from helpers import ROOT, tdcbim
-from tdcbim.config import Config, schema_yaml
+from helpers import ROOT, tdcbim, undocumented
+from tdcbim.analysis.claims import SUMMARY_COLUMNS
+from tdcbim.config import Config, config_markdown, recon_table, schema_yaml
 from tdcbim.data import TABLES
 from tdcbim.data.logs import read_messages
 from tdcbim.data.tables import evolution_tables, read_csv
@@ -66,19 +67,31 @@ def test_schema_file_is_the_one_the_typed_config_makes():
     assert (ROOT / "workflow/schemas/config.schema.yaml").read_text() == schema_yaml()
 
 
-def test_conda_environment_pins_what_the_lock_pins():
-    lock = dict(re.findall(r"^([a-z0-9_.-]+)==(\S+)", (ROOT / "environment.lock").read_text(), re.M))
+def test_config_readme_is_the_one_the_typed_config_makes():
+    """config/README.md (the workflow catalog's config description) lists every key; the
+    catalog's usage file has the keys the catalog reads."""
+    text = (ROOT / "config/README.md").read_text()
+    assert text == config_markdown()
+    assert all(f"| `{key}` | {default} |" in text for key, default, _, _ in recon_table())
+    catalog = yaml.safe_load((ROOT / ".snakemake-workflow-catalog.yml").read_text())["usage"]
+    assert set(catalog) == {"mandatory-flags", "software-stack-deployment", "report"}
+    assert set(catalog["mandatory-flags"]) == {"desc", "flags"} and catalog["report"] is True
+
+
+def test_conda_environment_pins_exactly_what_the_lock_pins():
+    """workflow/envs/tdcbim.yaml is tools/conda_env.py's rendering of environment.lock:
+    every package of the lock, at its version, and nothing else."""
+    sys.path.insert(0, str(ROOT / "tools"))
+    try:
+        import conda_env
+    finally:
+        sys.path.pop(0)
+    lock_text = (ROOT / "environment.lock").read_text()
+    assert (ROOT / "workflow/envs/tdcbim.yaml").read_text() == conda_env.render(lock_text)
     env = yaml.safe_load((ROOT / "workflow/envs/tdcbim.yaml").read_text())
     pins = [p for d in env["dependencies"] if isinstance(d, dict) for p in d["pip"] if "==" in p]
-    direct = [
-        re.split(r"[<>=]", line)[0].strip()
-        for line in (ROOT / "requirements.in").read_text().splitlines()
-        if line.strip() and not line.startswith("#")
-    ]
-    assert sorted(p.split("==")[0] for p in pins) == sorted(direct)
-    for p in pins:
-        name, version = p.split("==")
-        assert lock[name] == version, name
+    lock = dict(re.findall(r"^([a-z0-9_.-]+)==(\S+)", lock_text, re.M))
+    assert dict(p.split("==") for p in pins) == lock and len(lock) > 50
 
 
 def test_paper_config_restores_the_full_protocol_over_the_default():
@@ -158,8 +171,9 @@ def test_tiny_config_end_to_end(tiny_run):
     assert evo.equals(evolution_tables(logs)[0])
     assert all(next(read_messages(p)).topic.startswith("/evolution/") for p in logs)
     summary = read_csv(workdir / "results/summary.csv")
-    assert list(summary.id) == ["C1", "C2", "C3", "C4", "C5", "C3 control", "C4 control", "C5 control"]
-    assert all(v.split()[0] in ("yes", "partly", "no") for v in summary.reproduced)
+    assert list(summary.id.unique()) == ["C1", "C2", "C3", "C4", "C5", "C3 control", "C4 control", "C5 control"]
+    assert list(summary.columns) == SUMMARY_COLUMNS and set(summary.verdict) <= {"yes", "partly", "no"}
+    assert summary.estimate.dtype == float and summary.n.dtype == int
     assert "| C1 |" in (workdir / "results/summary.md").read_text()
     bench = workdir / "results/benchmarks"
     assert len(list((bench / "evolve").glob("*.tsv"))) == 6
@@ -168,6 +182,43 @@ def test_tiny_config_end_to_end(tiny_run):
     assert report.returncode == 0 and (workdir / "report.html").stat().st_size > 100_000, report.stderr[-2000:]
     again = snakemake(workdir, "--cores", "2", "--configfile", "config/tiny.yaml")
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
+
+
+def test_every_column_of_every_table_is_in_the_data_dictionary(tiny_run):
+    """docs/tables.md lists exactly the columns each table of the tiny run has, in order."""
+    folder = tiny_run[0]
+    files = {name: f"results/tables/{name}.csv" for name in TABLES}
+    files |= {"summary": "results/summary.csv", "metrics": "results/metrics.csv"}
+    for name, path in files.items():
+        assert undocumented(name, read_csv(folder / path).columns) == [], name
+
+
+def test_every_foxglove_message_of_the_traces_is_valid_against_foxglove_s_own_schemas(tiny_run):
+    """Each foxglove.* message of the tiny run's trace logs against the official JSON Schema
+    of its type (@foxglove/schemas, kept verbatim in data/foxglove_schemas.json), and the
+    schema the log stores for it is that very schema."""
+    import json
+
+    import jsonschema
+    from mcap.reader import make_reader
+
+    official = json.loads((ROOT / "src/tdcbim/data/foxglove_schemas.json").read_text())
+    assert official["source"].startswith("@foxglove/schemas 2.1.0 (npm, sha512-")
+    assert all(
+        s["$comment"] == "Generated by https://github.com/foxglove/foxglove-sdk" for s in official["schemas"].values()
+    )
+    validators = {name: jsonschema.validators.validator_for(s)(s) for name, s in official["schemas"].items()}
+    counts = {}
+    for path in sorted((tiny_run[0] / "results/traces").glob("*.mcap")):
+        with open(path, "rb") as fh:
+            for schema, channel, message in make_reader(fh).iter_messages():
+                if not schema.name.startswith("foxglove."):
+                    continue
+                assert json.loads(schema.data) == official["schemas"][schema.name], schema.name
+                validators[schema.name].validate(json.loads(message.data))
+                counts[channel.topic] = counts.get(channel.topic, 0) + 1
+    steps = len(read_csv(tiny_run[0] / "results/tables/traces.csv"))
+    assert counts == {"/arena": 2, "/trace/segment": 16, "/robot/pose": steps, "/robot": steps}
 
 
 def test_one_core_killed_twice_and_resumed_gives_the_same_bytes_as_two_cores_whole(tiny_run, tmp_path):

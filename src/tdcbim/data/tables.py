@@ -163,24 +163,21 @@ def _childhood_table(read: _Read) -> pd.DataFrame:
 
 
 def traces_table(paths, cfg: Config | None = None, config_name: str = "") -> pd.DataFrame:
+    """One row per /trace/step message (one per traced step)."""
     return _traces_table(_Read(paths, "trace", cfg, config_name))
 
 
 def _traces_table(read: _Read) -> pd.DataFrame:
-    frames = []
-    for path, p in _payloads(read, "/trace/steps", "trace"):
-        cols = {k: v for k, v in p.items() if k not in ("prob", "reinforcer", "condition", "segment", "run")}
-        df = pd.DataFrame(cols)
-        for key in ("prob", "reinforcer"):
-            arr = np.array(p[key], dtype=float).reshape(len(df), -1)
-            for e in range(arr.shape[1]):
-                df[f"{key}_{e + 1}"] = arr[:, e]
-        df.insert(0, "run", p["run"])
-        df.insert(0, "segment", p["segment"])
-        df.insert(0, "condition", p["condition"])
-        df[_LOG] = path
-        frames.append(df)
-    out = pd.concat(frames, ignore_index=True)
+    found = list(_payloads(read, "/trace/step", "trace"))
+    steps = [p for _, p in found]
+    head = ["condition", "segment", "run"]
+    scalars = [k for k in steps[0] if k not in (*head, "prob", "reinforcer")]
+    out = pd.DataFrame({k: [p[k] for p in steps] for k in head + scalars})
+    for key in ("prob", "reinforcer"):
+        arr = np.array([p[key] for p in steps], dtype=float).reshape(len(steps), -1)
+        for e in range(arr.shape[1]):
+            out[f"{key}_{e + 1}"] = arr[:, e]
+    out[_LOG] = [path for path, _ in found]
     for key in ("td_expert", "td_selector", "reward"):
         out[key] = out[key].astype(float)
     key = ["condition", "segment", "t"]

@@ -37,7 +37,7 @@ import yaml
 from tdcbim.config import Config
 from tdcbim.constants import N_TASKS
 from tdcbim.data.files import write_text
-from tdcbim.data.logs import SECOND, LogError, Message, pose_in_frame, provenance, scene_update, write_log
+from tdcbim.data.logs import SECOND, LogError, Message, provenance, write_log
 from tdcbim.data.provenance import read_log
 from tdcbim.experiments import evolution as ga
 
@@ -228,6 +228,29 @@ def elite(
     raise LogError(f"{log}: incomplete evolution log (no /evolution/reevaluation message)")
 
 
+def best_elite(
+    logs: list[str | Path],
+    cfg: Config | None = None,
+    condition: str | None = None,
+    config_name: str = "the config given",
+) -> tuple[Path, np.ndarray, float, int]:
+    """(log, genome, mean re-evaluated fitness, run) of the final elite that re-evaluated
+    best among evolution logs of one condition (the first of equal fitness, in the order
+    given), each read by provenance.read_log (of `condition` and made with `cfg`, where
+    given); logs of two conditions, or two logs of one run, are refused."""
+    logs = [Path(p) for p in logs]
+    elites = [elite(p, cfg, condition, config_name=config_name) for p in logs]
+    keys = [(meta["condition"], int(meta["run"])) for _, _, meta in elites]
+    for i, (c, r) in enumerate(keys):
+        if c != keys[0][0]:
+            raise LogError(f"{logs[i]}: is a log of {c}, {logs[0]} of {keys[0][0]}")
+        if (c, r) in keys[:i]:
+            raise LogError(f"{logs[i]}: is {c} run {r}, as is {logs[keys.index((c, r))]}")
+    runs = [r for _, r in keys]
+    best = int(np.argmax([f for _, f, _ in elites]))
+    return logs[best], elites[best][0], elites[best][1], runs[best]
+
+
 def learn(
     cfg: Config,
     condition: str,
@@ -312,9 +335,6 @@ def learn(
     return out
 
 
-STEP_NS = 100_000_000  # a traced step lasts 0.1 s of log time
-
-
 TRACED = ("reinforcers", "handmade")  # the learners a trace job traces
 
 
@@ -330,7 +350,6 @@ def trace(
     for learner `handmade`, of the hand-made reinforcers (run 0, no evolution log)."""
     from tdcbim.experiments import traces
     from tdcbim.experiments.handmade import handmade_genome
-    from tdcbim.model.arena import Floor
 
     if learner not in TRACED:
         raise ValueError(f"unknown learner {learner!r} to trace (allowed: {', '.join(TRACED)})")
@@ -344,41 +363,11 @@ def trace(
     else:
         if not logs:
             raise ValueError("trace needs at least one reinforcers evolution log")
-        elites = [elite(p, cfg, "reinforcers", config_name=config_name) for p in logs]
-        runs = [int(meta["run"]) for _, _, meta in elites]
-        for i, r in enumerate(runs):
-            if r in runs[:i]:
-                raise LogError(f"{logs[i]}: is reinforcers run {r}, as is {logs[runs.index(r)]}")
-        best = int(np.argmax([f for _, f, _ in elites]))
-        genome, run, source = elites[best][0], runs[best], {"evolution_log": logs[best].name}
-        bar.say(f"tracing the elite of {logs[best]} (re-evaluated fitness {elites[best][1]:.3f})")
+        log, genome, fitness, run = best_elite(logs, cfg, "reinforcers", config_name)
+        source = {"evolution_log": log.name}
+        bar.say(f"tracing the elite of {log} (re-evaluated fitness {fitness:.3f})")
     segments = traces.trace_life(cfg, genome, run)
-    C, S = cfg.life.childhood_steps, cfg.learning_test.steps
-    floor = Floor(cfg.arena)
-    scene = scene_update(
-        floor.segments(), [t.target for t in floor.subtasks()], cfg.arena.line_width, cfg.arena.target_radius
-    )
-    messages = [{"topic": "/arena", "log_time": 0, "payload": scene}]
-    for name, arr in segments.items():
-        offset = 0 if name.startswith("childhood") else C + (int(name[-1]) - 1) * S
-        for i, t in enumerate(arr["t"]):
-            ns = (offset + int(t)) * STEP_NS
-            h = float(arr["heading"][i])
-            payload = pose_in_frame(ns, float(arr["x"][i]), float(arr["y"][i]), h)
-            messages.append({"topic": "/robot/pose", "log_time": ns, "payload": payload})
-        for lo in range(0, len(arr["t"]), 1000):
-            sl = slice(lo, lo + 1000)
-            payload = {"condition": learner, "segment": name, "run": run}
-            for key, col in arr.items():
-                vals = col[sl].tolist()
-                payload[key] = (
-                    [None if isinstance(v, float) and not np.isfinite(v) else v for v in vals]
-                    if col.ndim == 1
-                    else vals
-                )
-            messages.append(
-                {"topic": "/trace/steps", "log_time": (offset + int(arr["t"][lo])) * STEP_NS, "payload": payload}
-            )
+    messages = traces.log_messages(cfg, segments, learner, run)
     messages.sort(key=lambda m: m["log_time"])
     _write(out, messages, cfg, kind="trace", condition=learner, run=str(run), **source)
     bar.say(f"done: {len(messages)} messages; wrote {out}")
