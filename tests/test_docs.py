@@ -38,15 +38,16 @@ def test_citation_file_is_valid_citation_file_format():
 
 
 def test_every_package_the_code_imports_is_a_declared_dependency():
-    """pyproject's dependencies (with the workflow extra) name every third-party package that
-    src/tdcbim imports."""
+    """pyproject's dependencies (with its extras: workflow, gym) name every third-party
+    package that src/tdcbim imports."""
     import ast
     import sys
     import tomllib
 
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     declared = {re.split(r"[<>=\[ ]", d)[0].lower() for d in project["dependencies"]}
-    declared |= {re.split(r"[<>=\[ ]", d)[0].lower() for d in project["optional-dependencies"]["workflow"]}
+    for extra in project["optional-dependencies"].values():
+        declared |= {re.split(r"[<>=\[ ]", d)[0].lower() for d in extra}
     imported = set()
     for path in (ROOT / "src/tdcbim").rglob("*.py"):
         for node in ast.walk(ast.parse(path.read_text())):

@@ -621,7 +621,7 @@ def cmd_trace(args) -> int:
 @_guard
 def cmd_genome(args) -> int:
     from tdcbim.data.files import write_text
-    from tdcbim.data.logs import LogError, read_messages, read_metadata
+    from tdcbim.data.logs import read_messages, read_metadata
     from tdcbim.experiments.jobs import best_elite
 
     if len(args.logs) > 1 and not args.run_best:
@@ -640,8 +640,8 @@ def cmd_genome(args) -> int:
         best = [
             m.payload for m in read_messages(log, ["/evolution/best"]) if m.payload["generation"] == args.generation
         ]
-        if not best:
-            raise LogError(f"{log}: holds no best genome of generation {args.generation}")
+        if not best:  # a generation the run does not have: a wrong argument
+            _fail(f"{log}: holds no best genome of generation {args.generation}")
         genome, what, hint = (
             best[0]["genome"],
             f"best of generation {args.generation}, fitness {best[0]['fitness']:.4f}",
