@@ -1,11 +1,12 @@
 # Two commands do everything on a fresh machine (Python 3.11 on PATH):
 #   make run    set up .venv from environment.lock and run the workflow (snakemake --cores 2)
 #   make test   set up .venv from environment.lock and run the test suite
+#   make publish  run the workflow, then publish its logs, claims and figures to docs/results/
 PYTHON ?= python3.11
 VENV   := .venv
 BIN    := $(VENV)/bin
 
-.PHONY: run test bench setup clean
+.PHONY: run test bench setup clean publish
 
 $(BIN)/tdcbim: environment.lock pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -20,6 +21,9 @@ run: setup
 
 test: setup
 	$(BIN)/python -m pytest -q
+
+publish: run
+	$(BIN)/python tools/publish.py docs/results
 
 bench: setup
 	$(BIN)/tdcbim bench --json

@@ -2,6 +2,7 @@
 command as a subprocess, and a job killed once its checkpoint shows progress."""
 
 import json
+import shutil
 import signal
 import subprocess
 import sys
@@ -21,6 +22,14 @@ TINY = {
     "trace": {"childhood_steps": 500, "adult_steps": 150},
     "experiment": {"runs": 2, "seed": 11},
 }
+
+
+def copy_workflow(folder):
+    """A copy of the workflow (Snakefile, workflow/, config/, profiles/) in `folder`."""
+    for name in ("Snakefile", "workflow", "config", "profiles"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, folder / name)
+    return folder
 
 
 def tdcbim(*args, **kw):

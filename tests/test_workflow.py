@@ -13,7 +13,7 @@ import time
 import pytest
 import yaml
 
-from helpers import ROOT, tdcbim, undocumented
+from helpers import ROOT, copy_workflow, tdcbim, undocumented
 from tdcbim.analysis.claims import SUMMARY_COLUMNS
 from tdcbim.config import Config, config_markdown, recon_table, schema_yaml
 from tdcbim.data import TABLES
@@ -26,14 +26,6 @@ from tdcbim.experiments.learning_tests import LEARNERS
 
 def snakemake(cwd, *args):
     return subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=cwd, capture_output=True, text=True)
-
-
-def copy_workflow(folder):
-    """A copy of the workflow (Snakefile, workflow/, config/, profiles/) in `folder`."""
-    for name in ("Snakefile", "workflow", "config", "profiles"):
-        src = ROOT / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, folder / name)
-    return folder
 
 
 @pytest.fixture

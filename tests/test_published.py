@@ -1,0 +1,41 @@
+"""Every published run (docs/results/, docs/results/paper/) is rebuilt from its own logs,
+byte for byte: its claims table, metrics and figures, through the workflow, with no
+simulation (tools/publish.py --restore, then snakemake with the run's config)."""
+
+import importlib.util
+import subprocess
+import sys
+
+import pytest
+
+from helpers import ROOT, copy_workflow
+
+spec = importlib.util.spec_from_file_location("publish", ROOT / "tools/publish.py")
+publish = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(publish)
+
+PUBLISHED = {"default": (ROOT / "docs/results", ()), "paper": (ROOT / "docs/results/paper", ("config/paper.yaml",))}
+
+
+@pytest.mark.parametrize("name", PUBLISHED)
+def test_a_published_run_is_rebuilt_from_its_logs_byte_for_byte(name, tmp_path):
+    src, configfiles = PUBLISHED[name]
+    folder = copy_workflow(tmp_path)
+    logs = publish.restore(src, folder / "results")
+    assert logs, f"{src} holds no logs"
+    args = [arg for c in configfiles for arg in ("--configfile", c)]
+    plan = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "--cores", "2", *args], cwd=folder, capture_output=True, text=True
+    )
+    assert plan.returncode == 0, plan.stderr[-2000:]
+    for rule in ("evolve", "learn", "trace"):  # nothing is simulated again
+        assert f"rule {rule}:" not in plan.stdout, f"the rebuild of {src} would run {rule}"
+    out = subprocess.run(
+        [sys.executable, "-m", "snakemake", "--cores", "2", *args], cwd=folder, capture_output=True, text=True
+    )
+    assert out.returncode == 0, out.stderr[-3000:]
+    rebuilt = [folder / "results" / f for f in ("summary.md", "summary.csv", "metrics.csv")]
+    rebuilt += sorted((folder / "figures").glob("*.png"))
+    assert len(rebuilt) >= 7
+    for path in rebuilt:
+        assert path.read_bytes() == (src / path.name).read_bytes(), f"{path.name} differs from {src / path.name}"
