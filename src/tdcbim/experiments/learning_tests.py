@@ -75,12 +75,13 @@ class Curve:
 
 
 def run_test(
-    cfg: Config, condition: str, genome: np.ndarray | None, run: int, test: int
+    cfg: Config, condition: str, genome: np.ndarray | None, run: int, test: int, noise_expert: int | None = None
 ) -> tuple[LifeResult, list[Curve]]:
-    """One learning test: a life of `condition` with learning_test.steps per sub-task."""
+    """One learning test: a life of `condition` with learning_test.steps per sub-task
+    (`noise_expert`: that expert's reinforcer is noise, see model.life.live)."""
     tcfg = learning_config(cfg, condition)
     world = World.build(tcfg)
-    result = live(LIVES_AS[condition], genome, learner_seed(cfg, condition, run, test), tcfg)
+    result = live(LIVES_AS[condition], genome, learner_seed(cfg, condition, run, test), tcfg, noise_expert=noise_expert)
     curves = []
     steps, window = tcfg.life.adult_steps, tcfg.life.window
     sizes = np.minimum(window, steps - window * np.arange(len(result.adult[0].rewards)))

@@ -28,6 +28,7 @@ from tdcbim.constants import N_INPUTS, N_PIXELS
 from tdcbim.model.selector import SELECTOR_RULES, SIGNALS
 from tdcbim.model.state import (
     HAS_PREV,
+    PREV_COLOUR,
     PREV_EXPERT,
     TRIAL_STEPS,
     AdultParams,
@@ -293,10 +294,22 @@ def _restart(pose, start, ints):
 # ---------------------------------------------------------------- childhood
 
 
+NO_NOISE = np.empty(0)  # q where no reinforcer is noise (p.noise = -1): never read
+
+
 def childhood(
-    world: World, brain: Brain, carry: Carry, rec: ChildRecord, p: ChildParams, u: np.ndarray, z: np.ndarray, t0: int
+    world: World,
+    brain: Brain,
+    carry: Carry,
+    rec: ChildRecord,
+    p: ChildParams,
+    u: np.ndarray,
+    z: np.ndarray,
+    t0: int,
+    q: np.ndarray | None = None,
 ) -> None:
-    """len(u) childhood steps from global step t0, in place on brain, carry and rec (reference.childhood)."""
+    """len(u) childhood steps from global step t0, in place on brain, carry and rec (reference.childhood;
+    q: the noise reinforcer's rewards, as there)."""
     _childhood(
         world.geo,
         world.motion,
@@ -315,19 +328,45 @@ def childhood(
         rec.td_sum,
         rec.r_sum,
         rec.rho_sum,
+        rec.td_colour,
+        rec.r_colour,
         p,
         u,
         z,
+        NO_NOISE if q is None else q,
         t0,
     )
 
 
 @_loop
 def _childhood(
-    geo, mo, Wa, Wc, G, Ws, Vs, pose, x_prev, y_prev, a_prev, s_prev, ints, picks, td_sum, r_sum, rho_sum, p, u, z, t0
+    geo,
+    mo,
+    Wa,
+    Wc,
+    G,
+    Ws,
+    Vs,
+    pose,
+    x_prev,
+    y_prev,
+    a_prev,
+    s_prev,
+    ints,
+    picks,
+    td_sum,
+    r_sum,
+    rho_sum,
+    td_colour,
+    r_colour,
+    p,
+    u,
+    z,
+    q,
+    t0,
 ):
     """The childhood loop on the unpacked state (childhood)."""
-    gamma, lr_ec, lr_ea, sd, lr_sc, lr_sa, mix, signal, window, rule = p
+    gamma, lr_ec, lr_ea, sd, lr_sc, lr_sa, mix, signal, window, rule, noise = p
     x = np.empty(N_INPUTS)
     nz = np.empty(N_INPUTS + 1, dtype=np.int64)
     nz_prev = np.empty(N_INPUTS + 1, dtype=np.int64)
@@ -344,7 +383,7 @@ def _childhood(
         dom, n = _see(geo, pose, ct, st, x, nz, idx)
         if ints[HAS_PREV]:
             e = ints[PREV_EXPERT]
-            r = math.tanh(_dot(G[e], x, nz, n))
+            r = q[i] if e == noise else math.tanh(_dot(G[e], x, nz, n))
             td_e = (r + gamma * _dot(Wc[e], x, nz, n)) - _dot(Wc[e], x_prev, nz_prev, n_prev)  # eq. 1
             _critic_update(Wc[e], x_prev, nz_prev, n_prev, td_e, lr_ec)
             _actor_update(Wa[e], x_prev, nz_prev, n_prev, y_prev, a_prev, td_e, lr_ea)
@@ -363,6 +402,9 @@ def _childhood(
             td_sum[w, e] += td_e
             r_sum[w, e] += r
             rho_sum[w] += rho
+            c = ints[PREV_COLOUR]  # the colour in view when e acted
+            td_colour[w, c, e] += td_e
+            r_colour[w, c, e] += r
         _selector_outputs(Ws, x, nz, n, s)
         k = _pick(s, mix, u[i])
         picks[w, dom, k] += 1.0
@@ -373,6 +415,7 @@ def _childhood(
             s_prev[k2] = s[k2]
         ints[PREV_EXPERT] = k
         ints[HAS_PREV] = 1
+        ints[PREV_COLOUR] = dom
 
 
 # ---------------------------------------------------------------- adulthood

@@ -17,7 +17,10 @@ during the adult learning time: rewards / (oracle rewards per step * steps).
 Randomness: SeedSequence(seed) spawns one stream for the initial weights, one for the
 childhood and one per sub-task; each stream is drawn in blocks of BLOCK steps (a uniform
 for the pick, then two normals for exploration), so a life is the same for a seed
-whatever runs it.
+whatever runs it. A life with a noise reinforcer (`noise_expert`, not in the paper: the
+unlearnable skill of docs/model.md) draws that expert's reward, a fresh U[-1, 1] number
+every childhood step, from a stream of its own (spawn key NOISE_STREAM, after the others),
+so every other random number of the life is the one it would be without it.
 """
 
 from __future__ import annotations
@@ -36,6 +39,7 @@ from tdcbim.model.world import World
 
 CONDITIONS = ("reinforcers", "experts", "experts_selector", "flat")
 BLOCK = 1 << 16  # steps of random numbers drawn at a time
+NOISE_STREAM = 2 + N_TASKS  # spawn key of a noise reinforcer's rewards: the child after the life's own streams
 
 
 def genome_size(condition: str, n_experts: int) -> int:
@@ -126,13 +130,15 @@ def adult_params(world: World, k: int, lr_c: float, lr_a: float, sd: float) -> A
 
 
 def run_childhood(
-    world: World, brain: Brain, rng: np.random.Generator, steps: int, pose=None, trace=None
+    world: World, brain: Brain, rng: np.random.Generator, steps: int, pose=None, trace=None, noise=None
 ) -> tuple[ChildRecord, Carry]:
     """A childhood of `steps` steps from a random pose (in place on brain).
 
     `trace` = (spans, callback): the steps in the spans ((lo, hi) pairs) run in the
     reference implementation, which calls callback every step (see reference.py); the
-    rest run in the kernel. The random numbers are the same either way."""
+    rest run in the kernel. The random numbers are the same either way.
+    `noise` = (expert, generator): that expert's reinforcer is noise, its reward at each
+    step a fresh U[-1, 1] number from the generator (drawn block by block, after u and z)."""
     cfg = world.cfg
     if pose is None:
         lo, hi = world.motion.lo, world.motion.hi
@@ -140,11 +146,14 @@ def run_childhood(
     carry = Carry.start(pose, brain.n_experts)
     rec = ChildRecord.empty(n_windows(steps, cfg.life.window), brain.n_experts)
     p = child_params(cfg, cfg.life.childhood_signal)
+    if noise is not None:
+        p = p._replace(noise=noise[0])
     spans, callback = trace or ((), None)
     for t0, u, z in _blocks(rng, steps):
+        q = None if noise is None else noise[1].uniform(-1.0, 1.0, len(u))
         for a, b, traced in _pieces(t0, len(u), spans):
             impl, kw = _impl(traced, callback)
-            impl.childhood(world, brain, carry, rec, p, u[a:b], z[a:b], t0 + a, **kw)
+            impl.childhood(world, brain, carry, rec, p, u[a:b], z[a:b], t0 + a, q=None if q is None else q[a:b], **kw)
     return rec, carry
 
 
@@ -203,14 +212,24 @@ def random_genome(condition: str, cfg: Config, rng: np.random.Generator) -> np.n
 
 
 def live(
-    condition: str, genome: np.ndarray | None, seed: int, cfg: Config, trace_child=None, trace_task=None
+    condition: str,
+    genome: np.ndarray | None,
+    seed: int,
+    cfg: Config,
+    trace_child=None,
+    trace_task=None,
+    noise_expert: int | None = None,
 ) -> LifeResult:
     """One whole life of `condition` with `genome`, from `seed`; returns its fitness.
 
     Tracing (traces.py): trace_child = (spans, callback) for the childhood, trace_task =
-    a function k -> (spans, callback) for sub-task k; see run_childhood."""
+    a function k -> (spans, callback) for sub-task k; see run_childhood. `noise_expert`
+    (reinforcers only): that expert's reinforcer is noise instead of its genes, a fresh
+    U[-1, 1] reward every childhood step from the life's NOISE_STREAM."""
     if condition not in CONDITIONS:
         raise ValueError(f"unknown condition {condition!r} (allowed: {', '.join(CONDITIONS)})")
+    if noise_expert is not None and not (condition == "reinforcers" and 0 <= noise_expert < cfg.life.n_experts):
+        raise ValueError(f"noise_expert {noise_expert}: a noise reinforcer is one of the reinforcers' experts")
     world = World.build(cfg)
     E = cfg.life.n_experts
     genome = np.zeros(0) if genome is None else np.asarray(genome, dtype=np.float64)
@@ -223,8 +242,12 @@ def live(
     selectors = [None] * N_TASKS
     if condition == "reinforcers":
         brain.G[:] = genome.reshape(E, N_INPUTS)
+        noise = None
+        if noise_expert is not None:
+            stream = np.random.SeedSequence(seed, spawn_key=(NOISE_STREAM,))
+            noise = (noise_expert, np.random.default_rng(stream))
         child, _ = run_childhood(
-            world, brain, np.random.default_rng(s_child), cfg.life.childhood_steps, trace=trace_child
+            world, brain, np.random.default_rng(s_child), cfg.life.childhood_steps, trace=trace_child, noise=noise
         )
     elif condition in ("experts", "experts_selector"):
         brain.Wa[:] = genome[:n_actor].reshape(E, 2, N_INPUTS)

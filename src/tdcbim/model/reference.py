@@ -24,6 +24,7 @@ from tdcbim.model import selector as sel
 from tdcbim.model.body import dominant_colour
 from tdcbim.model.state import (
     HAS_PREV,
+    PREV_COLOUR,
     PREV_EXPERT,
     TRIAL_STEPS,
     AdultParams,
@@ -46,11 +47,14 @@ def childhood(
     z: np.ndarray,
     t0: int,
     trace=None,
+    q: np.ndarray | None = None,
 ) -> None:
     """len(u) childhood steps from global step t0; updates brain, carry and rec in place.
 
     `trace`, if given, is called once a step as trace(t, pose, k, prob, x, td_e, td, rho)
     before the body moves (td_e, td, rho: NaN at the very first step, which has no t - 1).
+    `q`: with p.noise >= 0, the noise reinforcer's reward at each step (len(u) numbers);
+    that expert's reward is q[i] instead of tanh(g . x).
     """
     body, floor = world.body, world.geo.floor
     per_cell = body.camera.samples**2
@@ -62,7 +66,7 @@ def childhood(
         td_e = td = rho = math.nan
         if carry.ints[HAS_PREV]:
             e = int(carry.ints[PREV_EXPERT])
-            r = ac.reinforcer_reward(brain.G[e], x)
+            r = float(q[i]) if e == p.noise else ac.reinforcer_reward(brain.G[e], x)
             td_e = ac.td_error(r, brain.Wc[e] @ x, brain.Wc[e] @ carry.x_prev, p.gamma)  # eq. 1
             ac.critic_update(brain.Wc[e], carry.x_prev, td_e, p.lr_ec)
             ac.actor_update(brain.Wa[e], carry.x_prev, carry.y_prev, carry.a_prev, td_e, p.lr_ea)
@@ -74,16 +78,20 @@ def childhood(
             rec.td_sum[w, e] += td_e
             rec.r_sum[w, e] += r
             rec.rho_sum[w] += rho
+            c = int(carry.ints[PREV_COLOUR])  # the colour in view when e acted
+            rec.td_colour[w, c, e] += td_e
+            rec.r_colour[w, c, e] += r
         mix = 1.0 if signal == "random" else p.mix
         s, prob = sel.probabilities(brain.Ws, x, mix)
         k = sel.pick(prob, u[i])
-        rec.picks[w, dominant_colour(x, per_cell), k] += 1
+        dom = dominant_colour(x, per_cell)
+        rec.picks[w, dom, k] += 1
         if trace is not None:
             trace(t0 + i, carry.pose, k, prob, x, td_e, td, rho)
         y, a = ac.act(brain.Wa[k], x, p.sd, z[i])
         carry.pose[:] = body.move(carry.pose, a[0], a[1])
         carry.x_prev[:], carry.y_prev[:], carry.a_prev[:], carry.s_prev[:] = x, y, a, s
-        carry.ints[PREV_EXPERT], carry.ints[HAS_PREV] = k, 1
+        carry.ints[PREV_EXPERT], carry.ints[HAS_PREV], carry.ints[PREV_COLOUR] = k, 1, dom
 
 
 def adulthood(

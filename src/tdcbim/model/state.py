@@ -49,7 +49,8 @@ class Brain:
 PREV_EXPERT = 0  # the expert picked at t - 1
 HAS_PREV = 1  # 1 if there is a t - 1 to learn from (0 at a life's or a trial's first step)
 TRIAL_STEPS = 2  # steps in the current trial (adulthood)
-N_INTS = 3
+PREV_COLOUR = 3  # the colour that dominated the view at t - 1 (childhood; 0 at a life's start)
+N_INTS = 4
 
 
 @dataclass
@@ -61,7 +62,7 @@ class Carry:
     y_prev: np.ndarray  # (2,) actor outputs at t - 1
     a_prev: np.ndarray  # (2,) executed command at t - 1
     s_prev: np.ndarray  # (E,) selector sigmoid outputs at t - 1
-    ints: np.ndarray  # (N_INTS,) int64: PREV_EXPERT, HAS_PREV (0/1), TRIAL_STEPS
+    ints: np.ndarray  # (N_INTS,) int64: PREV_EXPERT, HAS_PREV (0/1), TRIAL_STEPS, PREV_COLOUR
 
     @classmethod
     def start(cls, pose, n_experts: int) -> Carry:
@@ -80,18 +81,30 @@ class Carry:
 
 @dataclass
 class ChildRecord:
-    """Per window of childhood: who was picked on which colour, TD errors, rewards."""
+    """Per window of childhood: who was picked on which colour, TD errors, rewards.
+
+    A learning step of expert e is the step after e acted: its transition's TD error and
+    reward are summed into the window of that step; td_colour and r_colour split the same
+    sums by the colour that dominated the view when e acted (at t - 1)."""
 
     picks: np.ndarray  # (W, 4, E) picks of each expert by dominant colour in view
     td_sum: np.ndarray  # (W, E) sum of each expert's TD error (eq. 1) when it acted
     r_sum: np.ndarray  # (W, E) sum of each expert's reinforcer reward when it acted
     rho_sum: np.ndarray  # (W,) sum of the selector's reward (eq. 3)
+    td_colour: np.ndarray  # (W, 4, E) td_sum split by the colour in view when the expert acted
+    r_colour: np.ndarray  # (W, 4, E) r_sum split the same way
 
     @classmethod
     def empty(cls, n_windows: int, n_experts: int) -> ChildRecord:
-        E = n_experts
+        W, E = n_windows, n_experts
+        by_colour = (W, N_COLOURS, E)
         return cls(
-            np.zeros((n_windows, N_COLOURS, E)), np.zeros((n_windows, E)), np.zeros((n_windows, E)), np.zeros(n_windows)
+            np.zeros(by_colour),
+            np.zeros((W, E)),
+            np.zeros((W, E)),
+            np.zeros(W),
+            np.zeros(by_colour),
+            np.zeros(by_colour),
         )
 
 
@@ -148,6 +161,7 @@ class ChildParams(NamedTuple):
     signal: int  # index into selector.SIGNALS
     window: int
     rule: int  # selector actor rule: index into selector.SELECTOR_RULES
+    noise: int = -1  # the expert whose reinforcer is noise (reward q_t, drawn apart; see life.py), -1: none
 
 
 class AdultParams(NamedTuple):
