@@ -99,7 +99,7 @@ def test_bench_json_has_the_promised_keys():
 
 
 def test_every_named_table_has_a_builder():
-    from tdcbim.data import TABLES
+    from tdcbim.data import BEYOND_TABLES, TABLES
     from tdcbim.data.tables import BUILDERS
 
-    assert TABLES == tuple(BUILDERS)
+    assert TABLES + BEYOND_TABLES == tuple(BUILDERS)

@@ -7,3 +7,5 @@ Imports nothing from the model: what a log holds is read from the log.
 # one builder each). Here, not in tables.py, so that the command line names them without
 # importing pandas.
 TABLES = ("evolution", "elites", "learning", "childhood", "traces")
+# The tables of the studies beyond the paper (data/beyond.py), after them in tables.BUILDERS
+BEYOND_TABLES = ("beyond_arms", "beyond_childhood")

@@ -318,21 +318,26 @@ def write_log(
     messages: list[Message],
     metadata: dict[str, dict[str, str]],
     attachments: dict[str, tuple[str, bytes]],
+    schemas: dict[str, dict[str, Any]] | None = None,
 ) -> None:
-    """Write a complete log atomically. `attachments`: name -> (media type, bytes)."""
+    """Write a complete log atomically. `attachments`: name -> (media type, bytes).
+    `schemas`: further channels of this log, topic -> JSON Schema (named by its title),
+    registered after SCHEMAS, so a log without them is byte for byte what it was."""
     from mcap.writer import CompressionType, Writer
 
+    extra = schemas or {}
     with atomic_path(path) as tmp, open(tmp, "wb") as fh:
         w = Writer(fh, compression=CompressionType.ZSTD, enable_data_crcs=True)
         w.start(profile=PROFILE)
         schema_ids = {
             name: w.register_schema(name, "jsonschema", json.dumps(s, sort_keys=True).encode())
-            for name, s in SCHEMAS.items()
+            for name, s in (SCHEMAS | {s["title"]: s for s in extra.values()}).items()
         }
+        topics = TOPICS | {topic: s["title"] for topic, s in extra.items()}
         channels: dict[str, int] = {}
         for m in messages:
             if m.topic not in channels:
-                channels[m.topic] = w.register_channel(m.topic, "json", schema_ids[TOPICS[m.topic]])
+                channels[m.topic] = w.register_channel(m.topic, "json", schema_ids[topics[m.topic]])
             w.add_message(channels[m.topic], log_time=m.log_time, data=encode(m.payload), publish_time=m.log_time)
         for name, data in metadata.items():
             w.add_metadata(name, data)

@@ -26,6 +26,7 @@ import numpy as np
 import pandas as pd
 
 from tdcbim.constants import TASK_IDS
+from tdcbim.data import BEYOND_TABLES
 from tdcbim.data.files import write_text
 from tdcbim.data.logs import LogError, read_messages
 
@@ -162,6 +163,20 @@ BUILDERS = {
     "childhood": childhood_table,
     "traces": traces_table,
 }
+
+
+def _beyond(name: str):
+    """A table of the studies beyond the paper (data/beyond.py), imported when built."""
+
+    def build(logs):
+        from tdcbim.data import beyond
+
+        return {"beyond_arms": beyond.arms_table, "beyond_childhood": beyond.childhood_table}[name](logs)
+
+    return build
+
+
+BUILDERS |= {name: _beyond(name) for name in BEYOND_TABLES}
 
 
 def to_csv(df: pd.DataFrame) -> str:

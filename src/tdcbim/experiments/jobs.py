@@ -179,12 +179,13 @@ def _load_checkpoint(ckpt: Path, fingerprint: str, bar: Progress) -> dict | None
     return state
 
 
-def _write(out: Path, messages: list[dict], cfg: Config, **meta: str) -> None:
-    """The log, with the config sections its job reads as the `config.yaml` attachment."""
+def _write(out: Path, messages: list[dict], cfg: Config, schemas=None, **meta: str) -> None:
+    """The log, with the config sections its job reads as the `config.yaml` attachment
+    (`schemas`: further channels, as logs.write_log takes them)."""
     msgs = [Message(m["topic"], m["log_time"], m["payload"]) for m in messages]
     run_meta = {"run": provenance(cfg.experiment.seed) | meta}
     config_yaml = yaml.safe_dump(cfg.stage_dict(meta["kind"]), sort_keys=True).encode()
-    write_log(out, msgs, run_meta, {"config.yaml": ("application/yaml", config_yaml)})
+    write_log(out, msgs, run_meta, {"config.yaml": ("application/yaml", config_yaml)}, schemas)
 
 
 def elite(log: str | Path) -> tuple[np.ndarray, float]:
@@ -194,6 +195,28 @@ def elite(log: str | Path) -> tuple[np.ndarray, float]:
     for m in read_messages(log, ["/evolution/reevaluation"]):
         return np.array(m.payload["genome"], dtype=np.float64), float(np.mean(m.payload["fitness"]))
     raise LogError(f"{log}: incomplete evolution log (no /evolution/reevaluation message)")
+
+
+def curve_message(cfg: Config, condition: str, run: int, test: int, index: int, curve, seed: int) -> dict:
+    """The /learning/curve message of one sub-task's curve (learning_tests.Curve) of a
+    learning test, the `index`-th of its log."""
+    lt = cfg.learning_test
+    return {
+        "topic": "/learning/curve",
+        "log_time": (index * N_TASKS + curve.task) * SECOND,
+        "payload": {
+            "condition": condition,
+            "run": run,
+            "test": test,
+            "task": curve.task + 1,
+            "seed": seed,
+            "window": lt.window,
+            "steps": lt.steps,
+            "rewards": curve.rewards.tolist(),
+            "trials": curve.trials.tolist(),
+            "performance": curve.performance.tolist(),
+        },
+    }
 
 
 def learn(
@@ -231,25 +254,7 @@ def learn(
         test = state["done"]
         result, curves = learning.run_test(cfg, condition, genome, run, test)
         seed = learning.learner_seed(cfg, condition, run, test)
-        for c in curves:
-            state["messages"].append(
-                {
-                    "topic": "/learning/curve",
-                    "log_time": (test * N_TASKS + c.task) * SECOND,
-                    "payload": {
-                        "condition": condition,
-                        "run": run,
-                        "test": test,
-                        "task": c.task + 1,
-                        "seed": seed,
-                        "window": lt.window,
-                        "steps": lt.steps,
-                        "rewards": c.rewards.tolist(),
-                        "trials": c.trials.tolist(),
-                        "performance": c.performance.tolist(),
-                    },
-                }
-            )
+        state["messages"] += [curve_message(cfg, condition, run, test, test, c, seed) for c in curves]
         if result.child is not None:
             ch = result.child
             state["messages"].append(
