@@ -4,6 +4,7 @@
 #   snakemake --cores 2 --configfile config/paper.yaml   the paper's full protocol
 #   snakemake --cores 2 --configfile config/tiny.yaml    a one-minute end-to-end check
 #   snakemake --cores 2 sweep                            the RECON sweep (config/sweep.yaml)
+#   snakemake --cores 2 beyond                           beyond the paper: ablation, unlearnable, experts
 #
 # The config is validated as loaded against workflow/schemas/config.schema.yaml, and
 # then by tdcbim itself (cross-key checks), before any job starts. Every rule calls the
@@ -26,6 +27,7 @@ include: "workflow/rules/learning.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/sweep.smk"
+include: "workflow/rules/beyond.smk"
 
 
 report: "workflow/report/workflow.rst"

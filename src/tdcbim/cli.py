@@ -1,15 +1,18 @@
 """The `tdcbim` command line: every job of the workflow also runs by hand.
 
     tdcbim life  --condition C --seed S [--config FILE] [--genome FILE] [--json]
-    tdcbim bench [--json] [--steps N] [--reference-steps N]
+    tdcbim bench [--json] [--steps N] [--reference-steps N] [--experts N...] [--out FILE]
     tdcbim evolve --config FILE --condition C --run R --out PATH.mcap
     tdcbim learn --config FILE --condition L --run R [--evolution LOG] --out PATH.mcap
+    tdcbim beyond --config FILE --arm A [--evolution LOG...] --out PATH.mcap   (experiments/beyond.py)
     tdcbim trace --config FILE --out PATH.mcap EVOLUTION_LOG...    (or --learner handmade, no logs)
     tdcbim aggregate LOG.mcap... --out NAME=CSV [--out NAME=CSV ...]
     tdcbim figure {fig3a,fig3b,fig4} --evolution|--learning|--traces CSV --out STEM [--config FILE]
                   [--condition reinforcers|handmade]   (fig4: whose trace)
     tdcbim summarize --config FILE [--evolution CSV --elites CSV] [--learning CSV] [--childhood CSV]
                      [--traces CSV] --md FILE --csv FILE [--metrics CSV]
+    tdcbim beyond-summary --arms CSV --learning CSV --childhood CSV --study S... --md FILE --csv FILE --metrics CSV
+    tdcbim beyond-figure STUDY --arms CSV --learning CSV --childhood CSV --out STEM
     tdcbim sweep-summary --point NAME=CSV [--point NAME=CSV ...] --table OUT.csv --figure STEM
                          [--baseline NAME]   (each CSV: a point's summarize --metrics)
     tdcbim config [--config FILE] [--json TEXT] [--stage S] --out FILE
@@ -92,8 +95,17 @@ class _AuditGroup(argparse.Action):
         setattr(namespace, self.dest, groups)
 
 
+def _beyond_tables(p) -> None:
+    """--config and the three tables the beyond-summary and beyond-figure commands read."""
+    p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
+    for name in ("arms", "learning", "childhood"):
+        p.add_argument(f"--{name}", required=True, type=_existing_file(f"--{name}"), help=f"the {name} table (CSV)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     from tdcbim.config import STAGES
+    from tdcbim.experiments.beyond import ARMS as BEYOND_ARMS
+    from tdcbim.experiments.beyond import STUDIES as BEYOND_STUDIES
     from tdcbim.experiments.evolution import EVOLVED
     from tdcbim.experiments.learning_tests import LEARNERS
     from tdcbim.model.life import CONDITIONS
@@ -128,8 +140,17 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("bench", help="time the numba kernel against the numpy reference")
     p.add_argument("--json", action="store_true", help="print one JSON line")
-    p.add_argument("--steps", type=_pos_int("--steps"), default=2_000_000, help="kernel steps per repeat")
+    p.add_argument(
+        "--steps", type=_pos_int("--steps"), help="kernel steps per repeat (default 2,000,000; with --experts 500,000)"
+    )
     p.add_argument("--reference-steps", type=_pos_int("--reference-steps"), default=5_000, help="reference steps")
+    p.add_argument(
+        "--experts",
+        nargs="+",
+        type=_pos_int("--experts"),
+        help="instead: the kernel's childhood step against these numbers of experts",
+    )
+    p.add_argument("--out", type=Path, help="write the result to this file (atomically), not to stdout")
 
     p = sub.add_parser(
         "evolve",
@@ -151,6 +172,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--evolution", type=_existing_file("--evolution"), help="the run's evolution log (reinforcers and experts only)"
     )
+
+    p = sub.add_parser(
+        "beyond",
+        help="one arm of the studies beyond the paper (signal ablation, unlearnable skill, many experts), to MCAP",
+        description="Run every learning test of one arm (experiments/beyond.py: its reinforcers, childhood "
+        "signal, number of experts, unlearnable expert) on the reinforcers' learning-test seeds and write the "
+        "log PATH.mcap. An evolved arm reads the reinforcers evolution logs, one per run, with the config given "
+        "(the one they were made with). Resumable like learn.",
+    )
+    p.add_argument("--config", type=_existing_file("--config"), help="YAML config (default: built-in)")
+    p.add_argument("--arm", required=True, choices=BEYOND_ARMS, help="which arm")
+    p.add_argument(
+        "--evolution", nargs="+", type=_existing_file("--evolution"), help="reinforcers evolution logs (evolved arms)"
+    )
+    p.add_argument("--out", required=True, type=Path, help="the MCAP log to write")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
     p = sub.add_parser(
         "trace",
@@ -211,6 +248,24 @@ def build_parser() -> argparse.ArgumentParser:
         help="also write the claims' headline numbers, one row per metric (claim, metric, value, "
         "lo, hi, n, verdict, bound), the same numbers as the rows",
     )
+
+    p = sub.add_parser(
+        "beyond-summary",
+        help="the claims-style table of the studies beyond the paper, from their tables",
+        description="Read the beyond tables (beyond_arms, learning, beyond_childhood of the arms' logs) and "
+        "write the claims-style summary of the studies given (Markdown and CSV) and their numbers, one row per "
+        "arm, metric and reference (analysis/beyond.py).",
+    )
+    _beyond_tables(p)
+    p.add_argument("--study", action="append", required=True, choices=BEYOND_STUDIES, help="a study (repeatable)")
+    p.add_argument("--md", required=True, type=Path, help="the Markdown summary to write")
+    p.add_argument("--csv", required=True, type=Path, help="its CSV twin")
+    p.add_argument("--metrics", required=True, type=Path, help="the numbers, one row per arm, metric and reference")
+
+    p = sub.add_parser("beyond-figure", help="the figure of one study beyond the paper, from its tables")
+    p.add_argument("study", choices=BEYOND_STUDIES, help="which study")
+    _beyond_tables(p)
+    p.add_argument("--out", required=True, type=Path, help="output stem: STEM.png and STEM.pdf")
 
     p = sub.add_parser(
         "sweep-summary",
@@ -365,14 +420,21 @@ def _childhood_json(picks: np.ndarray, window: int) -> dict:
 
 
 def cmd_bench(args) -> int:
+    from tdcbim.data.files import OutputError, write_text
     from tdcbim.experiments import bench
 
-    out = bench.run(kernel_steps=args.steps, reference_steps=args.reference_steps)
-    if args.json:
-        print(json.dumps(out))
+    if args.experts:
+        out = bench.experts(tuple(args.experts), steps=args.steps or 500_000)
     else:
-        for key, value in out.items():
-            print(f"{key}: {value}")
+        out = bench.run(kernel_steps=args.steps or 2_000_000, reference_steps=args.reference_steps)
+    text = json.dumps(out) if args.json else "".join(f"{key}: {value}\n" for key, value in out.items())
+    if args.out is None:
+        print(text.rstrip("\n"))
+        return 0
+    try:
+        write_text(args.out, text.rstrip("\n") + "\n")
+    except OutputError as exc:
+        _fail(f"--out: {exc}")
     return 0
 
 
@@ -476,6 +538,18 @@ def cmd_learn(args) -> int:
 
 
 @_guard
+def cmd_beyond(args) -> int:
+    from tdcbim.experiments.beyond import run_arm
+
+    cfg = _experiment_config(args.config, "learn")
+    try:
+        run_arm(cfg, args.arm, args.out, args.evolution, progress=None if args.quiet else sys.stderr)
+    except ValueError as exc:
+        _fail(str(exc))
+    return 0
+
+
+@_guard
 def cmd_trace(args) -> int:
     from tdcbim.experiments.jobs import trace
 
@@ -552,6 +626,39 @@ def cmd_summarize(args) -> int:
     rows = claims.write(tables, cfg, args.md, args.csv, metrics_path=args.metrics)
     for r in rows:
         print(f"{r['id']}: reproduced {r['reproduced']}", file=sys.stderr)
+    return 0
+
+
+def _read_beyond(args) -> dict:
+    from tdcbim.data.tables import read_csv
+
+    return {
+        "beyond_arms": read_csv(args.arms),
+        "learning": read_csv(args.learning),
+        "beyond_childhood": read_csv(args.childhood),
+    }
+
+
+@_guard
+def cmd_beyond_summary(args) -> int:
+    from tdcbim.analysis import beyond
+
+    cfg = _load_config(args.config)
+    rows = beyond.write(
+        _read_beyond(args), args.study, cfg.experiment.seed, beyond.scale_text(cfg), args.md, args.csv, args.metrics
+    )
+    for r in rows:
+        print(f"{r['id']}: {r['answer']}", file=sys.stderr)
+    return 0
+
+
+@_guard
+def cmd_beyond_figure(args) -> int:
+    from tdcbim.analysis import beyond
+    from tdcbim.analysis.beyond_figures import FIGURES
+
+    cfg = _load_config(args.config)
+    FIGURES[args.study](beyond.compute(_read_beyond(args), args.study, cfg.experiment.seed), args.out)
     return 0
 
 
@@ -638,10 +745,13 @@ def main(argv=None) -> int:
         "bench": cmd_bench,
         "evolve": cmd_evolve,
         "learn": cmd_learn,
+        "beyond": cmd_beyond,
         "trace": cmd_trace,
         "aggregate": cmd_aggregate,
         "figure": cmd_figure,
         "summarize": cmd_summarize,
+        "beyond-summary": cmd_beyond_summary,
+        "beyond-figure": cmd_beyond_figure,
         "sweep-summary": cmd_sweep_summary,
         "config": cmd_config,
         "oracle": cmd_oracle,

@@ -17,6 +17,9 @@ a job resumed after an interruption draws exactly what an uninterrupted one draw
                                                          reinforcers: reinforcers, so they
                                                          live on the evolved ones' seeds)
     ("reinforcers", run, G, TRACE, 0)                    the seed of the traced life
+    ("reinforcers", run, G, BEYOND, test)                the random reinforcers' genes of a
+                                                         learning test of the studies beyond
+                                                         the paper (experiments/beyond.py)
 
 condition is its index in model.life.CONDITIONS and G is evolution.generations. Inside a
 life, `SeedSequence(seed).spawn(2 + N_TASKS)` gives the initial weights, the childhood
@@ -32,7 +35,7 @@ import numpy as np
 from tdcbim.config import Config
 from tdcbim.model.life import CONDITIONS
 
-MUTATION, LIFE, REEVALUATION, LEARNING_TEST, TRACE = 0, 1, 2, 3, 4
+MUTATION, LIFE, REEVALUATION, LEARNING_TEST, TRACE, BEYOND = 0, 1, 2, 3, 4, 5
 GENES = 0x6E0  # `tdcbim life`'s genes, beside the life's own seed
 
 
@@ -65,3 +68,9 @@ def trace_seed(cfg: Config, run: int) -> int:
 def genes_of_life(seed: int) -> np.random.Generator:
     """The generator of `tdcbim life --seed SEED`'s genes when no genome is given."""
     return np.random.default_rng(np.random.SeedSequence([seed, GENES]))
+
+
+def beyond_genes_rng(cfg: Config, run: int, test: int) -> np.random.Generator:
+    """The generator of the random reinforcers' genes of learning test `test` of `run` in
+    the studies beyond the paper."""
+    return np.random.default_rng(stream(cfg, "reinforcers", run, cfg.evolution.generations, BEYOND, test))

@@ -1,0 +1,192 @@
+"""Beyond the paper: three questions the paper leaves open, answered by learning tests.
+
+    ablation     is it the signed expert TD error (eq. 3) that gives each colour its own
+                 expert, or would any signal do? The childhood selector rewarded by td,
+                 abs_td (|TD|, knowledge-style), reward (the expert's reinforcer reward, a
+                 competence level) or random (uniform picks, no selector learning), with
+                 the hand-made reinforcers and with the evolved elites
+    unlearnable  what does TD-CB-IM do with a skill that cannot be learned? The hand-made
+                 reinforcers with one of them (UNLEARNABLE_EXPERT, blue's) replaced by
+                 noise (a fresh U[-1, 1] reward every step, from a stream of its own; see
+                 model/life.py) or by an impossible goal (all genes zero: r = tanh(0) = 0
+                 at every step, a reward that never comes), under each signal, beside the
+                 unchanged hand-made reinforcers under the same signal
+    experts      does it scale past three experts? 3, 6 and 12 experts under td, with the
+                 hand-made reinforcers repeated (expert e rewards colour e mod 3) or with
+                 random reinforcers (genes U[-1, 1], drawn per learning test; the 12 of a
+                 test begin with its 6, which begin with its 3)
+
+An arm is one way to live the learning tests; each arm lives all of them
+(experiment.runs x learning_test.repeats, each a childhood of life.childhood_steps and
+6 x learning_test.steps adult steps) on the seeds of the reinforcers' learning tests
+(seeds.learning_seed), the very seeds the default run's `reinforcers` and `handmade`
+learners live on, so arms differ only in what they vary. An `evolved` arm learns run r's
+elite in its tests of run r: its job reads the default run's evolution logs with the
+config they were made with, and the arm's variation (signal, experts, reinforcers) is the
+job's argument, written in its log (metadata and the /beyond/arm message), never a config
+of its own. With signal td, `handmade_td` and `evolved_td` are the default run's
+`handmade` and `reinforcers` learning tests again.
+
+`tdcbim beyond --arm NAME` runs one arm and writes its MCAP log (checkpointed after every
+test, resumable like `tdcbim learn`); the tables are data/beyond.py's and the learning
+table; the analysis, figures and claims-style summary are analysis/beyond.py's.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import TextIO
+
+import numpy as np
+
+from tdcbim.config import Config
+from tdcbim.constants import N_INPUTS, N_TASKS
+from tdcbim.data.files import write_text
+from tdcbim.data.logs import SECOND, LogError, read_metadata
+from tdcbim.experiments import learning_tests as learning
+from tdcbim.experiments.handmade import handmade_genome
+from tdcbim.experiments.seeds import beyond_genes_rng
+from tdcbim.model.selector import SIGNALS
+
+REINFORCERS = ("handmade", "evolved", "random")
+UNLEARNABLE = ("noise", "zero")
+UNLEARNABLE_EXPERT = 2  # the expert whose reinforcer is replaced: blue's (hand-made row 3)
+EXPERT_COUNTS = (3, 6, 12)
+
+
+@dataclass(frozen=True)
+class Arm:
+    reinforcers: str  # one of REINFORCERS
+    signal: str = "td"  # the childhood selector's reward, one of model.selector.SIGNALS
+    experts: int = 3
+    unlearnable: str = "none"  # or one of UNLEARNABLE (hand-made reinforcers only)
+
+    @property
+    def name(self) -> str:
+        head = self.reinforcers if self.unlearnable == "none" else self.unlearnable
+        return f"{head}_{self.signal}" + (f"_{self.experts}" if self.experts != 3 else "")
+
+    @property
+    def unlearnable_expert(self) -> int:
+        return -1 if self.unlearnable == "none" else UNLEARNABLE_EXPERT
+
+    def colours(self) -> list[int]:
+        """The colour each expert's reinforcer rewards (1 red, 2 green, 3 blue), -1 where none."""
+        if self.reinforcers != "handmade":
+            return [-1] * self.experts
+        return [-1 if e == self.unlearnable_expert else 1 + e % 3 for e in range(self.experts)]
+
+
+_ABLATION = [Arm(r, s) for r in ("handmade", "evolved") for s in SIGNALS]
+_UNLEARNABLE = [Arm("handmade", s, unlearnable=k) for k in UNLEARNABLE for s in SIGNALS]
+_EXPERTS = [Arm(r, "td", n) for r in ("handmade", "random") for n in EXPERT_COUNTS]
+# study -> its arms' names; an arm in two studies (e.g. handmade_td) runs once
+STUDIES = {
+    "ablation": [a.name for a in _ABLATION],
+    "unlearnable": [a.name for a in _UNLEARNABLE] + [a.name for a in _ABLATION if a.reinforcers == "handmade"],
+    "experts": [a.name for a in _EXPERTS],
+}
+ARMS = {a.name: a for a in _ABLATION + _UNLEARNABLE + _EXPERTS}
+
+
+def arm_config(cfg: Config, arm: Arm) -> Config:
+    """The config the arm's lives live with: cfg with its signal and number of experts."""
+    return cfg.replace(life__childhood_signal=arm.signal, life__n_experts=arm.experts)
+
+
+def arm_genome(cfg: Config, arm: Arm, run: int, test: int, elite: np.ndarray | None = None) -> np.ndarray:
+    """The reinforcers' genes of one of the arm's learning tests (`elite`: the run's evolved
+    elite, for an `evolved` arm). An unlearnable expert's genes are zero (its reward is 0,
+    or, for noise, comes from the noise stream instead)."""
+    E = arm.experts
+    if arm.reinforcers == "evolved":
+        if elite is None or elite.shape != (E * N_INPUTS,):
+            raise ValueError(f"{arm.name}: needs its run's elite of {E * N_INPUTS} genes")
+        return elite
+    if arm.reinforcers == "random":
+        return beyond_genes_rng(cfg, run, test).uniform(-1.0, 1.0, (E, N_INPUTS)).ravel()
+    rows = handmade_genome(3).reshape(3, N_INPUTS)
+    genes = np.array([rows[e % 3] for e in range(E)])
+    if arm.unlearnable != "none":
+        genes[arm.unlearnable_expert] = 0.0
+    return genes.ravel()
+
+
+def _elites(cfg: Config, arm: Arm, logs) -> dict[int, np.ndarray]:
+    """run -> the elite of that run's evolution log (an evolved arm needs one per run)."""
+    from tdcbim.experiments.jobs import elite
+
+    logs = [Path(p) for p in logs or []]
+    if arm.reinforcers != "evolved":
+        if logs:
+            raise ValueError(f"{arm.name}: takes no evolution log")
+        return {}
+    elites = {int(read_metadata(p)["run"]["run"]): elite(p)[0] for p in sorted(logs)}
+    runs = list(range(cfg.experiment.runs))
+    if sorted(elites) != runs or len(logs) != len(runs):
+        raise LogError(f"{arm.name}: needs one reinforcers evolution log per run {runs}, got runs {sorted(elites)}")
+    return elites
+
+
+def arm_messages(cfg: Config, arm: Arm, run: int, test: int, elite=None) -> list[dict]:
+    """One learning test of the arm: its six learning curves and its childhood, as messages."""
+    from tdcbim.experiments.jobs import curve_message
+
+    index = run * cfg.learning_test.repeats + test
+    acfg = arm_config(cfg, arm)
+    lives_as = "reinforcers" if arm.reinforcers == "evolved" else "handmade"  # both on the reinforcers' seeds
+    genome = arm_genome(cfg, arm, run, test, elite)
+    noise = arm.unlearnable_expert if arm.unlearnable == "noise" else None
+    result, curves = learning.run_test(acfg, lives_as, genome, run, test, noise_expert=noise)
+    ch, seed = result.child, learning.learner_seed(cfg, lives_as, run, test)
+    head = {"condition": arm.name, "run": run, "test": test}
+    out = [curve_message(cfg, arm.name, run, test, index, c, seed) for c in curves]
+    payload = head | {
+        "window": cfg.learning_test.window,
+        "picks": ch.picks.tolist(),
+        "td": ch.td_colour.tolist(),
+        "r": ch.r_colour.tolist(),
+    }
+    return out + [{"topic": "/beyond/childhood", "log_time": index * N_TASKS * SECOND, "payload": payload}]
+
+
+def run_arm(cfg: Config, name: str, out: str | Path, evolution_logs=None, progress: TextIO | None = sys.stderr) -> Path:
+    """Every learning test of arm `name`; writes its MCAP log `out`. Checkpointed after
+    every test and resumable, like jobs.learn."""
+    from tdcbim.data.beyond import SCHEMAS
+    from tdcbim.experiments.jobs import Progress, _fingerprint, _load_checkpoint, _write, checkpoint_path
+
+    if name not in ARMS:
+        raise ValueError(f"unknown arm {name!r} (allowed: {', '.join(ARMS)})")
+    arm, out = ARMS[name], Path(out)
+    elites = _elites(cfg, arm, evolution_logs)
+    lt = cfg.learning_test
+    total = cfg.experiment.runs * lt.repeats
+    ckpt = checkpoint_path(out)
+    genomes = {r: g.tolist() for r, g in elites.items()}
+    fingerprint = _fingerprint(cfg, kind="learn", condition=name, arm=asdict(arm), elites=genomes)
+    bar = Progress(f"beyond {name}", total, progress)
+    state = _load_checkpoint(ckpt, fingerprint, bar) or {"fingerprint": fingerprint, "done": 0, "messages": []}
+    if state["done"]:
+        bar.say(f"resuming after test {state['done']}/{total} from {ckpt}")
+    steps = learning.learning_test_steps(cfg, "handmade")
+    while state["done"] < total:
+        run, test = divmod(state["done"], lt.repeats)
+        msgs = arm_messages(cfg, arm, run, test, elites.get(run))
+        state["messages"] += msgs
+        state["done"] += 1
+        write_text(ckpt, json.dumps(state))
+        last = np.mean([m["payload"]["performance"][-1] for m in msgs if m["topic"] == "/learning/curve"])
+        bar.step(state["done"], f"last-window performance {last:.3f}", steps)
+    about = asdict(arm) | {"arm": name, "unlearnable_expert": arm.unlearnable_expert, "colours": arm.colours()}
+    messages = [{"topic": "/beyond/arm", "log_time": 0, "payload": about}, *state["messages"]]
+    messages.sort(key=lambda m: m["log_time"])
+    meta = {k: str(v) for k, v in about.items() if k not in ("arm", "colours")}
+    sources = " ".join(sorted(Path(p).name for p in evolution_logs or []))
+    _write(out, messages, cfg, SCHEMAS, kind="learn", condition=name, run="all", **meta, evolution_logs=sources)
+    ckpt.unlink(missing_ok=True)
+    bar.say(f"done: wrote {out}")
+    return out
