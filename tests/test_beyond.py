@@ -264,3 +264,19 @@ def test_bench_times_the_step_per_number_of_experts(tmp_path):
     assert main(["bench", "--experts", "1", "4", "--steps", "2000", "--json", "--out", str(out)]) == 0
     data = json.loads(out.read_text())
     assert data["experts"] == [1, 4] and len(data["ns_per_step"]) == 2 and data["cost_vs_first"][0] == 1.0
+
+
+def test_the_many_experts_study_pairs_plain_arms_only():
+    """An unlearnable arm lives the hand-made reinforcers under td with 3 experts too; the
+    many-experts study leaves it out."""
+    rows = [
+        [arm, "handmade", "td", n, kind, u, e, 1 + e % 3]
+        for arm, n, kind, u in (
+            ("noise_td", 3, "noise", 2),
+            ("handmade_td", 3, "none", -1),
+            ("handmade_td_6", 6, "none", -1),
+        )
+        for e in range(n)
+    ]
+    arms = pd.DataFrame(rows, columns=["arm", *analysis_columns()])
+    assert analysis._pairs("experts", arms) == [("handmade_td", None), ("handmade_td_6", "handmade_td")]

@@ -134,7 +134,8 @@ rule beyond_figure:
 
 
 # ---- the childhood step's cost per number of experts (timing: varies by machine and
-#      hour, so it is kept apart from the summary, whose bytes the seed fixes)
+#      hour, so it is kept apart from the summary, whose bytes the seed fixes); it takes
+#      all the cores Snakemake was given, so that no other job runs while it times
 rule beyond_bench:
     output:
         json="results/beyond/bench.json",
@@ -142,7 +143,7 @@ rule beyond_bench:
         "results/logs/beyond/bench.log",
     conda:
         ENV
-    threads: 1
+    threads: 1024
     shell:
         "tdcbim bench --experts 3 6 12 --json --out {output.json} 2> {log}"
 

@@ -244,7 +244,8 @@ def _pairs(study: str, arms: pd.DataFrame) -> list[tuple[str, str | None]]:
             out += [(f"{kind}_{s}", None if s == "td" else f"{kind}_td") for s in SIGNALS]
     else:
         for kind in ("handmade", "random"):
-            counts = sorted(spec[(spec.reinforcers == kind) & (spec.signal == "td")].experts)
+            plain = spec[(spec.reinforcers == kind) & (spec.signal == "td") & (spec.unlearnable == "none")]
+            counts = sorted(plain.experts)
             names = {n: f"{kind}_td" + ("" if n == 3 else f"_{n}") for n in counts}
             out += [(names[n], None if n == 3 else names[3]) for n in counts if 3 in names]
     return [(a, ref) for a, ref in out if a in have and (ref is None or ref in have)]
@@ -337,9 +338,9 @@ def _value(e: Estimate, metric: str) -> str:
 
 
 def _short(arm: str) -> str:
-    """An arm as a table names it within its study: its signal, or its number of experts."""
-    parts = arm.split("_")
-    return f"{parts[-1]} experts" if parts[-1].isdigit() else "3 experts" if parts[0] == "random" else arm
+    """An arm of the many-experts study as its rows name it: by its number of experts."""
+    last = arm.rsplit("_", 1)[-1]
+    return f"{last} experts" if last.isdigit() else "3 experts"
 
 
 def _found(result: dict, arms: list[str], metrics, key: str = "ref", name=None) -> str:
