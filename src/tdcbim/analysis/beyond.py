@@ -388,7 +388,7 @@ def _prototype(result: dict) -> str:
     held = (td.lo > 0.5) + (ab.hi < 1 / 3)
     verdict = ("refuted", "partly confirmed", "confirmed")[held]
     return (
-        f"the prototype's finding (td {PROTOTYPE['td']:.0%}, |TD| {PROTOTYPE['abs_td']:.0%} of the picks on the "
+        f"the prototype's finding (td {PROTOTYPE['td']:.0%}, abs_td {PROTOTYPE['abs_td']:.0%} of the picks on the "
         f"noise expert) is {verdict}: here td {td.value:.0%}, abs_td {ab.value:.0%} at the end of childhood"
     )
 
