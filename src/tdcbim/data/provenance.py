@@ -34,7 +34,16 @@ from tdcbim.data.logs import LogError, Message, read_messages
 
 KINDS = {"evolve": "an evolution", "learn": "a learning-test", "trace": "a trace"}
 # each table: the kind of log it is built from, and its columns that must be numbers
-TABLE_KIND = {"evolution": "evolve", "elites": "evolve", "learning": "learn", "childhood": "learn", "traces": "trace"}
+TABLE_KIND = {
+    "evolution": "evolve",
+    "elites": "evolve",
+    "learning": "learn",
+    "childhood": "learn",
+    "traces": "trace",
+    "beyond_arms": "learn",  # the arms of the studies beyond the paper (data/beyond.py)
+    "beyond_childhood": "learn",
+}
+ALL_RUNS = "all"  # the `run` of a log that holds every run (an arm of a study beyond the paper)
 
 
 def sha256_file(path: str | Path) -> str:
@@ -138,11 +147,11 @@ def read_log(
         raise LogError(f"{path}: is a log of {meta['condition']} run {meta['run']}, not of run {run}")
     if cfg is not None:
         check_fingerprint(path, meta, cfg, config_name)
-        if int(meta["run"]) >= cfg.experiment.runs:
+        if meta["run"] != ALL_RUNS and int(meta["run"]) >= cfg.experiment.runs:
             raise LogError(f"{path}: is run {meta['run']}, but {config_name} has experiment.runs {cfg.experiment.runs}")
     messages = list(read_messages(path, topics))
     for m in messages:
-        for key in ("condition", "run"):
+        for key in ("condition", "run") if meta["run"] != ALL_RUNS else ("condition",):
             if key in m.payload and str(m.payload[key]) != meta[key]:
                 raise LogError(f"{path}: a {m.topic} message says {key} {m.payload[key]!r}, its metadata {meta[key]!r}")
     return meta, messages

@@ -31,6 +31,7 @@ import pandas as pd
 
 from tdcbim.config import Config
 from tdcbim.constants import TASK_IDS
+from tdcbim.data import BEYOND_TABLES
 from tdcbim.data.files import write_all
 from tdcbim.data.logs import LogError
 from tdcbim.data.provenance import TABLE_KIND, read_log, same_config, sidecar, table_record
@@ -228,6 +229,34 @@ COLUMNS = {
 NULLABLE = {"traces": ("td_expert", "td_selector", "reward")}  # empty where undefined
 
 
+# the tables of the studies beyond the paper (data/beyond.py, which imports this module:
+# its builders are looked up when a table is built)
+BEYOND_ARM_COLUMNS = ["arm", "reinforcers", "signal", "experts", "unlearnable", "unlearnable_expert", "expert", "colour"]
+BEYOND_CHILDHOOD_COLUMNS = ["condition", "run", "test", "window", "colour", "expert", "picks", "td", "r"]
+
+
+def _beyond_from_read(name: str):
+    def from_read(read: _Read) -> pd.DataFrame:
+        from tdcbim.data import beyond
+
+        return {"beyond_arms": beyond.arms_from_read, "beyond_childhood": beyond.childhood_from_read}[name](read)
+
+    return from_read
+
+
+def _beyond_builder(name: str):
+    def build_table(paths, cfg: Config | None = None, config_name: str = "") -> pd.DataFrame:
+        return _beyond_from_read(name)(_Read(paths, TABLE_KIND[name], cfg, config_name))
+
+    return build_table
+
+
+BUILDERS |= {name: _beyond_builder(name) for name in BEYOND_TABLES}
+_FROM_READ |= {name: _beyond_from_read(name) for name in BEYOND_TABLES}
+COLUMNS |= {"beyond_arms": BEYOND_ARM_COLUMNS, "beyond_childhood": BEYOND_CHILDHOOD_COLUMNS}
+NULLABLE |= {"beyond_arms": ("arm", "reinforcers", "signal", "unlearnable")}  # words, not numbers
+
+
 def build(names, paths, cfg: Config | None = None, config_name: str = "") -> dict[str, tuple[pd.DataFrame, str]]:
     """name -> (table, its provenance record) for each of `names`, from `paths`; the logs
     are read once per kind of log."""
@@ -240,6 +269,8 @@ def build(names, paths, cfg: Config | None = None, config_name: str = "") -> dic
         df = _FROM_READ[name](reads[kind])
         out[name] = (df, table_record(name, to_csv(df), reads[kind].metas()))
     return out
+
+
 
 
 def to_csv(df: pd.DataFrame) -> str:
