@@ -339,7 +339,7 @@ def test_the_snakefile_finds_its_own_config_when_run_from_elsewhere(tmp_path):
 
     here = plan(folder, *TINY_RUN)
     there = plan(elsewhere, "-s", folder / "Snakefile", "--configfile", folder / "config/tiny.yaml")
-    assert here and there == here
+    assert here and sorted(there) == sorted(here)  # the same jobs, whatever order a dry run lists them in
 
 
 def test_a_changed_table_stops_the_workflow_before_the_summary(tiny_run, tmp_path):

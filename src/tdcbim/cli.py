@@ -532,9 +532,7 @@ def cmd_bench(args) -> int:
     elif args.experts:
         out = bench.experts(tuple(args.experts), steps=args.steps or 500_000)
     else:
-        out = bench.run(
-            kernel_steps=args.steps or 2_000_000, reference_steps=args.reference_steps, lives=args.lives
-        )
+        out = bench.run(kernel_steps=args.steps or 2_000_000, reference_steps=args.reference_steps, lives=args.lives)
     text = json.dumps(out) if args.json else "".join(f"{key}: {value}\n" for key, value in out.items())
     if args.out is None:
         print(text.rstrip("\n"))

@@ -20,8 +20,6 @@ Tables (tables.BUILDERS has them too, for `tdcbim aggregate` and `tdcbim audit`)
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pandas as pd
 
 from tdcbim.config import Config

@@ -231,7 +231,16 @@ NULLABLE = {"traces": ("td_expert", "td_selector", "reward")}  # empty where und
 
 # the tables of the studies beyond the paper (data/beyond.py, which imports this module:
 # its builders are looked up when a table is built)
-BEYOND_ARM_COLUMNS = ["arm", "reinforcers", "signal", "experts", "unlearnable", "unlearnable_expert", "expert", "colour"]
+BEYOND_ARM_COLUMNS = [
+    "arm",
+    "reinforcers",
+    "signal",
+    "experts",
+    "unlearnable",
+    "unlearnable_expert",
+    "expert",
+    "colour",
+]
 BEYOND_CHILDHOOD_COLUMNS = ["condition", "run", "test", "window", "colour", "expert", "picks", "td", "r"]
 
 
@@ -269,8 +278,6 @@ def build(names, paths, cfg: Config | None = None, config_name: str = "") -> dic
         df = _FROM_READ[name](reads[kind])
         out[name] = (df, table_record(name, to_csv(df), reads[kind].metas()))
     return out
-
-
 
 
 def to_csv(df: pd.DataFrame) -> str:

@@ -222,6 +222,8 @@ def profile(cfg: Config | None = None) -> dict:
         f"{cfg.evolution.childhood_seeds} childhoods per reinforcers individual; one core"
     )
     return out
+
+
 def experts(counts=(3, 6, 12), steps: int = 500_000, repeats: int = 3) -> dict:
     """The kernel's childhood step against the number of experts (the same workload with
     E experts and E random reinforcers): best of `repeats` runs of `steps` steps each,

@@ -250,6 +250,8 @@ def best_elite(
     runs = [r for _, r in keys]
     best = int(np.argmax([f for _, f, _ in elites]))
     return logs[best], elites[best][0], elites[best][1], runs[best]
+
+
 def curve_message(cfg: Config, condition: str, run: int, test: int, index: int, curve, seed: int) -> dict:
     """The /learning/curve message of one sub-task's curve (learning_tests.Curve) of a
     learning test, the `index`-th of its log."""
