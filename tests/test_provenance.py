@@ -19,8 +19,8 @@ from tdcbim.config import Config
 from tdcbim.data.audit import stale_report
 from tdcbim.data.files import write_text
 from tdcbim.data.logs import SCHEMAS, read_metadata
-from tdcbim.data.provenance import sidecar
-from tdcbim.experiments.jobs import checkpoint_path, evolve
+from tdcbim.data.provenance import sha256_file, sidecar
+from tdcbim.experiments.jobs import checkpoint_path, evolve, learn, trace
 
 SEED1 = dict(TINY, experiment=dict(TINY["experiment"], seed=1))
 
@@ -105,6 +105,37 @@ def test_trace_refuses_an_experts_log_and_another_config(made):
     cfg = d / "seed1.yaml"
     one_line(out, 1, f"{logs['r0']}: made with another config than {cfg} (experiment.seed: 11 in the log, 1 in {cfg})")
     assert not (d / "t.mcap").exists()
+
+
+def test_learn_and_trace_logs_name_their_evolution_log_and_the_audit_checks_it(made, tmp_path):
+    """In their metadata (their messages are unchanged); the audit refuses a
+    learn or trace log when the evolution log of its condition and run among those it is
+    given is another file, naming both; a log made before the key is read as before."""
+    d, logs = made
+    cfg = Config.from_dict(TINY)
+    learned = learn(cfg, "experts", 1, tmp_path / "l1.mcap", logs["e1"], progress=None)
+    traced = trace(cfg, [logs["r0"]], tmp_path / "t.mcap", progress=None)
+    for log, source in ((learned, logs["e1"]), (traced, logs["r0"])):
+        meta = read_metadata(log)["run"]
+        assert (meta["evolution_log"], meta["evolution_sha256"]) == (source.name, sha256_file(source))
+    out = tdcbim("audit", logs["e1"], logs["r0"], "--logs", learned, traced)
+    assert out.returncode == 0, out.stdout
+    other = evolve(Config.from_dict(SEED1), "reinforcers", 0, tmp_path / "s_r0.mcap", progress=None)
+    out = tdcbim("audit", learned, traced, "--logs", logs["s1"], other)
+    assert out.returncode == 1, out.stdout
+    said = [
+        f"BAD {log}: made from the evolution log {source.name} (sha256 {sha256_file(source)[:12]}), not from "
+        f"{given} (sha256 {sha256_file(given)[:12]}), the {what} evolution log given"
+        for log, source, given, what in (
+            (learned, logs["e1"], logs["s1"], "experts run 1"),
+            (traced, logs["r0"], other, "reinforcers run 0"),
+        )
+    ]
+    assert out.stdout.splitlines()[:2] == said
+    published = ROOT / "docs/results/learning/experts/run0.mcap"  # no evolution_sha256
+    assert "evolution_sha256" not in read_metadata(published)["run"]
+    out = tdcbim("audit", published, logs["e0"])
+    assert out.returncode == 0, out.stdout
 
 
 def test_aggregate_refuses_logs_of_two_configs_or_of_another_config(made, tmp_path):

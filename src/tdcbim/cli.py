@@ -319,7 +319,10 @@ def build_parser() -> argparse.ArgumentParser:
         "Each --table NAME=CSV is rebuilt from all the logs of its group and compared "
         "byte for byte: the positional logs, or those of the --logs before it, which "
         "starts a further group; its provenance record must name those logs. Each log "
-        "must carry its provenance fingerprint, and with --config be made with that config. "
+        "must carry its provenance fingerprint, and with --config be made with that config; "
+        "a learning-test or trace log that names the evolution log it comes from (its "
+        "sha256) must come from the evolution log of its condition and run among the logs "
+        "audited (any group), where there is one. "
         "Each OK line names the file's sha256. Exit status 1 if anything is BAD.",
     )
     p.add_argument("logs", nargs="+", type=_existing_file("LOG"), help="MCAP logs")
@@ -776,7 +779,7 @@ def cmd_sweep_summary(args) -> int:
 def cmd_audit(args) -> int:
     from tdcbim.data.audit import audit_log, audit_provenance, audit_table, parse_table_arg
     from tdcbim.data.files import OutputError, write_text
-    from tdcbim.data.provenance import sha256_file
+    from tdcbim.data.provenance import evolution_index, sha256_file
 
     groups = args.groups or [([], [])]  # (logs, tables): the positional logs, then each --logs
     try:
@@ -787,12 +790,13 @@ def cmd_audit(args) -> int:
         inputs = [p for logs, tables in groups for p in [*logs, *(csv for _, csv in tables)]]
         _outputs([("--out", args.out)], [*inputs, args.config])
     cfg = _load_config(args.config) if args.config else None
+    evolution = evolution_index([p for logs, _ in groups for p in logs])  # of every group
     report = []  # (ok, line)
     for logs, tables in groups:
         for path in logs:
             found = audit_log(path)
             if not found:
-                found += audit_provenance(path, cfg, _config_name(args.config))
+                found += audit_provenance(path, cfg, _config_name(args.config), evolution)
             digest = sha256_file(path) if not found else None
             if args.json:
                 line = json.dumps(

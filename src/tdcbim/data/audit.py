@@ -14,8 +14,10 @@ Checks on one log (`audit_log`), each problem one line:
     encodings   message encoding "json", schema encoding "jsonschema"; one definition per id
 Provenance (`audit_provenance`, data/provenance.py): the log carries a fingerprint
 (a log made before them is BAD: re-run it), its config attachment gives that fingerprint,
-its messages say the condition and run its metadata says, and (with a config) it was
-made with that config.
+its messages say the condition and run its metadata says, (with a config) it was made
+with that config, and a learning-test or trace log that names the evolution log it comes
+from (its sha256) comes from the evolution log of its condition and run among those
+audited, where there is one.
 A table (`audit_table`): the table rebuilt from the logs (tables.build) is the saved CSV,
 byte for byte, and its provenance record names those logs (sha256, condition, run) and
 their config.
@@ -250,13 +252,14 @@ def _first_difference(saved: str, rebuilt: str) -> str:
     return f"saved has {len(a)} lines, the logs give {len(b)}" if len(a) != len(b) else "line endings or encoding"
 
 
-def audit_provenance(path: str | Path, cfg=None, config_name: str = "the config given") -> list[str]:
-    """The provenance checks on one log that passes `audit_log` (problems; empty: OK)."""
+def audit_provenance(path: str | Path, cfg=None, config_name: str = "the config given", evolution=None) -> list[str]:
+    """The provenance checks on one log that passes `audit_log` (problems; empty: OK);
+    `evolution`: provenance.evolution_index of the evolution logs at hand."""
     from tdcbim.data.provenance import log_meta, read_log
 
     path = Path(path)
     try:
-        read_log(path, log_meta(path)["kind"], cfg, config_name)
+        read_log(path, log_meta(path)["kind"], cfg, config_name, evolution=evolution)
     except LogError as exc:
         return [_reason(exc, path)]
     return []

@@ -13,6 +13,13 @@ the job asked for (kind, condition, run), agree with the config given (a mismatc
 the first key that differs, from the config the log holds as its attachment), and its
 messages must say the condition and run its metadata says.
 
+A learning-test log of an evolved learner and a trace of the evolved reinforcers also
+name the evolution log they come from in their metadata: `evolution_log` (its file name)
+and `evolution_sha256`. Given the evolution logs at hand (`evolution_index`; `tdcbim
+audit` takes every log it audits), `read_log` refuses such a log when an evolution log of
+its condition and run is among them and is another file, naming both. A log without
+`evolution_sha256` (made before it was recorded: the published ones) is read as before.
+
 A table is written with a provenance record beside it, `<table>.csv.provenance.json`:
 the table's name, the sha256 of the CSV, the logs' kind, fingerprint and config, and
 each log (path, sha256, condition, run). `read_table` refuses a table without one, or
@@ -112,6 +119,35 @@ def check_fingerprint(path, meta: dict[str, str], cfg: Config, config_name: str)
         raise LogError(f"{path}: its config.yaml attachment does not give the fingerprint in its metadata")
 
 
+def evolution_index(logs) -> dict[tuple[str, str], list[tuple[Path, str]]]:
+    """(condition, run) -> [(path, sha256)] of the evolution logs among `logs` (any kind),
+    those that pass the audit; the others are left out (read_log refuses them by name)."""
+    index: dict[tuple[str, str], list[tuple[Path, str]]] = {}
+    for path in logs:
+        try:
+            meta = log_meta(path)
+        except LogError:
+            continue
+        if meta["kind"] == "evolve":
+            index.setdefault((meta["condition"], meta["run"]), []).append((Path(path), sha256_file(path)))
+    return index
+
+
+def check_source(path, meta: dict[str, str], evolution: dict[tuple[str, str], list[tuple[Path, str]]]) -> None:
+    """A learn or trace log that names the evolution log it comes from (its sha256) must
+    come from the evolution log of its condition and run in `evolution`, where there is
+    one (evolution_index); else LogError naming both files."""
+    sha = meta.get("evolution_sha256")
+    given = evolution.get((meta["condition"], meta["run"]), [])
+    if sha is None or not given or any(theirs == sha for _, theirs in given):
+        return
+    other, theirs = given[0]
+    raise LogError(
+        f"{path}: made from the evolution log {meta.get('evolution_log', '?')} (sha256 {sha[:12]}), not from "
+        f"{other} (sha256 {theirs[:12]}), the {meta['condition']} run {meta['run']} evolution log given"
+    )
+
+
 def read_log(
     path: str | Path,
     kind: str,
@@ -120,9 +156,11 @@ def read_log(
     condition: str | tuple[str, ...] | None = None,
     run: int | None = None,
     topics: list[str] | None = None,
+    evolution: dict[tuple[str, str], list[tuple[Path, str]]] | None = None,
 ) -> tuple[dict[str, str], list[Message]]:
-    """(run metadata, messages) of a log checked as the module docstring says; LogError
-    naming the file and what does not match."""
+    """(run metadata, messages) of a log checked as the module docstring says (with
+    `evolution`, an evolution_index, a learn or trace log against the evolution log it
+    names); LogError naming the file and what does not match."""
     path = Path(path)
     meta = log_meta(path)
     if meta["kind"] != kind:
@@ -140,6 +178,8 @@ def read_log(
         check_fingerprint(path, meta, cfg, config_name)
         if int(meta["run"]) >= cfg.experiment.runs:
             raise LogError(f"{path}: is run {meta['run']}, but {config_name} has experiment.runs {cfg.experiment.runs}")
+    if evolution is not None:
+        check_source(path, meta, evolution)
     messages = list(read_messages(path, topics))
     for m in messages:
         for key in ("condition", "run"):

@@ -19,7 +19,8 @@ Every log's `run` metadata holds its job (kind, condition, run) and the fingerpr
 the config sections its stage reads (data/provenance.py). `learn` and `trace` read an
 evolution log only if it passes the audit and is of the job asked for (an evolution log
 of that condition and run, made with this config); else LogError naming the file and
-the key that differs.
+the key that differs. Their logs name that evolution log in their metadata
+(`evolution_log`, its file name; `evolution_sha256`), which the audit checks.
 """
 
 from __future__ import annotations
@@ -38,7 +39,7 @@ from tdcbim.config import Config
 from tdcbim.constants import N_TASKS
 from tdcbim.data.files import write_text
 from tdcbim.data.logs import SECOND, LogError, Message, provenance, write_log
-from tdcbim.data.provenance import read_log
+from tdcbim.data.provenance import read_log, sha256_file
 from tdcbim.experiments import evolution as ga
 
 
@@ -273,6 +274,7 @@ def learn(
         )
     out = Path(out)
     evolved = elite(evolution_log, cfg, condition, run, config_name)[0] if evolution_log else None
+    source = _source(evolution_log) if evolution_log else {}
     genome = learning.learner_genome(cfg, condition, evolved)
     lt = cfg.learning_test
     ckpt = checkpoint_path(out)
@@ -329,10 +331,15 @@ def learn(
         _save_checkpoint(ckpt, state)
         last = np.mean([c.performance[-1] for c in curves])
         bar.step(test + 1, f"last-window performance {last:.3f}", steps)
-    _write(out, state["messages"], cfg, kind="learn", condition=condition, run=str(run))
+    _write(out, state["messages"], cfg, kind="learn", condition=condition, run=str(run), **source)
     ckpt.unlink(missing_ok=True)
     bar.say(f"done: wrote {out}")
     return out
+
+
+def _source(log: str | Path) -> dict[str, str]:
+    """The evolution log a learn or trace log comes from, for its metadata."""
+    return {"evolution_log": Path(log).name, "evolution_sha256": sha256_file(log)}
 
 
 TRACED = ("reinforcers", "handmade")  # the learners a trace job traces
@@ -364,7 +371,7 @@ def trace(
         if not logs:
             raise ValueError("trace needs at least one reinforcers evolution log")
         log, genome, fitness, run = best_elite(logs, cfg, "reinforcers", config_name)
-        source = {"evolution_log": log.name}
+        source = _source(log)
         bar.say(f"tracing the elite of {log} (re-evaluated fitness {fitness:.3f})")
     segments = traces.trace_life(cfg, genome, run)
     messages = traces.log_messages(cfg, segments, learner, run)
