@@ -294,6 +294,26 @@ def test_summarize_and_figure_refuse_a_changed_swapped_or_foreign_table(made, tm
     assert not (tmp_path / "f.png").exists()
 
 
+def test_figure_without_config_draws_with_the_config_of_the_tables_logs(tmp_path, monkeypatch):
+    """Not the built-in config: Figure 4 of traces made in another arena gets their arena
+    and trace.mark_every from the table's provenance record (with --config, the table is
+    checked against it)."""
+    from tdcbim import cli
+    from tdcbim.analysis import figures
+
+    other = Config.from_dict(dict(TINY, arena={"side": 1.2}, trace=dict(TINY["trace"], mark_every=7)))
+    log = trace(other, [], tmp_path / "h.mcap", progress=None, learner="handmade")
+    table = tmp_path / "traces.csv"
+    assert cli.main(["aggregate", str(log), "--out", f"traces={table}"]) == 0
+    drawn = []
+    monkeypatch.setattr(
+        figures, "fig4", lambda df, floor, tasks, stem, arena, mark_every: drawn.append((arena, mark_every))
+    )
+    out = ["--condition", "handmade", "--out", str(tmp_path / "f")]
+    assert cli.main(["figure", "fig4", "--traces", str(table), *out]) == 0
+    assert drawn == [(other.arena, 7)]
+
+
 def test_evolution_and_elites_of_other_logs_are_refused_together(made, tmp_path):
     d, logs = made
     other = tmp_path / "elites.csv"

@@ -233,7 +233,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="draw a figure from the saved tables",
         description="Draw a figure from a table made by tdcbim aggregate: a table without "
         "its provenance record, changed since it was built, or (with --config) built from "
-        "logs of another config is refused by name.",
+        "logs of another config is refused by name. --config is optional: without it the "
+        "figure is drawn with the config the table's provenance record holds, that of its "
+        "logs (for Figure 4 the arena and trace.mark_every), so there is no other config to "
+        "check the table against, and the title names no scale.",
     )
     p.add_argument("name", choices=("fig3a", "fig3b", "fig4"), help="which figure")
     p.add_argument("--evolution", type=_existing_file("--evolution"), help="evolution.csv (fig3a)")
@@ -243,7 +246,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--condition", choices=("reinforcers", "handmade"), default="reinforcers", help="fig4: whose trace to draw"
     )
     p.add_argument("--out", required=True, type=_out_path, help="output stem: STEM.png and STEM.pdf")
-    p.add_argument("--config", type=_existing_file("--config"), help="config, for the scale and the arena")
+    p.add_argument(
+        "--config",
+        type=_existing_file("--config"),
+        help="the table must come from logs of this config (as the workflow gives it); it gives the scale "
+        "in the title and Figure 4's arena (default: the config of the table's logs, no scale)",
+    )
 
     p = sub.add_parser(
         "summarize",
@@ -686,11 +694,10 @@ def cmd_aggregate(args) -> int:
 def cmd_figure(args) -> int:
     from tdcbim.analysis import figures
     from tdcbim.analysis.claims import scale_text
-    from tdcbim.data.provenance import read_table
+    from tdcbim.data.provenance import read_table, record_config
     from tdcbim.model.arena import Floor
 
-    cfg = _load_config(args.config)
-    scale = scale_text(cfg, short=True) if args.config else ""
+    cfg = _load_config(args.config) if args.config else None
     need = {"fig3a": "evolution", "fig3b": "learning", "fig4": "traces"}[args.name]
     table = getattr(args, need)
     if table is None:
@@ -699,7 +706,10 @@ def cmd_figure(args) -> int:
     if not stem or stem.endswith("/"):
         _fail(f"--out: expected a file stem (STEM.png and STEM.pdf are written), got {stem!r}")
     _outputs([("--out", args.out.with_suffix(".png")), ("--out", args.out.with_suffix(".pdf"))], [table, args.config])
-    df, _ = read_table(table, need, cfg if args.config else None, _config_name(args.config))
+    df, record = read_table(table, need, cfg, _config_name(args.config))
+    if cfg is None:  # the config of the table's logs: nothing to check the table against
+        cfg = record_config(table, record)
+    scale = scale_text(cfg, short=True) if args.config else ""
     if args.name == "fig3a":
         figures.fig3a(df, args.out, scale=scale)
     elif args.name == "fig3b":

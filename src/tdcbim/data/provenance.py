@@ -254,6 +254,14 @@ def check_record(csv, record: dict[str, Any], cfg: Config, config_name: str) -> 
         )
 
 
+def record_config(csv, record: dict[str, Any]) -> Config:
+    """The config of the logs a table comes from, as its provenance record holds it."""
+    try:
+        return Config.from_dict(record.get("config") or {})
+    except (ConfigError, TypeError, AttributeError) as exc:
+        raise LogError(f"{csv}: its provenance record holds no valid config ({exc})") from None
+
+
 def read_table(csv: str | Path, name: str, cfg: Config | None = None, config_name: str = "the config given"):
     """(table, provenance record): the CSV as a DataFrame once its record holds (and, with
     `cfg`, its logs' config is `cfg`), its columns are the table's and its numbers finite."""
