@@ -483,6 +483,24 @@ def test_ctrl_c_exits_130_with_one_line(tmp_path):
     assert not (tmp_path / "e.mcap").exists()
 
 
+def test_ctrl_c_on_trace_exits_130_with_one_line(made, tmp_path):
+    """Its long part is the traced life (trace and learning_test steps: not the evolution
+    log's config)."""
+    d, logs = made
+    lt, tr = dict(TINY["learning_test"], steps=300_000), dict(TINY["trace"], adult_steps=300_000)
+    long = dict(TINY, learning_test=lt, trace=tr)
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(long))
+    cmd = [sys.executable, "-m", "tdcbim", "trace", "--config", str(tmp_path / "c.yaml")]
+    cmd += ["--out", str(tmp_path / "t.mcap"), str(logs["r0"])]
+    proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
+    assert proc.stderr.readline().startswith(f"[trace] tracing the elite of {logs['r0']}")
+    proc.send_signal(signal.SIGINT)
+    rest = proc.stderr.read()
+    assert proc.wait() == 130
+    assert "Traceback" not in rest and rest.splitlines() == ["tdcbim: interrupted"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.yaml"]
+
+
 # ---- the audit report names each file's sha256; a report whose files changed is stale
 
 
