@@ -128,6 +128,29 @@ def test_bad_config_is_refused_before_any_job_and_results_stay(workdir, bad, key
     assert sorted(p.name for p in (workdir / "results").rglob("*") if p.is_file()) == ["evolution.csv"]
 
 
+def test_no_writable_numba_cache_is_one_warning_line_for_the_snakefile_too(tmp_path):
+    """numba finds no cache folder (a file where the source's __pycache__ and the user's
+    numba cache folder would go; NUMBA_CACHE_DIR unset): the Snakefile, which imports
+    tdcbim, and the command fall back to a temporary folder with one warning line."""
+    src = tmp_path / "src"
+    shutil.copytree(ROOT / "src/tdcbim", src / "tdcbim", ignore=shutil.ignore_patterns("__pycache__"))
+    (src / "tdcbim/model/__pycache__").write_text("a file, not a folder\n")
+    (tmp_path / "cache").mkdir()
+    (tmp_path / "cache/numba").write_text("a file, not a folder\n")
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    env |= {"PYTHONPATH": str(src), "XDG_CACHE_HOME": str(tmp_path / "cache"), "TMPDIR": str(tmp_path)}
+    warning = f"tdcbim: warning: no writable numba cache folder; compiling into {tmp_path / 'tdcbim-numba-'}"
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-n", "--configfile"]
+    cmd.append(str(ROOT / "config/tiny.yaml"))
+    (tmp_path / "work").mkdir()
+    for out in (
+        subprocess.run(cmd, cwd=tmp_path / "work", env=env, capture_output=True, text=True),
+        subprocess.run([sys.executable, "-m", "tdcbim", "schema"], env=env, capture_output=True, text=True),
+    ):
+        assert out.returncode == 0 and "Traceback" not in out.stderr, out.stderr[-2000:]
+        assert [line for line in out.stderr.splitlines() if "numba" in line] == [f"{warning}{os.getuid()}"]
+
+
 def test_the_schema_sees_the_config_as_loaded_not_the_typed_one(workdir):
     """The schema is checked before tdcbim completes the config with its defaults: a key
     that a (test) schema requires and the config leaves out is refused, naming it, though

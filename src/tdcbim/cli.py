@@ -37,6 +37,7 @@ import numpy as np
 
 from tdcbim.constants import TASK_IDS
 from tdcbim.data import TABLES
+from tdcbim.numba_cache import load_kernel
 
 
 class _Parser(argparse.ArgumentParser):
@@ -856,29 +857,9 @@ def cmd_audit(args) -> int:
 _MODEL_COMMANDS = ("life", "bench", "evolve", "learn", "trace", "oracle")
 
 
-def _numba_cache() -> None:
-    """Compile the kernel with a cache; where no cache folder is writable (numba finds
-    none), fall back to a temporary one, with a one-line warning."""
-    try:
-        import tdcbim.model.kernel  # noqa: F401
-    except RuntimeError as exc:
-        if "cannot cache" not in str(exc):
-            raise
-        import os
-        import tempfile
-
-        import numba
-
-        folder = os.path.join(tempfile.gettempdir(), f"tdcbim-numba-{os.getuid()}")  # reused by later runs
-        os.makedirs(folder, exist_ok=True)
-        numba.config.CACHE_DIR = folder
-        print(f"tdcbim: warning: no writable numba cache folder; compiling into {folder}", file=sys.stderr)
-        import tdcbim.model.kernel  # noqa: F401, F811
-
-
 def main(argv=None) -> int:
     try:
-        _numba_cache()  # the parser imports the model (its condition names), so first
+        load_kernel()  # the parser imports the model (its condition names), so first
         args = build_parser().parse_args(argv)
         if args.command in _MODEL_COMMANDS:
             _solvable(args)

@@ -10,6 +10,9 @@ from jsonschema import ValidationError
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
+from tdcbim.numba_cache import load_kernel
+
+load_kernel()  # first: where no numba cache folder is writable, one warning line, no traceback
 from tdcbim.config import STAGES, Config, ConfigError, number_from_text, schema
 from tdcbim.data.audit import stale_report
 from tdcbim.experiments.evolution import EVOLVED, run_steps
