@@ -19,8 +19,8 @@ from tdcbim.config import Config
 from tdcbim.data.audit import stale_report
 from tdcbim.data.files import write_text
 from tdcbim.data.logs import SCHEMAS, read_metadata
-from tdcbim.data.provenance import sidecar
-from tdcbim.experiments.jobs import checkpoint_path, evolve
+from tdcbim.data.provenance import sha256_file, sidecar
+from tdcbim.experiments.jobs import checkpoint_path, evolve, learn, trace
 
 SEED1 = dict(TINY, experiment=dict(TINY["experiment"], seed=1))
 
@@ -105,6 +105,37 @@ def test_trace_refuses_an_experts_log_and_another_config(made):
     cfg = d / "seed1.yaml"
     one_line(out, 1, f"{logs['r0']}: made with another config than {cfg} (experiment.seed: 11 in the log, 1 in {cfg})")
     assert not (d / "t.mcap").exists()
+
+
+def test_learn_and_trace_logs_name_their_evolution_log_and_the_audit_checks_it(made, tmp_path):
+    """In their metadata (their messages are unchanged); the audit refuses a
+    learn or trace log when the evolution log of its condition and run among those it is
+    given is another file, naming both; a log made before the key is read as before."""
+    d, logs = made
+    cfg = Config.from_dict(TINY)
+    learned = learn(cfg, "experts", 1, tmp_path / "l1.mcap", logs["e1"], progress=None)
+    traced = trace(cfg, [logs["r0"]], tmp_path / "t.mcap", progress=None)
+    for log, source in ((learned, logs["e1"]), (traced, logs["r0"])):
+        meta = read_metadata(log)["run"]
+        assert (meta["evolution_log"], meta["evolution_sha256"]) == (source.name, sha256_file(source))
+    out = tdcbim("audit", logs["e1"], logs["r0"], "--logs", learned, traced)
+    assert out.returncode == 0, out.stdout
+    other = evolve(Config.from_dict(SEED1), "reinforcers", 0, tmp_path / "s_r0.mcap", progress=None)
+    out = tdcbim("audit", learned, traced, "--logs", logs["s1"], other)
+    assert out.returncode == 1, out.stdout
+    said = [
+        f"BAD {log}: made from the evolution log {source.name} (sha256 {sha256_file(source)[:12]}), not from "
+        f"{given} (sha256 {sha256_file(given)[:12]}), the {what} evolution log given"
+        for log, source, given, what in (
+            (learned, logs["e1"], logs["s1"], "experts run 1"),
+            (traced, logs["r0"], other, "reinforcers run 0"),
+        )
+    ]
+    assert out.stdout.splitlines()[:2] == said
+    published = ROOT / "docs/results/learning/experts/run0.mcap"  # no evolution_sha256
+    assert "evolution_sha256" not in read_metadata(published)["run"]
+    out = tdcbim("audit", published, logs["e0"])
+    assert out.returncode == 0, out.stdout
 
 
 def test_aggregate_refuses_logs_of_two_configs_or_of_another_config(made, tmp_path):
@@ -261,6 +292,26 @@ def test_summarize_and_figure_refuse_a_changed_swapped_or_foreign_table(made, tm
         f"{bare}: no provenance record bare.csv.provenance.json beside it; build the table with tdcbim aggregate",
     )
     assert not (tmp_path / "f.png").exists()
+
+
+def test_figure_without_config_draws_with_the_config_of_the_tables_logs(tmp_path, monkeypatch):
+    """Not the built-in config: Figure 4 of traces made in another arena gets their arena
+    and trace.mark_every from the table's provenance record (with --config, the table is
+    checked against it)."""
+    from tdcbim import cli
+    from tdcbim.analysis import figures
+
+    other = Config.from_dict(dict(TINY, arena={"side": 1.2}, trace=dict(TINY["trace"], mark_every=7)))
+    log = trace(other, [], tmp_path / "h.mcap", progress=None, learner="handmade")
+    table = tmp_path / "traces.csv"
+    assert cli.main(["aggregate", str(log), "--out", f"traces={table}"]) == 0
+    drawn = []
+    monkeypatch.setattr(
+        figures, "fig4", lambda df, floor, tasks, stem, arena, mark_every: drawn.append((arena, mark_every))
+    )
+    out = ["--condition", "handmade", "--out", str(tmp_path / "f")]
+    assert cli.main(["figure", "fig4", "--traces", str(table), *out]) == 0
+    assert drawn == [(other.arena, 7)]
 
 
 def test_evolution_and_elites_of_other_logs_are_refused_together(made, tmp_path):
@@ -430,6 +481,24 @@ def test_ctrl_c_exits_130_with_one_line(tmp_path):
     assert proc.wait() == 130
     assert "Traceback" not in rest and rest.splitlines()[-1] == "tdcbim: interrupted"
     assert not (tmp_path / "e.mcap").exists()
+
+
+def test_ctrl_c_on_trace_exits_130_with_one_line(made, tmp_path):
+    """Its long part is the traced life (trace and learning_test steps: not the evolution
+    log's config)."""
+    d, logs = made
+    lt, tr = dict(TINY["learning_test"], steps=300_000), dict(TINY["trace"], adult_steps=300_000)
+    long = dict(TINY, learning_test=lt, trace=tr)
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(long))
+    cmd = [sys.executable, "-m", "tdcbim", "trace", "--config", str(tmp_path / "c.yaml")]
+    cmd += ["--out", str(tmp_path / "t.mcap"), str(logs["r0"])]
+    proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
+    assert proc.stderr.readline().startswith(f"[trace] tracing the elite of {logs['r0']}")
+    proc.send_signal(signal.SIGINT)
+    rest = proc.stderr.read()
+    assert proc.wait() == 130
+    assert "Traceback" not in rest and rest.splitlines() == ["tdcbim: interrupted"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.yaml"]
 
 
 # ---- the audit report names each file's sha256; a report whose files changed is stale

@@ -40,6 +40,7 @@ import numpy as np
 
 from tdcbim.constants import TASK_IDS
 from tdcbim.data import TABLES
+from tdcbim.numba_cache import load_kernel
 
 
 class _Parser(argparse.ArgumentParser):
@@ -273,7 +274,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="draw a figure from the saved tables",
         description="Draw a figure from a table made by tdcbim aggregate: a table without "
         "its provenance record, changed since it was built, or (with --config) built from "
-        "logs of another config is refused by name.",
+        "logs of another config is refused by name. --config is optional: without it the "
+        "figure is drawn with the config the table's provenance record holds, that of its "
+        "logs (for Figure 4 the arena and trace.mark_every), so there is no other config to "
+        "check the table against, and the title names no scale.",
     )
     p.add_argument("name", choices=("fig3a", "fig3b", "fig4"), help="which figure")
     p.add_argument("--evolution", type=_existing_file("--evolution"), help="evolution.csv (fig3a)")
@@ -283,7 +287,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--condition", choices=("reinforcers", "handmade"), default="reinforcers", help="fig4: whose trace to draw"
     )
     p.add_argument("--out", required=True, type=_out_path, help="output stem: STEM.png and STEM.pdf")
-    p.add_argument("--config", type=_existing_file("--config"), help="config, for the scale and the arena")
+    p.add_argument(
+        "--config",
+        type=_existing_file("--config"),
+        help="the table must come from logs of this config (as the workflow gives it); it gives the scale "
+        "in the title and Figure 4's arena (default: the config of the table's logs, no scale)",
+    )
 
     p = sub.add_parser(
         "summarize",
@@ -377,7 +386,10 @@ def build_parser() -> argparse.ArgumentParser:
         "Each --table NAME=CSV is rebuilt from all the logs of its group and compared "
         "byte for byte: the positional logs, or those of the --logs before it, which "
         "starts a further group; its provenance record must name those logs. Each log "
-        "must carry its provenance fingerprint, and with --config be made with that config. "
+        "must carry its provenance fingerprint, and with --config be made with that config; "
+        "a learning-test or trace log that names the evolution log it comes from (its "
+        "sha256) must come from the evolution log of its condition and run among the logs "
+        "audited (any group), where there is one. "
         "Each OK line names the file's sha256. Exit status 1 if anything is BAD.",
     )
     p.add_argument("logs", nargs="+", type=_existing_file("LOG"), help="MCAP logs")
@@ -759,11 +771,10 @@ def cmd_aggregate(args) -> int:
 def cmd_figure(args) -> int:
     from tdcbim.analysis import figures
     from tdcbim.analysis.claims import scale_text
-    from tdcbim.data.provenance import read_table
+    from tdcbim.data.provenance import read_table, record_config
     from tdcbim.model.arena import Floor
 
-    cfg = _load_config(args.config)
-    scale = scale_text(cfg, short=True) if args.config else ""
+    cfg = _load_config(args.config) if args.config else None
     need = {"fig3a": "evolution", "fig3b": "learning", "fig4": "traces"}[args.name]
     table = getattr(args, need)
     if table is None:
@@ -772,7 +783,10 @@ def cmd_figure(args) -> int:
     if not stem or stem.endswith("/"):
         _fail(f"--out: expected a file stem (STEM.png and STEM.pdf are written), got {stem!r}")
     _outputs([("--out", args.out.with_suffix(".png")), ("--out", args.out.with_suffix(".pdf"))], [table, args.config])
-    df, _ = read_table(table, need, cfg if args.config else None, _config_name(args.config))
+    df, record = read_table(table, need, cfg, _config_name(args.config))
+    if cfg is None:  # the config of the table's logs: nothing to check the table against
+        cfg = record_config(table, record)
+    scale = scale_text(cfg, short=True) if args.config else ""
     if args.name == "fig3a":
         figures.fig3a(df, args.out, scale=scale)
     elif args.name == "fig3b":
@@ -885,7 +899,7 @@ def cmd_sweep_summary(args) -> int:
 def cmd_audit(args) -> int:
     from tdcbim.data.audit import audit_log, audit_provenance, audit_table, parse_table_arg
     from tdcbim.data.files import OutputError, write_text
-    from tdcbim.data.provenance import sha256_file
+    from tdcbim.data.provenance import evolution_index, sha256_file
 
     groups = args.groups or [([], [])]  # (logs, tables): the positional logs, then each --logs
     try:
@@ -896,12 +910,13 @@ def cmd_audit(args) -> int:
         inputs = [p for logs, tables in groups for p in [*logs, *(csv for _, csv in tables)]]
         _outputs([("--out", args.out)], [*inputs, args.config])
     cfg = _load_config(args.config) if args.config else None
+    evolution = evolution_index([p for logs, _ in groups for p in logs])  # of every group
     report = []  # (ok, line)
     for logs, tables in groups:
         for path in logs:
             found = audit_log(path)
             if not found:
-                found += audit_provenance(path, cfg, _config_name(args.config))
+                found += audit_provenance(path, cfg, _config_name(args.config), evolution)
             digest = sha256_file(path) if not found else None
             if args.json:
                 line = json.dumps(
@@ -951,29 +966,9 @@ def cmd_audit(args) -> int:
 _MODEL_COMMANDS = ("life", "bench", "evolve", "learn", "trace", "oracle")
 
 
-def _numba_cache() -> None:
-    """Compile the kernel with a cache; where no cache folder is writable (numba finds
-    none), fall back to a temporary one, with a one-line warning."""
-    try:
-        import tdcbim.model.kernel  # noqa: F401
-    except RuntimeError as exc:
-        if "cannot cache" not in str(exc):
-            raise
-        import os
-        import tempfile
-
-        import numba
-
-        folder = os.path.join(tempfile.gettempdir(), f"tdcbim-numba-{os.getuid()}")  # reused by later runs
-        os.makedirs(folder, exist_ok=True)
-        numba.config.CACHE_DIR = folder
-        print(f"tdcbim: warning: no writable numba cache folder; compiling into {folder}", file=sys.stderr)
-        import tdcbim.model.kernel  # noqa: F401, F811
-
-
 def main(argv=None) -> int:
     try:
-        _numba_cache()  # the parser imports the model (its condition names), so first
+        load_kernel()  # the parser imports the model (its condition names), so first
         args = build_parser().parse_args(argv)
         if args.command in _MODEL_COMMANDS:
             _solvable(args)
