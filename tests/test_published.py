@@ -39,3 +39,38 @@ def test_a_published_run_is_rebuilt_from_its_logs_byte_for_byte(name, tmp_path):
     assert len(rebuilt) >= 7
     for path in rebuilt:
         assert path.read_bytes() == (src / path.name).read_bytes(), f"{path.name} differs from {src / path.name}"
+
+
+def test_the_published_studies_beyond_the_paper_are_rebuilt_from_their_logs(tmp_path):
+    """docs/results/beyond/: the arms' logs and the evolution logs they read, put back as
+    the README says, give the same claims table, metrics and figures (the bench, a timing,
+    aside), with no arm lived again."""
+    import os
+
+    src = ROOT / "docs/results/beyond"
+    folder = copy_workflow(tmp_path)
+    results = folder / "results"
+    (results / "evolution/reinforcers").mkdir(parents=True)
+    (results / "beyond/logs").mkdir(parents=True)
+    for cfg in (src / "config").glob("*.yaml"):
+        (results / "config").mkdir(exist_ok=True)
+        (results / "config" / cfg.name).write_bytes(cfg.read_bytes())
+    stamp = max(p.stat().st_mtime_ns for p in (results / "config").glob("*.yaml"))
+    for logs, to in ((src / "evolution", "evolution/reinforcers"), (src / "logs", "beyond/logs")):
+        stamp += 1_000_000_000
+        for log in sorted(logs.glob("*.mcap")):
+            (results / to / log.name).write_bytes(log.read_bytes())
+            os.utime(results / to / log.name, ns=(stamp, stamp))
+    names = ["summary.md", "claims.csv", "metrics.csv", "ablation.png", "unlearnable.png", "experts.png"]
+    targets = [f"results/beyond/all/{n}" for n in names]
+    plan = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "--cores", "2", *targets], cwd=folder, capture_output=True, text=True
+    )
+    assert plan.returncode == 0, plan.stderr[-2000:]
+    assert "rule beyond_arm:" not in plan.stdout and "rule evolve:" not in plan.stdout
+    out = subprocess.run(
+        [sys.executable, "-m", "snakemake", "--cores", "2", *targets], cwd=folder, capture_output=True, text=True
+    )
+    assert out.returncode == 0, out.stderr[-3000:]
+    for name in names:
+        assert (results / "beyond/all" / name).read_bytes() == (src / name).read_bytes(), f"{name} differs"
