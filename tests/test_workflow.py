@@ -417,3 +417,14 @@ def test_a_log_of_another_config_stops_the_workflow_naming_it(tiny_run, tmp_path
     assert (folder / "results/logs/aggregate_evolution.log").read_text() == said
     assert "made with another config" in (folder / "results/logs/learn/experts_run1.log").read_text()
     assert (folder / "results/summary.md").read_bytes() == summary and not (folder / "results/audit.txt").exists()
+
+
+def test_the_slurm_profile_plans_every_job_of_the_paper_scale(workdir):
+    """The SLURM executor plugin is in the lock: through profiles/slurm, a dry run of the
+    paper scale plans the same jobs as a local one (nothing is submitted)."""
+    paper = ("--configfile", "config/paper.yaml")
+    local = snakemake(workdir, "-n", "--cores", "2", *paper)
+    slurm = snakemake(workdir, "-n", "--profile", "profiles/slurm", *paper)
+    assert local.returncode == 0 and slurm.returncode == 0, slurm.stderr[-2000:]
+    plan = _planned(slurm)
+    assert plan == _planned(local) and plan["evolve"] == 30 and plan["learn"] == 50, plan
