@@ -1,7 +1,6 @@
 # Snakemake profile for a SLURM cluster, through Snakemake's SLURM executor plugin.
-# Set up once, in the environment that runs Snakemake:
-#     pip install snakemake-executor-plugin-slurm
-# then, from the repository root on the cluster's login node:
+# The plugin (snakemake-executor-plugin-slurm) is in environment.lock, so `make setup`
+# installs it; then, from the repository root on the cluster's login node:
 #     snakemake --profile profiles/slurm --configfile config/paper.yaml
 # Each GA run is one SLURM job of one core; its wall-time request comes from the rule
 # (three times an estimate from the config, at least 10 minutes). Fill in your account
