@@ -429,6 +429,17 @@ def _bad_data(message: str):
     _fail(message, 1)
 
 
+def _job(run, *args, **kwargs):
+    """Run a simulation job; its ValueError is one line on stderr: exit 1 for bad data (a
+    LogError: a log of another job, run or config), 2 for a bad request."""
+    from tdcbim.data.logs import LogError
+
+    try:
+        return run(*args, **kwargs)
+    except ValueError as exc:
+        _fail(str(exc), 1 if isinstance(exc, LogError) else 2)
+
+
 def _outputs(outputs: list[tuple[str, Path]], inputs: list[Path | None]) -> None:
     """Refuse (exit 2) an output that is empty, not a regular file, one of the inputs, or
     the same as another output."""
@@ -653,23 +664,20 @@ def _experiment_config(path, stage: str):
 
 @_guard
 def cmd_learn(args) -> int:
-    from tdcbim.data.logs import LogError
     from tdcbim.experiments.jobs import learn
 
     cfg = _experiment_config(args.config, "learn")
     _outputs([("--out", args.out)], [args.config, args.evolution])
-    try:
-        learn(
-            cfg,
-            args.condition,
-            args.run,
-            args.out,
-            args.evolution,
-            progress=None if args.quiet else sys.stderr,
-            config_name=_config_name(args.config),
-        )
-    except ValueError as exc:  # a LogError (bad data) is one too
-        _fail(str(exc), 1 if isinstance(exc, LogError) else 2)
+    _job(
+        learn,
+        cfg,
+        args.condition,
+        args.run,
+        args.out,
+        args.evolution,
+        progress=None if args.quiet else sys.stderr,
+        config_name=_config_name(args.config),
+    )
     return 0
 
 
@@ -678,31 +686,26 @@ def cmd_beyond(args) -> int:
     from tdcbim.experiments.beyond import run_arm
 
     cfg = _experiment_config(args.config, "learn")
-    try:
-        run_arm(cfg, args.arm, args.out, args.evolution, progress=None if args.quiet else sys.stderr)
-    except ValueError as exc:
-        _fail(str(exc))
+    _outputs([("--out", args.out)], [args.config, *(args.evolution or [])])
+    _job(run_arm, cfg, args.arm, args.out, args.evolution, progress=None if args.quiet else sys.stderr)
     return 0
 
 
 @_guard
 def cmd_trace(args) -> int:
-    from tdcbim.data.logs import LogError
     from tdcbim.experiments.jobs import trace
 
     cfg = _experiment_config(args.config, "trace")
     _outputs([("--out", args.out)], [args.config, *args.logs])
-    try:
-        trace(
-            cfg,
-            args.logs,
-            args.out,
-            progress=None if args.quiet else sys.stderr,
-            learner=args.learner,
-            config_name=_config_name(args.config),
-        )
-    except ValueError as exc:  # a LogError (bad data) is one too
-        _fail(str(exc), 1 if isinstance(exc, LogError) else 2)
+    _job(
+        trace,
+        cfg,
+        args.logs,
+        args.out,
+        progress=None if args.quiet else sys.stderr,
+        learner=args.learner,
+        config_name=_config_name(args.config),
+    )
     return 0
 
 
