@@ -194,15 +194,18 @@ def test_audit_with_the_config_calls_a_log_of_another_config_bad(made):
 
 
 def test_a_log_made_before_fingerprints_is_checked_by_the_config_it_holds(made, tmp_path):
-    """The published paper-scale logs predate fingerprints: the config attached to each
-    gives its fingerprint, so the paper config reads them and any other is refused by key."""
-    old = ROOT / "docs/results/paper/evolution/experts/run0.mcap"
-    paper = ROOT / "docs/results/paper/config/evolve.yaml"
-    out = tdcbim("aggregate", old, "--config", paper, "--out", f"evolution={tmp_path / 'e.csv'}")
+    """A log written before fingerprints (as the paper-scale logs first published were)
+    gets its fingerprint from the config attached to it, so its own config reads it and any
+    other is refused by key."""
+    d, logs = made
+    unchanged = lambda topic, payload: json.dumps(payload)  # noqa: E731
+    no_fingerprint = lambda name, meta: {k: v for k, v in meta.items() if k != "fingerprint"}  # noqa: E731
+    old = _rewrite(logs["e0"], tmp_path / "old.mcap", unchanged, no_fingerprint)
+    assert "fingerprint" not in read_metadata(old)["run"]
+    out = tdcbim("aggregate", old, "--config", d / "tiny.yaml", "--out", f"evolution={tmp_path / 'e.csv'}")
     assert out.returncode == 0, out.stderr
-    d, _ = made
-    cfg = d / "tiny.yaml"
-    said = f"{old}: made with another config than {cfg} (evolution.childhood_seeds: 2 in the log, 1 in {cfg})"
+    cfg = d / "seed1.yaml"
+    said = f"{old}: made with another config than {cfg} (experiment.seed: 11 in the log, 1 in {cfg})"
     one_line(tdcbim("aggregate", old, "--config", cfg, "--out", f"evolution={tmp_path / 'f.csv'}"), 1, said)
     assert not (tmp_path / "f.csv").exists()
 
@@ -387,9 +390,10 @@ def test_a_genome_with_nan_is_refused(tmp_path):
     one_line(out, 2, f"--genome: {genome}: gene 1 is nan; every gene must be a finite number")
 
 
-def _rewrite(src, dst, edit):
+def _rewrite(src, dst, edit, edit_metadata=lambda name, meta: meta):
     """`src` written again message by message (valid CRCs, index, statistics), each
-    payload through edit(topic, payload) -> JSON text (which may hold NaN)."""
+    payload through edit(topic, payload) -> JSON text (which may hold NaN), each metadata
+    record through edit_metadata(name, record)."""
     with open(src, "rb") as fh:
         reader = make_reader(fh)
         messages = [(c.topic, m.log_time, json.loads(m.data)) for _, c, m in reader.iter_messages()]
@@ -409,7 +413,7 @@ def _rewrite(src, dst, edit):
                 chans[topic] = w.register_channel(topic, "json", ids[TOPICS[topic]])
             w.add_message(chans[topic], log_time=t, publish_time=t, data=edit(topic, payload).encode())
         for name, data in metadata.items():
-            w.add_metadata(name, data)
+            w.add_metadata(name, edit_metadata(name, data))
         for name, media, data in attachments:
             w.add_attachment(create_time=0, log_time=0, name=name, media_type=media, data=data)
         w.finish()

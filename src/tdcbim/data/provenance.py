@@ -4,7 +4,7 @@ logs a table comes from.
 A log's `run` metadata holds its job (`kind`: evolve, learn or trace; `condition`;
 `run`) and `fingerprint`, the sha256 of the canonical JSON of the config sections its
 stage reads (Config.fingerprint; experiment.runs left out, as it changes no run's
-numbers). A log written before fingerprints (the published paper-scale logs) has the job
+numbers). A log written before fingerprints (as the paper-scale logs first published were) has the job
 in its metadata and the stage's config as its attachment, and nothing else: its
 fingerprint is that of the config it holds, so it is checked like any other; a log with
 no job in its metadata is refused. `read_log` is how every command reads a log: the log must pass the whole audit
