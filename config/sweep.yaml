@@ -71,3 +71,35 @@ points:
   adult_20k_genes_2:
     life: {adult_steps: 20000}
     evolution: {gene_range: 2.0}
+  # issue 20, the task and the skills, each on top of the 20k-step adult phase:
+  # the sub-task layout that needs composing skills (each sub-task a switch at a junction)
+  adult_20k_junctions:
+    life: {adult_steps: 20000}
+    arena: {layout: junctions}
+  # learned skills as fast as the robot: a translation floor of 0.8 or 1.0 (0.5 today)
+  adult_20k_speed_0.8:
+    life: {adult_steps: 20000}
+    robot: {speed_floor: 0.8}
+  adult_20k_speed_1.0:
+    life: {adult_steps: 20000}
+    robot: {speed_floor: 1.0}
+  # mutation per genome: 11 mutated genes per offspring whatever the genome (the
+  # reinforcers' load at rate 0.1), so C1 compares search, not mutation load
+  adult_20k_mutated_11:
+    life: {adult_steps: 20000}
+    evolution: {mutated_genes: 11}
+  # the adult selector's rates: an actor rate of 0.3 (1.0 today), a critic rate of 0.1
+  adult_20k_selector_0.3_0.1:
+    life: {adult_steps: 20000}
+    learning: {selector_actor_lr_adult: 0.3, selector_critic_lr_adult: 0.1}
+  # the levers together: the layout that needs composing, the speed floor 0.8, and
+  # mutation per genome
+  adult_20k_junctions_speed_0.8:
+    life: {adult_steps: 20000}
+    arena: {layout: junctions}
+    robot: {speed_floor: 0.8}
+  adult_20k_junctions_speed_0.8_mutated_11:
+    life: {adult_steps: 20000}
+    arena: {layout: junctions}
+    robot: {speed_floor: 0.8}
+    evolution: {mutated_genes: 11}
