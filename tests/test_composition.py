@@ -90,13 +90,18 @@ def test_composition_gain_by_hand():
 
 def test_composition_shows_in_c1_and_c5_details_and_leaves_their_verdicts(tmp_path):
     """With the composition and followers tables, C1's and C5's details gain their
-    read-outs; the rows (verdict cells included) stay as they were."""
+    read-outs and C1's metrics end with the gain of each condition in the table; the rows
+    (verdict cells included) and every other metric stay as they were."""
     from test_claims import _tables
 
     tables = _tables({"reinforcers": 4, "experts": 15, "experts_selector": 30})
     plain = c1.compute(tables)
     more = c1.compute(tables | {"composition": _composition_table()})
-    assert c1.rows(plain) == c1.rows(more) and c1.metrics(plain) == c1.metrics(more)
+    assert c1.rows(plain) == c1.rows(more)
+    added = c1.metrics(more)[len(c1.metrics(plain)) :]
+    assert c1.metrics(more)[: len(c1.metrics(plain))] == c1.metrics(plain)
+    assert [(m["metric"], m["n"], m["verdict"]) for m in added] == [("gain_experts", 2, c1.verdict(plain))]
+    assert added[0]["value"] == pytest.approx(0.85) and added[0]["lo"] <= 0.85 <= added[0]["hi"]
     assert "composition gain" not in c1.details(plain)
     assert "| experts | 0.500 (95% CI" in c1.details(more) and "0.85 (95% CI" in c1.details(more)
     followers = pd.DataFrame(

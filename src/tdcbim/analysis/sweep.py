@@ -28,7 +28,11 @@ COLUMNS = ["point", *METRIC_COLUMNS]
 # (claim, metric): the panels of the figure, in this order.
 KEY_METRICS = (
     ("C1", "elite_reinforcers"),
+    ("C1", "elite_experts"),
     ("C1", "g90_reinforcers"),
+    ("C1", "g90_experts"),
+    ("C1", "gain_reinforcers"),
+    ("C1", "gain_experts"),
     ("C2", "speedup90_reinforcers_flat"),
     ("C3", "nmi_end"),
     ("C3", "distinct"),

@@ -142,13 +142,17 @@ def metrics(result: dict) -> list[dict]:
     condition g90_<condition> (generation of 90% of its own final value), gcommon_<condition>
     (generation of the common level), final_<condition> and elite_<condition> (the
     re-evaluated elites), each with its CI and N; then final_upper_<condition> and
-    elite_upper_<condition>, the same two against the upper bound of any policy."""
+    elite_upper_<condition>, the same two against the upper bound of any policy; then, where
+    the composition table is in, gain_<condition> (the composition gain: hierarchy over its
+    best single expert, a view that the verdict does not read)."""
     per, v = result["per"], verdict(result)
     out = []
     for name, key in (("g90", "g90_own"), ("gcommon", "g_common"), ("final", "final"), ("elite", "elite")):
         out += [estimate_metric("C1", f"{name}_{c}", per[c][key], v) for c in result["conditions"]]
     for key in ("final_upper", "elite_upper"):
         out += [estimate_metric("C1", f"{key}_{c}", per[c][key], v) for c in result["conditions"] if key in per[c]]
+    comp = result.get("composition", {})
+    out += [estimate_metric("C1", f"gain_{c}", comp[c]["gain"], v) for c in result["conditions"] if c in comp]
     return out
 
 
