@@ -31,3 +31,27 @@ def test_periodicity_of_a_circle_by_hand():
     t = np.arange(1200)
     value, lag = stats.periodicity(np.cos(2 * np.pi * t / 150), np.sin(2 * np.pi * t / 150))
     assert value == pytest.approx(1 - 150 / 1200, abs=0.01) and abs(lag - 150) <= 1  # biased: (n - lag) / n
+
+
+def test_periodicity_sums_are_exactly_rounded_so_every_cpu_gets_the_same_bits():
+    """Each autocorrelation sum is the exact sum of the products, rounded once (as a
+    Fraction sum gives it), not a BLAS dot product, whose rounding depends on the CPU: the
+    peak is that of the exact sums, bit for bit, wherever the path lies in memory (with
+    BLAS, most of these paths' peaks differ in their last bits)."""
+    from fractions import Fraction
+
+    def exact(s, k):
+        return float(sum((Fraction(a) * Fraction(b) for a, b in zip(s[: len(s) - k], s[k:])), Fraction(0)))
+
+    for seed in range(6):
+        rng = np.random.default_rng(seed)
+        x, y = np.cumsum(rng.standard_normal((2, 301)), axis=1) + 1e3 * np.sin(np.arange(301) / 9)
+        n, ac = len(x), np.zeros(len(x) // 2)
+        for s in (x, y):
+            s = s - np.mean(s)
+            ac += np.array([exact(s, k) / exact(s, 0) for k in range(n // 2)]) / 2
+        below = np.flatnonzero(ac < 0)[0]
+        lag = int(below + np.argmax(ac[below:]))
+        assert stats.periodicity(x, y) == (float(ac[lag]), lag), seed
+        shifted = np.frombuffer(np.concatenate([[0.0], x]).tobytes(), offset=8)  # another alignment
+        assert stats.periodicity(shifted, y) == stats.periodicity(x, y)

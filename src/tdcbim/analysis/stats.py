@@ -16,6 +16,7 @@ The claims themselves (what each computes, its verdict rule and its row) live in
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -162,14 +163,17 @@ def periodicity(x: np.ndarray, y: np.ndarray) -> tuple[float, int]:
     """How strongly the path repeats itself: the highest autocorrelation of the position
     (mean over x and y) after the autocorrelation has first fallen below zero, and its
     lag (the period, in steps). Near 1 for a path that cycles; (0, 0) when it never
-    comes back (the autocorrelation of a drifting path stays positive)."""
+    comes back (the autocorrelation of a drifting path stays positive).
+
+    Its sums are exactly rounded (math.fsum), so every CPU gets the same bits: a BLAS dot
+    product's order of summation depends on the CPU's vector unit (and on alignment)."""
     n = len(x)
     ac = np.zeros(n // 2)
     for s in (x, y):
         s = np.asarray(s, float) - np.mean(s)
-        var = float(s @ s)
+        var = math.fsum((s * s).tolist())
         if var > 1e-12:
-            ac += np.array([float(s[: n - k] @ s[k:]) / var for k in range(n // 2)]) / 2
+            ac += np.array([math.fsum((s[: n - k] * s[k:]).tolist()) / var for k in range(n // 2)]) / 2
     below = np.flatnonzero(ac < 0)
     if not below.size:
         return 0.0, 0

@@ -14,6 +14,7 @@ A study adds its own values (experts.choice, unlearnable.follow).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 
 import numpy as np
@@ -98,8 +99,9 @@ def adult(learning: pd.DataFrame, arm: str) -> dict[str, np.ndarray]:
     steps = sub.groupby("window").step_end.first().to_numpy()
     sizes = np.diff(steps, prepend=0)
     final = np.array([final_value(c) for c in curves])
+    weighted = np.array([math.fsum(row) for row in (curves * sizes).tolist()])  # not a BLAS product: every CPU's bits
     return {
-        "fitness": curves @ sizes / sizes.sum(),
+        "fitness": weighted / sizes.sum(),
         "final": final,
         "steps90": np.array([steps_to(c, steps, LEVEL * f) for c, f in zip(curves, final)]),
     }
