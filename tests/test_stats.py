@@ -55,3 +55,17 @@ def test_periodicity_sums_are_exactly_rounded_so_every_cpu_gets_the_same_bits():
         assert stats.periodicity(x, y) == (float(ac[lag]), lag), seed
         shifted = np.frombuffer(np.concatenate([[0.0], x]).tobytes(), offset=8)  # another alignment
         assert stats.periodicity(shifted, y) == stats.periodicity(x, y)
+
+
+def test_nmi_and_entropy_take_the_c_library_s_log_and_exact_sums():
+    """nmi and entropy are what math.log and an exactly rounded sum give, bit for bit
+    (numpy's vectorised log differs in the last bits on CPUs with AVX-512)."""
+    import math
+
+    counts = np.array([[40.0, 3.0, 1.0], [2.0, 55.0, 7.0], [0.0, 4.0, 61.0]])
+    p = counts / counts.sum()
+    pc, pe = p.sum(axis=1), p.sum(axis=0)
+    mi = math.fsum(p[i, j] * math.log(p[i, j] / (pc[i] * pe[j])) for i in range(3) for j in range(3) if p[i, j] > 0)
+    h = [-math.fsum(v * math.log(v) for v in q) for q in (pc, pe)]
+    assert stats.nmi(counts) == mi / ((h[0] + h[1]) / 2)
+    assert stats.entropy(pc) == h[0] and stats.entropy(np.array([0.5, 0.5, 0.0]), base=2) == 1.0

@@ -11,7 +11,7 @@ The claims themselves (what each computes, its verdict rule and its row) live in
     mann_whitney                  a two-sided Mann-Whitney U p-value
     wilcoxon, paired, Diff        paired units: a two-sided Wilcoxon signed-rank p, and the
                                   mean difference with its CI, p and whether they differ
-    nmi, periodicity              normalised mutual information; how strongly a path repeats
+    nmi, entropy, periodicity     normalised mutual information; entropy; how strongly a path repeats
 """
 
 from __future__ import annotations
@@ -149,14 +149,20 @@ def steps_to(curve: np.ndarray, steps: np.ndarray, level: float) -> float:
 
 
 def nmi(counts: np.ndarray) -> float:
-    """Normalised mutual information I(C; E) / mean(H(C), H(E)) of a contingency table."""
+    """Normalised mutual information I(C; E) / mean(H(C), H(E)) of a contingency table.
+    Its logarithms are the C library's (math.log) and its sums exactly rounded: numpy's
+    vectorised log gives other last bits on CPUs with AVX-512."""
     p = counts / counts.sum() if counts.sum() > 0 else counts
     pc, pe = p.sum(axis=1), p.sum(axis=0)
     nz = p > 0
-    mi = float((p[nz] * np.log(p[nz] / np.outer(pc, pe)[nz])).sum())
-    h = lambda q: float(-(q[q > 0] * np.log(q[q > 0])).sum())  # noqa: E731
-    denom = (h(pc) + h(pe)) / 2
+    mi = math.fsum(a * math.log(a / b) for a, b in zip(p[nz].tolist(), np.outer(pc, pe)[nz].tolist()))
+    denom = (entropy(pc) + entropy(pe)) / 2
     return mi / denom if denom > 0 else 0.0
+
+
+def entropy(q: np.ndarray, base: float = math.e) -> float:
+    """-sum q log q over the nonzero entries of q (the C library's log, an exactly rounded sum)."""
+    return -math.fsum(v * math.log(v, base) for v in q[q > 0].tolist())
 
 
 def periodicity(x: np.ndarray, y: np.ndarray) -> tuple[float, int]:

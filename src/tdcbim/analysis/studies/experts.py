@@ -20,6 +20,7 @@ import numpy as np
 import pandas as pd
 
 from tdcbim.analysis.claims.c3_c4 import edge_windows
+from tdcbim.analysis.stats import entropy
 from tdcbim.analysis.studies.common import compare, details, metrics, present, ratio, row
 
 __all__ = ["KINDS", "METRICS", "NEEDS", "choice", "compute", "details", "metrics", "pairs", "rows"]
@@ -31,8 +32,7 @@ METRICS = ("nmi_end", "entropy_end", "match_end", "distinct", "track_end", "fitn
 
 
 def _entropy_bits(counts: np.ndarray) -> float:
-    p = counts[counts > 0] / counts.sum() if counts.sum() > 0 else np.zeros(0)
-    return float(-(p * np.log2(p)).sum())
+    return entropy(counts / counts.sum(), base=2) if counts.sum() > 0 else 0.0
 
 
 def choice(picks: np.ndarray, td, r, colours: np.ndarray) -> dict[str, np.ndarray]:
