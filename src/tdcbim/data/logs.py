@@ -31,6 +31,7 @@ the official schemas stored in the file.
 
 from __future__ import annotations
 
+import functools
 import json
 import platform
 import subprocess
@@ -363,12 +364,19 @@ def _reader(fh, path):
 
 def verify(path: str | Path) -> int:
     """Read every record of a log once, checking the chunk and data-section CRCs; returns
-    the number of records. Raises LogError naming the file if it is damaged."""
-    from mcap.stream_reader import StreamReader
-
+    the number of records. Raises LogError naming the file if it is damaged. A version of
+    the file (inode, size, mtime) that passed is not read again in the same process."""
     path = Path(path)
     if not path.is_file():
         raise LogError(f"{path}: no such log file")
+    st = path.stat()
+    return _verified(str(path), (st.st_ino, st.st_size, st.st_mtime_ns))
+
+
+@functools.lru_cache(maxsize=4096)
+def _verified(path: str, stamp: tuple) -> int:
+    from mcap.stream_reader import StreamReader
+
     n = 0
     with open(path, "rb") as fh:
         try:

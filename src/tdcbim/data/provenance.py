@@ -38,6 +38,7 @@ does not give the fingerprint it names (or, with a config, is not that config).
 
 from __future__ import annotations
 
+import copy
 import functools
 import hashlib
 import json
@@ -103,7 +104,19 @@ def log_meta(path: str | Path) -> dict[str, str]:
     return meta
 
 
+def _stamp(path: str | Path) -> tuple:
+    """A version of the file (inode, size, mtime): what the caches below are keyed by."""
+    st = Path(path).stat()
+    return (st.st_ino, st.st_size, st.st_mtime_ns)
+
+
 def _held_config(path: str | Path) -> Config:
+    """The log's config.yaml attachment as a (frozen) Config, made once per version of the file."""
+    return _held_config_of(str(path), _stamp(path))
+
+
+@functools.lru_cache(maxsize=1024)
+def _held_config_of(path: str, stamp: tuple) -> Config:
     try:
         return Config.from_dict(log_config(path))
     except ConfigError as exc:
@@ -111,7 +124,15 @@ def _held_config(path: str | Path) -> Config:
 
 
 def log_config(path: str | Path) -> dict[str, Any]:
-    """The config sections a log holds as its `config.yaml` attachment (read by config.parse_yaml)."""
+    """The config sections a log holds as its `config.yaml` attachment (read by config.parse_yaml),
+    parsed once per version of the file in a process; a copy, which the caller may change."""
+    if not Path(path).is_file():
+        raise LogError(f"{path}: no such log file")
+    return copy.deepcopy(_log_config(str(path), _stamp(path)))
+
+
+@functools.lru_cache(maxsize=1024)
+def _log_config(path: str, stamp: tuple) -> dict[str, Any]:
     from mcap.reader import make_reader
 
     with open(path, "rb") as fh:

@@ -27,6 +27,8 @@ A log of a job no command runs (an unknown condition) has no Contents (None).
 
 from __future__ import annotations
 
+import functools
+
 from tdcbim.config import Config
 from tdcbim.constants import BASELINES, N_COLOURS, N_TASKS, TASK_IDS, TRACK_RGB
 from tdcbim.data.contents import Contents, Shape
@@ -40,8 +42,13 @@ from tdcbim.model.life import genome_size, n_windows
 
 
 def expected(cfg: Config, meta: dict[str, str]) -> Contents | None:
-    """The Contents of the log of job `meta` (kind, condition, run) made with `cfg`."""
-    kind, condition, run = meta["kind"], meta["condition"], meta["run"]
+    """The Contents of the log of job `meta` (kind, condition, run) made with `cfg`, made
+    once per (config, job) in a process (the audit asks for each log's up to three times)."""
+    return _expected(cfg, meta["kind"], meta["condition"], meta["run"])
+
+
+@functools.lru_cache(maxsize=1024)
+def _expected(cfg: Config, kind: str, condition: str, run: str) -> Contents | None:
     if kind == "learn" and run == ALL_RUNS:
         return _arm(cfg, condition) if condition in ARMS else None
     if not run.isdigit():
