@@ -18,7 +18,6 @@ not for every policy (one may cut corners or cross black; bounds.py bounds those
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
@@ -88,10 +87,21 @@ class Unsolvable(ConfigError):
     """A config (a valid one, key by key) whose arena makes a sub-task unsolvable."""
 
 
-@lru_cache(maxsize=16)
 def reward_rates(cfg: Config) -> tuple[float, ...]:
     """Best oracle rewards per step for each sub-task (the performance normaliser);
-    Unsolvable if the oracle cannot solve one (no performance could be normalised)."""
+    Unsolvable if the oracle cannot solve one (no performance could be normalised). Made
+    once per arena, robot, camera and life in a process: a job that reads another stage's
+    config (a learning test and its evolution log) does not run the oracle twice."""
+    key = (cfg.arena, cfg.robot, cfg.camera, cfg.life)  # all that trial() reads
+    if key not in _RATES:
+        _RATES[key] = _reward_rates(cfg)
+    return _RATES[key]
+
+
+_RATES: dict[tuple, tuple[float, ...]] = {}
+
+
+def _reward_rates(cfg: Config) -> tuple[float, ...]:
     rates = []
     for task in Floor(cfg.arena).subtasks():
         lengths = [t.steps for h in (1, -1) if (t := trial(cfg, task, h)).steps]
