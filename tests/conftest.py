@@ -1,12 +1,14 @@
 """Fixtures shared by the test files (plain helpers are in helpers.py)."""
 
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 import yaml
 
-from helpers import TINY
+from helpers import TINY, copy_workflow
 from tdcbim.config import Config
 from tdcbim.experiments.jobs import evolve
 
@@ -35,6 +37,16 @@ def pytest_collection_modifyitems(config, items):
     the run alone."""
     if os.environ.get("PYTEST_XDIST_WORKER"):
         items.sort(key=_rank)  # stable: else as collected
+
+
+@pytest.fixture(scope="session")
+def tiny_run(tmp_path_factory):
+    """The tiny config run whole on 2 cores, once per test run (the tests that read it are
+    in xdist group "tiny_run", so under pytest -n they share one worker); returns (folder,
+    completed process). Read it; copy it to change it."""
+    folder = copy_workflow(tmp_path_factory.mktemp("tiny"))
+    cmd = [sys.executable, "-m", "snakemake", "--cores", "2", "--configfile", "config/tiny.yaml"]
+    return folder, subprocess.run(cmd, cwd=folder, capture_output=True, text=True)
 
 
 @pytest.fixture

@@ -2,6 +2,8 @@
 `snakemake sweep` runs each point as a whole workflow in its own folder, then gathers
 every point's claims into one table and one figure."""
 
+import json
+import os
 import shutil
 import subprocess
 import sys
@@ -10,7 +12,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from helpers import ROOT
+from helpers import ROOT, run_cli
 from tdcbim.config import Config, ConfigError
 from tdcbim.experiments.sweep import merged, points
 
@@ -66,17 +68,30 @@ def test_a_bad_sweep_stops_the_workflow_before_any_job(tmp_path):
 
 
 @pytest.mark.slow
-def test_a_sweep_runs_each_point_in_its_own_folder_and_gathers_their_claims(tmp_path):
-    """Two tiny points: each is a whole run under results/sweep/<point>/, the default run's
+@pytest.mark.xdist_group("tiny_run")  # reads the tiny run (conftest.py)
+def test_a_sweep_runs_each_point_in_its_own_folder_and_gathers_their_claims(tiny_run, tmp_path):
+    """Two tiny points. "onehot" runs as a whole run under results/sweep/onehot/. "baseline"
+    is the tiny config itself, already complete under results/sweep/baseline/ (the tiny
+    run, copied there with the point's config): it is not run again. The default run's
     results/ gets nothing else, and claims.csv holds every point's metrics in order."""
     for name in ("workflow", "config"):
         shutil.copytree(ROOT / name, tmp_path / name)
     tiny = yaml.safe_load((ROOT / "config/tiny.yaml").read_text())
     sweep = {"base": tiny, "points": {"baseline": {}, "onehot": {"learning": {"selector_rule": "onehot"}}}}
     (tmp_path / "config/sweep.yaml").write_text(yaml.safe_dump(sweep))
+    done = tmp_path / "results/sweep/baseline"
+    for name in ("results", "figures"):
+        shutil.copytree(tiny_run[0] / name, done / name)
+    point = json.dumps(points(tmp_path / "config/sweep.yaml")["baseline"], sort_keys=True)
+    assert run_cli("config", "--json", point, "--out", done / "config.yaml").returncode == 0  # as rule sweep_config
+    made = min((done / "results" / f).stat().st_mtime_ns for f in ("summary.csv", "metrics.csv"))
+    os.utime(done / "config.yaml", ns=(made - 10**9, made - 10**9))  # older than the point's outputs
+    before = {p: p.read_bytes() for p in done.rglob("*") if p.is_file()}
     cmd = [sys.executable, "-m", "snakemake", "--cores", "2", "sweep"]
     out = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr[-3000:]
+    assert {p: p.read_bytes() for p in done.rglob("*") if p.is_file()} == before  # not run again
+    assert not (tmp_path / "results/sweep/logs/baseline.log").exists()
     for point in sweep["points"]:
         assert (tmp_path / f"results/sweep/{point}/results/summary.md").is_file()
         assert (tmp_path / f"results/sweep/{point}/figures/fig4.png").is_file()
@@ -84,6 +99,9 @@ def test_a_sweep_runs_each_point_in_its_own_folder_and_gathers_their_claims(tmp_
     claims = pd.read_csv(tmp_path / "results/sweep/claims.csv")
     assert list(dict.fromkeys(claims.point)) == ["baseline", "onehot"]
     assert {"C1", "C3", "C5", "C3 control"} <= set(claims.claim)
+    own = pd.read_csv(tiny_run[0] / "results/metrics.csv")
+    baseline = claims[claims.point == "baseline"].drop(columns="point").reset_index(drop=True)
+    pd.testing.assert_frame_equal(baseline[own.columns], own, check_dtype=False)
     assert (tmp_path / "results/sweep/claims.png").stat().st_size > 10_000
     onehot = yaml.safe_load((tmp_path / "results/sweep/onehot/config.yaml").read_text())
     assert onehot["learning"]["selector_rule"] == "onehot"

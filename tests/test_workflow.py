@@ -38,15 +38,8 @@ def workdir(tmp_path):
 TINY_RUN = ("--configfile", "config/tiny.yaml")
 
 
-# the tests that read the tiny run go to one worker (pytest -n), so it runs once
+# the tests that read the tiny run (conftest.py) go to one worker (pytest -n), so it runs once
 on_tiny_run = pytest.mark.xdist_group("tiny_run")
-
-
-@pytest.fixture(scope="module")
-def tiny_run(tmp_path_factory):
-    """The tiny config run whole on 2 cores; returns (folder, completed process)."""
-    folder = copy_workflow(tmp_path_factory.mktemp("tiny"))
-    return folder, snakemake(folder, "--cores", "2", *TINY_RUN)
 
 
 def outputs(folder) -> dict[str, bytes]:
@@ -559,6 +552,7 @@ def test_the_tiny_config_through_a_cluster_executor_is_the_local_run_byte_for_by
     folder = copy_workflow(tmp_path)
     (folder / "submit.sh").write_text(SUBMIT)
     cluster = ("--executor", "cluster-generic", "--cluster-generic-submit-cmd", "bash submit.sh", "--jobs", "2")
+    cluster += ("--seconds-between-status-checks", "1")  # 10 s by default: a wait after each job
     out = snakemake(folder, *cluster, "--group-components", "learn=5", "--latency-wait", "10", *TINY_RUN)
     assert out.returncode == 0, out.stderr[-3000:]
     said = out.stdout + out.stderr
