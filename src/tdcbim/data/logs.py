@@ -33,14 +33,13 @@ from __future__ import annotations
 
 import functools
 import json
+import math
 import platform
 import subprocess
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
-
-import numpy as np
 
 from tdcbim.constants import TRACK_RGB
 from tdcbim.data.files import OutputError, atomic_path
@@ -81,7 +80,8 @@ def _stamp(ns: int) -> dict[str, int]:
 
 def _pose(x: float, y: float, z: float = 0.0, heading: float = 0.0) -> dict[str, Any]:
     """A foxglove.Pose: position (m), heading (rad) as a rotation about z."""
-    orientation = {"x": 0.0, "y": 0.0, "z": float(np.sin(heading / 2)), "w": float(np.cos(heading / 2))}
+    half = float(heading) / 2  # the C library's sin and cos: numpy's vectorised ones differ with AVX-512
+    orientation = {"x": 0.0, "y": 0.0, "z": math.sin(half), "w": math.cos(half)}
     return {"position": {"x": float(x), "y": float(y), "z": float(z)}, "orientation": orientation}
 
 
