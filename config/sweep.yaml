@@ -5,7 +5,8 @@
 # default run under results/ is never touched. Edit the points (or add your own); names
 # are folder names (letters, digits, _ . -).
 #
-# Scale (RECON, chosen to fit about 30 minutes on 2 cores for these points): 3 runs x 20
+# Scale (RECON, chosen to fit about 30 minutes on 2 cores for the first 13 points; the 7
+# of issue 20 add about 40): 3 runs x 20
 # generations, population 20, 100k-step childhoods, 3 learning tests per run of 6 x 100k
 # steps. The numbers are noisier than the default run's; the sweep is for finding which
 # settings move which claim, and by how much.

@@ -78,7 +78,15 @@ def test_the_published_studies_beyond_the_paper_are_rebuilt_from_their_logs(tmp_
         assert (results / "beyond/all" / name).read_bytes() == (src / name).read_bytes(), f"{name} differs"
 
 
-CRATED = ("", "paper", "beyond", "camera_2x2", "sweep", "in_progress/paper_speed_floor_0.8")
+CRATED = (
+    "",
+    "paper",
+    "beyond",
+    "camera_2x2",
+    "sweep",
+    "in_progress/paper_speed_floor_0.8",
+    "in_progress/sweep_issue20",
+)
 
 
 def test_every_published_run_is_as_its_ro_crate_says():
