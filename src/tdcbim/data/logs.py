@@ -369,8 +369,14 @@ def verify(path: str | Path) -> int:
     path = Path(path)
     if not path.is_file():
         raise LogError(f"{path}: no such log file")
-    st = path.stat()
-    return _verified(str(path), (st.st_ino, st.st_size, st.st_mtime_ns))
+    return _verified(str(path), file_version(path))
+
+
+def file_version(path: str | Path) -> tuple[int, int, int]:
+    """A version of a file (inode, size, mtime in ns): what per-process caches of a log's
+    contents are keyed by, so that a changed or replaced file is read again."""
+    st = Path(path).stat()
+    return (st.st_ino, st.st_size, st.st_mtime_ns)
 
 
 @functools.lru_cache(maxsize=4096)
@@ -424,6 +430,7 @@ __all__ = [
     "SECOND",
     "TOPICS",
     "arena_scene",
+    "file_version",
     "log_entry",
     "message_schema",
     "pose_in_frame",

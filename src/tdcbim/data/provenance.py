@@ -53,7 +53,7 @@ from tdcbim.data.audit import Findings, audit_log, reason
 from tdcbim.data.catalog import CATALOG
 from tdcbim.data.contents import check_contents
 from tdcbim.data.files import sha256_file
-from tdcbim.data.logs import LogError, Message, read_messages, read_metadata
+from tdcbim.data.logs import LogError, Message, file_version, read_messages, read_metadata
 
 KINDS = {"evolve": "an evolution", "learn": "a learning-test", "trace": "a trace", "compose": "a composition"}
 ALL_RUNS = "all"  # the `run` of a log that holds every run (an arm of a study beyond the paper)
@@ -71,8 +71,7 @@ def audited(path: str | Path) -> Findings:
     path = Path(path)
     if not path.is_file():
         raise LogError(f"{path}: no such log file")
-    st = path.stat()
-    found = _audited(str(path), (st.st_ino, st.st_size, st.st_mtime_ns))
+    found = _audited(str(path), file_version(path))
     copy = Findings(found)
     copy.messages, copy.channels = found.messages, found.channels
     return copy
@@ -104,15 +103,9 @@ def log_meta(path: str | Path) -> dict[str, str]:
     return meta
 
 
-def _stamp(path: str | Path) -> tuple:
-    """A version of the file (inode, size, mtime): what the caches below are keyed by."""
-    st = Path(path).stat()
-    return (st.st_ino, st.st_size, st.st_mtime_ns)
-
-
 def _held_config(path: str | Path) -> Config:
     """The log's config.yaml attachment as a (frozen) Config, made once per version of the file."""
-    return _held_config_of(str(path), _stamp(path))
+    return _held_config_of(str(path), file_version(path))
 
 
 @functools.lru_cache(maxsize=1024)
@@ -128,7 +121,7 @@ def log_config(path: str | Path) -> dict[str, Any]:
     parsed once per version of the file in a process; a copy, which the caller may change."""
     if not Path(path).is_file():
         raise LogError(f"{path}: no such log file")
-    return copy.deepcopy(_log_config(str(path), _stamp(path)))
+    return copy.deepcopy(_log_config(str(path), file_version(path)))
 
 
 @functools.lru_cache(maxsize=1024)
