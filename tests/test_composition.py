@@ -12,19 +12,21 @@ from tdcbim.config import Config
 from tdcbim.data.composition import COMPOSITION_COLUMNS, FOLLOWER_COLUMNS
 from tdcbim.data.logs import LogError, read_messages
 from tdcbim.data.tables import build_table
-from tdcbim.experiments.composition import HANDS, kernel_camera
+from tdcbim.experiments.composition import HANDS, colour_maps, kernel_camera, map_selector, map_steps
 from tdcbim.experiments.expected import expected
 from tdcbim.experiments.jobs import compose
 from tdcbim.model.arena import Floor
 from tdcbim.model.life import live, live_alone
 from tdcbim.model.oracle import trial
+from tdcbim.model.selector import probabilities
 
 
 def test_forced_expert_acts_alone_and_the_default_is_unchanged(tiny_cfg):
     """live(forced_expert=j) picks expert j at every adult step; live_alone's hierarchy is
     `live` bit for bit, and its expert j is live(forced_expert=j)."""
     genome = np.random.default_rng(3).uniform(-1, 1, 3 * 37)
-    whole, alone = live_alone("reinforcers", genome, 9, tiny_cfg)
+    whole, alone, fixed = live_alone("reinforcers", genome, 9, tiny_cfg)
+    assert fixed.shape == (0, 6)
     plain = live("reinforcers", genome, 9, tiny_cfg)
     assert whole.fitness == plain.fitness and np.array_equal(whole.performance, plain.performance)
     for j in range(3):
@@ -48,7 +50,11 @@ def test_composition_log_table_and_command(tiny_log, tiny_cfg, tiny_file, tmp_pa
     assert [p["seed"] for p in lives] == reeval["seeds"]
     assert [p["fitness"] for p in lives] == reeval["fitness"]
     df = build_table("composition", [out], tiny_cfg, expect=expected)
-    assert len(df) == 2 * 4 and set(df.actor) == {"hierarchy", "expert_1", "expert_2", "expert_3"}
+    assert len(df) == 2 * 5 and set(df.actor) == {"hierarchy", "expert_1", "expert_2", "expert_3", "colour_map"}
+    for p in lives:  # the best map per sub-task is a valid map; colour_map's fitness is their mean
+        assert len(p["maps"]) == 6 and all(len(m) == 4 and set(m) <= {0, 1, 2} for m in p["maps"])
+        row = df[(df.rep == p["rep"]) & (df.actor == "colour_map")].iloc[0]
+        assert row.fitness == pytest.approx(np.mean(p["map_performance"])) and row.perf_1 == p["map_performance"][0]
     followers = build_table("followers", [out], tiny_cfg, expect=expected)
     assert len(followers) == 6 * 3 * 2 and ((followers.steps >= followers.oracle_steps) | (followers.steps == -1)).all()
     assert (followers[followers.task >= 5].steps == -1).all()  # sub-tasks 5 and 6 need a switch (issue 20)
@@ -58,6 +64,49 @@ def test_composition_log_table_and_command(tiny_log, tiny_cfg, tiny_file, tmp_pa
     assert (tmp_path / "d.mcap").read_bytes() == out.read_bytes()
     with pytest.raises(LogError, match="not of run 1"):
         compose(tiny_cfg, condition, 1, tmp_path / "e.mcap", evo, progress=None)
+
+
+def test_colour_maps_give_the_colour_in_view_to_its_expert():
+    """A map's selector picks, with probability ~1, the expert of the colour that fills most
+    of the view (one cell, or one of its 9 samples, against less of another), and with no colour
+    in view the expert given black; there are E^4 maps."""
+    assert len(colour_maps(3)) == 81 and colour_maps(2)[:3] == [(0, 0, 0, 0), (0, 0, 0, 1), (0, 0, 1, 0)]
+    mapping = (2, 0, 1, 0)  # red -> 2, green -> 0, blue -> 1, black -> 0
+    W = map_selector(mapping, 3)
+
+    def view(**fractions):  # colour -> (cell, fraction) of a 12-cell camera
+        x = np.zeros(37)
+        x[36] = 1.0
+        for colour, (cell, f) in fractions.items():
+            x[3 * cell + "rgb".index(colour)] = f
+        return x
+
+    for x, expert in (
+        (view(r=(0, 1.0)), 2),
+        (view(g=(11, 1.0)), 0),
+        (view(b=(5, 1 / 9)), 1),
+        (view(r=(0, 1.0), b=(1, 0.5)), 2),
+        (view(g=(3, 0.3), b=(4, 1.0)), 1),
+        (view(), 0),
+    ):
+        _, p = probabilities(W, x, 0.0)
+        assert p.argmax() == expert and p[expert] > 0.999, (x, p)
+    _, p = probabilities(map_selector((1, 1, 1, 2), 3), view(), 0.0)
+    assert p.argmax() == 2
+
+
+def test_a_map_of_one_expert_is_that_expert_alone(tiny_cfg):
+    """After the same childhood, the map that gives every colour and black to expert j earns
+    what expert j alone earns on every sub-task (over the same steps, the same stream)."""
+    genome = np.random.default_rng(3).uniform(-1, 1, 3 * 37)
+    steps = tiny_cfg.life.adult_steps
+    _, alone, fixed = live_alone(
+        "reinforcers", genome, 9, tiny_cfg, [map_selector((j,) * 4, 3) for j in range(3)], steps
+    )
+    assert fixed.shape == (3, 6)
+    for j in range(3):
+        assert fixed[j].tolist() == alone[j].performance.tolist()
+    assert map_steps(tiny_cfg) == min(steps, 2 * tiny_cfg.life.trial_timeout)
 
 
 def _composition_table():

@@ -8,7 +8,12 @@ Per run of a condition (its final elite), over its lives (re-evaluation seeds):
     best_per_task  the mean over sub-tasks of the best expert alone on each: what one
                    fixed expert per sub-task would earn, without switching inside one
     gain           hierarchy / best_single, the composition gain (> 1: composing pays)
-Per condition: the mean of each over runs, with a 95% bootstrap CI (stats.estimate).
+    best_map       mean fitness of the best colour map per sub-task (a fixed colour ->
+                   expert rule; experiments/composition.py): what these skills could earn
+                   composed without learning time
+    map_gain       best_map / best_single, the ceiling of the composition gain
+Per condition: the mean of each over runs, with a 95% bootstrap CI (stats.estimate); the
+last two only where the table has colour_map rows.
 Per sub-task (task_means): the same means over lives and runs, for the figure.
 """
 
@@ -21,8 +26,14 @@ from tdcbim.analysis.stats import ORDER, Estimate, estimate
 from tdcbim.constants import TASK_IDS
 
 HIERARCHY = "hierarchy"
+COLOUR_MAP = "colour_map"
 PERF = [f"perf_{k}" for k in TASK_IDS]
-MEASURES = ("hierarchy", "best_single", "best_per_task", "gain")
+MEASURES = ("hierarchy", "best_single", "best_per_task", "gain", "best_map", "map_gain")
+
+
+def _experts(index) -> list[str]:
+    """The actors of `index` that are an expert alone (expert_1, expert_2, ...)."""
+    return [a for a in index if a.startswith("expert_")]
 
 
 def per_run(df: pd.DataFrame) -> pd.DataFrame:
@@ -31,8 +42,9 @@ def per_run(df: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for (condition, run), sub in means.groupby(level=["condition", "run"]):
         sub = sub.droplevel(["condition", "run"])
-        alone = sub.drop(index=HIERARCHY)
+        alone = sub.loc[_experts(sub.index)]
         hierarchy, best = float(sub.loc[HIERARCHY, "fitness"]), float(alone.fitness.max())
+        best_map = float(sub.loc[COLOUR_MAP, "fitness"]) if COLOUR_MAP in sub.index else float("nan")
         rows.append(
             {
                 "condition": condition,
@@ -41,27 +53,31 @@ def per_run(df: pd.DataFrame) -> pd.DataFrame:
                 "best_single": best,
                 "best_per_task": float(alone[PERF].max().mean()),
                 "gain": hierarchy / best if best > 0 else float("nan"),
+                "best_map": best_map,
+                "map_gain": best_map / best if best > 0 else float("nan"),
             }
         )
     return pd.DataFrame(rows, columns=["condition", "run", *MEASURES])
 
 
 def estimates(df: pd.DataFrame, seed: int = 0) -> dict[str, dict[str, Estimate]]:
-    """condition -> measure -> mean over runs with its CI, the conditions in ORDER."""
+    """condition -> measure -> mean over runs with its CI, the conditions in ORDER (the
+    colour map's two measures only where the table has them)."""
     runs = per_run(df)
     rng = np.random.default_rng(seed)
     conds = [c for c in ORDER if c in set(runs.condition)]
-    return {c: {m: estimate(runs[runs.condition == c][m].to_numpy(), rng) for m in MEASURES} for c in conds}
+    measures = [m for m in MEASURES if runs[m].notna().any()]
+    return {c: {m: estimate(runs[runs.condition == c][m].to_numpy(), rng) for m in measures} for c in conds}
 
 
 def task_means(df: pd.DataFrame, condition: str) -> pd.DataFrame:
-    """actor (hierarchy, expert_1, ..., best_single) -> mean performance per sub-task
-    (columns perf_1..perf_6) over the condition's lives and runs; best_single is the best
-    expert alone on each sub-task, per run, then averaged."""
+    """actor (hierarchy, expert_1, ..., colour_map where present, best_single) -> mean
+    performance per sub-task (columns perf_1..perf_6) over the condition's lives and runs;
+    best_single is the best expert alone on each sub-task, per run, then averaged."""
     sub = df[df.condition == condition]
     means = sub.groupby(["run", "actor"])[PERF].mean()
     table = means.groupby(level="actor").mean()
-    alone = means.drop(index=HIERARCHY, level="actor")
+    alone = means[means.index.get_level_values("actor").str.startswith("expert_")]
     table.loc["best_single"] = alone.groupby(level="run").max().mean()
     return table
 
@@ -71,42 +87,54 @@ def details(est: dict[str, dict[str, Estimate]], conditions=ORDER) -> list[str]:
     conds = [c for c in conditions if c in est]
     if not conds:
         return []
+    maps = all("best_map" in est[c] for c in conds)
     lines = [
         "",
         "Composition (each run's final elite on its re-evaluation seeds, one childhood per seed): the hierarchy "
         "as evolved against each expert alone, forced to act every step (tdcbim composition). Gain: hierarchy / "
         "best single expert; above 1, composing pays.",
-        "",
-        "| condition | hierarchy | best single expert | best expert per sub-task | composition gain |",
-        "|---|---|---|---|---|",
     ]
+    if maps:
+        lines[-1] += (
+            " Best colour map: per sub-task the best fixed rule giving each colour in view to one expert, with no "
+            "learning time; its gain is the ceiling of the composition gain."
+        )
+    head = "| condition | hierarchy | best single expert | best expert per sub-task | composition gain |"
+    lines += ["", head + (" best colour map | its gain |" if maps else ""), "|---|---|---|---|---|" + "---|---|" * maps]
     for c in conds:
         e = est[c]
-        lines.append(
+        row = (
             f"| {c} | {e['hierarchy'].text(3)} | {e['best_single'].text(3)} | {e['best_per_task'].text(3)} | "
             f"{e['gain'].text(2)} |"
         )
+        lines.append(row + (f" {e['best_map'].text(3)} | {e['map_gain'].text(2)} |" if maps else ""))
     return lines
 
 
 def task_details(df: pd.DataFrame, condition: str) -> list[str]:
     """Markdown lines: per sub-task, the hierarchy of `condition` against its best expert
-    alone on that sub-task (none if the table holds no such condition)."""
+    alone on that sub-task, and its best colour map where the table has it (none if the
+    table holds no such condition)."""
     if condition not in set(df.condition):
         return []
     means = task_means(df, condition)
+    maps = COLOUR_MAP in means.index
     lines = [
         "",
         f"Composition per sub-task ({condition}' final elites; tdcbim composition): mean performance of the "
-        "hierarchy and of the best expert alone on that sub-task, over lives and runs.",
+        "hierarchy and of the best expert alone on that sub-task, over lives and runs"
+        + (", and of the sub-task's best colour map." if maps else "."),
         "",
-        "| sub-task | hierarchy | best expert alone | hierarchy / best alone |",
-        "|---|---|---|---|",
+        "| sub-task | hierarchy | best expert alone | hierarchy / best alone |"
+        + (" best colour map |" if maps else ""),
+        "|---|---|---|---|" + "---|" * maps,
     ]
     for k, col in zip(TASK_IDS, PERF):
         h, b = float(means.loc[HIERARCHY, col]), float(means.loc["best_single", col])
         ratio = f"{h / b:.2f}" if b > 0 else "n/a"
-        lines.append(f"| {k} | {h:.3f} | {b:.3f} | {ratio} |")
+        lines.append(
+            f"| {k} | {h:.3f} | {b:.3f} | {ratio} |" + (f" {means.loc[COLOUR_MAP, col]:.3f} |" if maps else "")
+        )
     return lines
 
 

@@ -259,7 +259,8 @@ def fig4(
 
 def composition(df: pd.DataFrame, stem: str | Path, scale: str = "", seed: int = 0) -> list[Path]:
     """One panel per condition: mean performance per sub-task of the hierarchy, of each
-    expert alone and of the best expert alone on that sub-task; the composition gain
+    expert alone, of the best expert alone on that sub-task and, where the table has it,
+    of the sub-task's best colour map (no learning time: the ceiling); the composition gain
     (hierarchy / best single expert, mean over runs) in the panel's title, its CI drawn
     from `seed` as the claims table draws it (experiment.seed), so the two agree."""
     plt = _pyplot()
@@ -269,18 +270,19 @@ def composition(df: pd.DataFrame, stem: str | Path, scale: str = "", seed: int =
     for ax, c in zip(axes[0], conds):
         means = comp.task_means(df, c)
         experts = sorted((a for a in means.index if a.startswith("expert_")), key=lambda a: int(a.split("_")[1]))
-        actors = [comp.HIERARCHY, *experts, "best_single"]
+        actors = [
+            comp.HIERARCHY,
+            *experts,
+            "best_single",
+            *([comp.COLOUR_MAP] if comp.COLOUR_MAP in means.index else []),
+        ]
         width = 0.8 / len(actors)
         x = np.arange(len(TASK_IDS))
         for i, a in enumerate(actors):
-            colour = (
-                "black"
-                if a == comp.HIERARCHY
-                else "tab:red"
-                if a == "best_single"
-                else str(0.3 + 0.55 * i / len(actors))
+            colour = {comp.HIERARCHY: "black", "best_single": "tab:red", comp.COLOUR_MAP: "tab:blue"}.get(
+                a, str(0.3 + 0.55 * i / len(actors))
             )
-            label = {"best_single": "best expert alone"}.get(
+            label = {"best_single": "best expert alone", comp.COLOUR_MAP: "best colour map"}.get(
                 a, a.replace("_", " ") + (" alone" if a in experts else "")
             )
             ax.bar(x + (i - (len(actors) - 1) / 2) * width, means.loc[a, comp.PERF], width, color=colour, label=label)

@@ -3,15 +3,18 @@
 A composition log holds two channels of its own:
     /composition/life       tdcbim.CompositionLife: one re-evaluation seed of a run's final
                             elite: the hierarchy's fitness and per-sub-task performance (as
-                            `live` runs it), and the same for each expert alone (forced to act
-                            every step, after the same childhood)
+                            `live` runs it), the same for each expert alone (forced to act
+                            every step, after the same childhood), and per sub-task the best
+                            colour map's performance and the map (experts on red, green,
+                            blue, black; experiments/composition.py)
     /composition/followers  tdcbim.Followers: the oracle's single-follower table of the layout:
                             per sub-task its colours, the oracle's trial length, and each single
                             follower's (colour x hand; -1 where it times out)
 
 Tables (in the catalog, catalog.py; their rows are built here):
     composition  one row per (condition, run, rep, actor): seed, fitness, perf_1..perf_6;
-                 actor `hierarchy` or `expert_<j>` (j from 1)
+                 actor `hierarchy`, `expert_<j>` (j from 1) or `colour_map` (per sub-task
+                 the best colour map; fitness: their mean)
     followers    one row per (task, colour, hand): sequence, oracle_steps, steps (-1: timed
                  out), the same in every composition log of a config
 Each builder takes the logs read, [(path, run metadata, messages)], and returns (columns,
@@ -39,6 +42,12 @@ SCHEMAS = {
         performance=_perf6,
         alone_fitness={**NUMBERS, "description": "per expert: the fitness with that expert acting every step"},
         alone_performance={"type": "array", "items": _perf6},
+        map_performance={**_perf6, "description": "per sub-task: the performance of its best colour map"},
+        maps={
+            "type": "array",
+            "items": {**INTEGERS, "minItems": 4, "maxItems": 4},
+            "description": "per sub-task: its best colour map, the experts (from 0) on red, green, blue and black",
+        },
     ),
     "/composition/followers": message_schema(
         "tdcbim.Followers",
@@ -54,6 +63,7 @@ FOLLOWER_COLUMNS = ["task", "colour", "hand", "sequence", "oracle_steps", "steps
 COLOURS = ("red", "green", "blue")  # a follower's colour, as the followers table names it
 HANDS = ("left", "right")
 HIERARCHY = "hierarchy"
+COLOUR_MAP = "colour_map"
 
 
 def actor(expert: int) -> str:
@@ -68,6 +78,8 @@ def composition(logs):
         rows.append([*head, HIERARCHY, p["seed"], p["fitness"], *p["performance"], path])
         for j, (f, perf) in enumerate(zip(p["alone_fitness"], p["alone_performance"], strict=True)):
             rows.append([*head, actor(j), p["seed"], f, *perf, path])
+        maps = p["map_performance"]
+        rows.append([*head, COLOUR_MAP, p["seed"], sum(maps) / len(maps), *maps, path])
     return COMPOSITION_COLUMNS, rows
 
 

@@ -6,16 +6,23 @@ phase E + 1 times (model.life.live_alone):
     hierarchy   as `live` runs it (the selector learns, or the evolved selector acts)
     expert j    expert j acts every step: the selector neither picks nor learns; its
                 weights and the exploration noise are drawn as for the hierarchy
+then, on every sub-task, each colour map: a fixed selector that gives each colour in view
+(red, green, blue, and black: no track in view) to one expert, E^4 maps in all, each for
+map_steps(cfg) steps on the sub-task's own stream. The best map per sub-task is what a
+selector could earn from these skills by a fixed colour rule alone, with no learning
+time: the composition read-outs' ceiling (RECON: the family of maps, its weights below).
 The oracle's single-follower table of the layout (followers_table) says which sub-tasks
 need composing at all: those no single follower (one colour, one hand) reaches.
 """
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from tdcbim.config import Config
-from tdcbim.constants import N_INPUTS, N_TASKS
+from tdcbim.constants import CHANNELS, N_INPUTS, N_PIXELS, N_TASKS
 from tdcbim.experiments.evolution import life_steps, reevaluation_seeds
 from tdcbim.model import kernel
 from tdcbim.model.arena import Floor
@@ -24,6 +31,8 @@ from tdcbim.model.oracle import CODE, reward_rates, trial
 
 HANDS = (1, -1)  # left-handed, right-handed (oracle.follow)
 TIMED_OUT = -1  # a follower's steps where it does not reach the target
+MAP_GAIN = 300.0  # a colour map's weight on a colour's inputs: one sample in view (1/9 of a cell) decides
+MAP_BIAS = 15.0  # its bias: with no track colour in view, the expert given black acts
 
 
 def composition_seeds(cfg: Config, condition: str, run: int) -> list[int]:
@@ -32,14 +41,44 @@ def composition_seeds(cfg: Config, condition: str, run: int) -> list[int]:
 
 
 def composition_steps(cfg: Config, condition: str) -> int:
-    """Agent steps of one composition life: the life, then E more adult phases."""
-    return life_steps(cfg, condition) + cfg.life.n_experts * N_TASKS * cfg.life.adult_steps
+    """Agent steps of one composition life: the life, E more adult phases, the maps."""
+    E, L = cfg.life.n_experts, cfg.life
+    return life_steps(cfg, condition) + E * N_TASKS * L.adult_steps + len(colour_maps(E)) * N_TASKS * map_steps(cfg)
+
+
+def map_steps(cfg: Config) -> int:
+    """Steps of one colour map on one sub-task: two trial timeouts, at most the adult
+    phase (a fixed selector of noiseless experts repeats one trial, so its rate shows
+    within them)."""
+    return min(cfg.life.adult_steps, 2 * cfg.life.trial_timeout)
+
+
+def colour_maps(n_experts: int) -> list[tuple[int, int, int, int]]:
+    """Every map (expert on red, on green, on blue, on black), in itertools order."""
+    return list(itertools.product(range(n_experts), repeat=4))
+
+
+def map_selector(mapping, n_experts: int) -> np.ndarray:
+    """Selector weights (E, N_INPUTS) that carry out a colour map. A camera cell's inputs
+    are its red, green and blue fractions; expert j's unit weighs each colour's inputs
+    +MAP_GAIN if the map gives that colour to j, else -MAP_GAIN, and its bias is +MAP_BIAS
+    if j has black, else -MAP_BIAS. So the colour that fills most of the view gives its
+    expert a sigmoid of ~1 and every other ~0; with no colour in view, the bias decides."""
+    W = np.full((n_experts, N_INPUTS), -MAP_GAIN)
+    for c in range(CHANNELS):
+        W[mapping[c], c:N_PIXELS:CHANNELS] = MAP_GAIN
+    W[:, N_PIXELS] = -MAP_BIAS
+    W[mapping[CHANNELS], N_PIXELS] = MAP_BIAS
+    return W
 
 
 def life_payload(cfg: Config, condition: str, genome, run: int, rep: int) -> dict:
     """The /composition/life message of re-evaluation life `rep` of a run's elite."""
     seed = composition_seeds(cfg, condition, run)[rep]
-    whole, alone = live_alone(condition, genome, seed, cfg)
+    E = cfg.life.n_experts
+    maps = colour_maps(E)
+    whole, alone, fixed = live_alone(condition, genome, seed, cfg, [map_selector(m, E) for m in maps], map_steps(cfg))
+    best = fixed.argmax(axis=0)  # per sub-task, the first best map
     return {
         "condition": condition,
         "run": run,
@@ -49,6 +88,8 @@ def life_payload(cfg: Config, condition: str, genome, run: int, rep: int) -> dic
         "performance": whole.performance.tolist(),
         "alone_fitness": [a.fitness for a in alone],
         "alone_performance": [a.performance.tolist() for a in alone],
+        "map_performance": [float(fixed[i, k]) for k, i in enumerate(best)],
+        "maps": [list(maps[i]) for i in best],
     }
 
 

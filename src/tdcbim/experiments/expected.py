@@ -19,7 +19,8 @@
                         one /robot/pose and /robot per step, 8 segments, 1 arena
     compose C run R     the follower table (6 sub-tasks x 3 colours x 2 hands); per
                         re-evaluation seed rep (composition_seeds): rep, seed, 6
-                        performances, E experts' fitnesses and E x 6 performances
+                        performances, E experts' fitnesses and E x 6 performances,
+                        6 best colour maps' performances and the 6 maps (4 experts each)
 
 G, P, R: evolution.generations, population, reevaluations; E: life.n_experts (an arm's own).
 A log of a job no command runs (an unknown condition) has no Contents (None).
@@ -176,6 +177,8 @@ def _composition(cfg: Config, condition: str, run: int) -> Contents:
             "performance": Shape((N_TASKS,)),
             "alone_fitness": Shape((E,)),
             "alone_performance": Shape((E, N_TASKS)),
+            "map_performance": Shape((N_TASKS,)),
+            "maps": Shape((N_TASKS, 4)),
         }
         for rep, seed in enumerate(composition_seeds(cfg, condition, run))
     ]

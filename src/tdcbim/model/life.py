@@ -239,13 +239,27 @@ def live(
     return _adulthood(_grow(condition, genome, seed, cfg, trace_child, noise_expert), forced_expert, trace_task)
 
 
-def live_alone(condition: str, genome: np.ndarray, seed: int, cfg: Config) -> tuple[LifeResult, list[LifeResult]]:
+def live_alone(
+    condition: str, genome: np.ndarray, seed: int, cfg: Config, selectors=(), steps: int = 0
+) -> tuple[LifeResult, list[LifeResult], np.ndarray]:
     """The life of `live` and, after the same childhood, its adulthood with each expert
-    alone (forced_expert j = 0..E-1): (the hierarchy's life, one life per expert)."""
+    alone (forced_expert j = 0..E-1), then each fixed selector of `selectors` (weights
+    (E, N_INPUTS); it picks and never learns) on every sub-task for `steps` steps, on the
+    sub-task's own random stream: (the hierarchy's life, one life per expert, the fixed
+    selectors' performance, shape (len(selectors), 6))."""
     if condition == "flat":
         raise ValueError("flat: has no experts to force")
     young = _grow(condition, genome, seed, cfg)
-    return _adulthood(young), [_adulthood(young, j) for j in range(cfg.life.n_experts)]
+    whole, alone = _adulthood(young), [_adulthood(young, j) for j in range(cfg.life.n_experts)]
+    fixed = np.array([[_fixed(young, k, W, steps) for k in range(N_TASKS)] for W in selectors]).reshape(-1, N_TASKS)
+    return whole, alone, fixed
+
+
+def _fixed(young: _Young, k: int, selector: np.ndarray, steps: int) -> float:
+    """Performance on sub-task k of a grown life's experts under a fixed `selector`."""
+    rng = np.random.default_rng(young.streams[k])
+    rec = run_subtask(young.world, young.brain, k, rng, steps, learn=False, selector=selector)
+    return float(rec.rewards.sum() / (young.world.rates[k] * steps))
 
 
 @dataclass

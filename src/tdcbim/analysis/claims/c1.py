@@ -144,7 +144,8 @@ def metrics(result: dict) -> list[dict]:
     re-evaluated elites), each with its CI and N; then final_upper_<condition> and
     elite_upper_<condition>, the same two against the upper bound of any policy; then, where
     the composition table is in, gain_<condition> (the composition gain: hierarchy over its
-    best single expert, a view that the verdict does not read)."""
+    best single expert, a view that the verdict does not read), then map_gain_<condition>
+    (the best colour map over the best single expert: the gain's ceiling, a view too)."""
     per, v = result["per"], verdict(result)
     out = []
     for name, key in (("g90", "g90_own"), ("gcommon", "g_common"), ("final", "final"), ("elite", "elite")):
@@ -153,6 +154,11 @@ def metrics(result: dict) -> list[dict]:
         out += [estimate_metric("C1", f"{key}_{c}", per[c][key], v) for c in result["conditions"] if key in per[c]]
     comp = result.get("composition", {})
     out += [estimate_metric("C1", f"gain_{c}", comp[c]["gain"], v) for c in result["conditions"] if c in comp]
+    out += [
+        estimate_metric("C1", f"map_gain_{c}", comp[c]["map_gain"], v)
+        for c in result["conditions"]
+        if "map_gain" in comp.get(c, {})
+    ]
     return out
 
 
