@@ -137,6 +137,21 @@ def test_composition_gain_by_hand():
     assert means.loc["best_single", "perf_1"] == pytest.approx((0.6 + 1.6) / 2)
 
 
+def test_colour_map_gain_by_hand_leaves_the_other_measures():
+    """With colour_map rows (run 0: 0.9, run 1: 1.2), best_map and map_gain (1.8 and 1.5)
+    join the measures; every other measure, CI included, is what it was without them."""
+    plain = _composition_table()
+    rows = [["experts", run, 0, "colour_map", 7, f, *[f] * 6] for run, f in enumerate([0.9, 1.2])]
+    more = pd.concat([plain, pd.DataFrame(rows, columns=COMPOSITION_COLUMNS)], ignore_index=True)
+    runs = per_run(more)
+    assert runs.best_map.tolist() == pytest.approx([0.9, 1.2]) and runs.map_gain.tolist() == pytest.approx([1.8, 1.5])
+    assert per_run(plain).map_gain.isna().all()
+    est, base = estimates(more)["experts"], estimates(plain)["experts"]
+    assert set(base) == {"hierarchy", "best_single", "best_per_task", "gain"}
+    assert {m: est[m] for m in base} == base and est["map_gain"].value == pytest.approx(1.65)
+    assert task_means(more, "experts").loc["best_single", "perf_1"] == pytest.approx((0.6 + 1.6) / 2)
+
+
 def test_composition_shows_in_c1_and_c5_details_and_leaves_their_verdicts(tmp_path):
     """With the composition and followers tables, C1's and C5's details gain their
     read-outs and C1's metrics end with the gain of each condition in the table; the rows

@@ -62,12 +62,16 @@ def per_run(df: pd.DataFrame) -> pd.DataFrame:
 
 def estimates(df: pd.DataFrame, seed: int = 0) -> dict[str, dict[str, Estimate]]:
     """condition -> measure -> mean over runs with its CI, the conditions in ORDER (the
-    colour map's two measures only where the table has them)."""
+    colour map's two measures only where the table has them, drawn after every other)."""
     runs = per_run(df)
     rng = np.random.default_rng(seed)
     conds = [c for c in ORDER if c in set(runs.condition)]
-    measures = [m for m in MEASURES if runs[m].notna().any()]
-    return {c: {m: estimate(runs[runs.condition == c][m].to_numpy(), rng) for m in measures} for c in conds}
+    out = {c: {} for c in conds}
+    for group in (MEASURES[:4], MEASURES[4:]):  # the colour map's after the others: their CIs stay as they were
+        for c in conds:
+            for m in (m for m in group if runs[m].notna().any()):
+                out[c][m] = estimate(runs[runs.condition == c][m].to_numpy(), rng)
+    return out
 
 
 def task_means(df: pd.DataFrame, condition: str) -> pd.DataFrame:
