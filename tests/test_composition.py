@@ -182,3 +182,35 @@ def test_single_followers_see_the_same_through_the_kernel_camera():
     task = Floor(cfg.arena).subtasks()[2]
     for hand in HANDS:
         assert trial(cfg, task, hand, "R", kernel_camera(cfg)) == trial(cfg, task, hand, "R")
+
+
+def test_adult_selector_tool_keeps_the_childhood_and_varies_only_the_adult_phase(tiny_log, tmp_path):
+    """tools/adult_selector.py on a run folder: the variant that sets the adult keys to their
+    own values gives the published lives number for number (same childhood); another critic
+    rate gives another fitness; gain is over the best expert alone; a key outside the adult
+    phase is refused."""
+    import importlib.util
+    import shutil
+
+    import yaml
+
+    from helpers import ROOT, TINY
+
+    spec = importlib.util.spec_from_file_location("adult_selector", ROOT / "tools/adult_selector.py")
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    (tmp_path / "config").mkdir()
+    (tmp_path / "config/compose.yaml").write_text(yaml.safe_dump(TINY))
+    (tmp_path / "evolution/experts").mkdir(parents=True)
+    shutil.copy(tiny_log("experts", 0), tmp_path / "evolution/experts/run0.mcap")
+    same = tool.parse_variant("life.adult_steps=600; learning.selector_critic_lr_adult=0.02")
+    rows = tool.explore(
+        tmp_path, [same, tool.parse_variant("learning.selector_critic_lr_adult=0.2")], ("experts",), None
+    )
+    published, again, other = rows
+    assert published["variant"] == "" and again["fitness"] == published["fitness"] != other["fitness"]
+    assert published["gain"] == published["fitness"] / published["best_single"]
+    assert published["last"] == pytest.approx(published["fitness"])  # 600 adult steps: one record window
+    assert "| experts | as published | 1 |" in tool.table(rows)
+    with pytest.raises(Exception, match="KEY one of"):
+        tool.parse_variant("learning.gamma=0.5")
