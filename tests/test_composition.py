@@ -210,7 +210,14 @@ def test_adult_selector_tool_keeps_the_childhood_and_varies_only_the_adult_phase
     published, again, other = rows
     assert published["variant"] == "" and again["fitness"] == published["fitness"] != other["fitness"]
     assert published["gain"] == published["fitness"] / published["best_single"]
-    assert published["last"] == pytest.approx(published["fitness"])  # 600 adult steps: one record window
+    assert published["first"] == published["last"] == pytest.approx(published["fitness"])  # 600 steps: one window
     assert "| experts | as published | 1 |" in tool.table(rows)
     with pytest.raises(Exception, match="KEY one of"):
         tool.parse_variant("learning.gamma=0.5")
+    # windows of 1000 steps over 2500: the last one is 500 steps long
+    from types import SimpleNamespace
+
+    cfg = Config.from_dict({"life": {"adult_steps": 2500, "window": 1000}})
+    life = SimpleNamespace(adult=[SimpleNamespace(rewards=np.array([1, 2, 3]))] * 6)
+    assert tool.window(life, cfg, [0.01] * 6, 0) == pytest.approx(0.1)
+    assert tool.window(life, cfg, [0.01] * 6, -1) == pytest.approx(0.6)

@@ -12,8 +12,10 @@ a life has the childhood the published one had. Per condition and variant it pri
 mean over runs of:
     fitness    the hierarchy's fitness under the variant (its learning time included)
     gain       fitness / the best single expert's (forced to act every step, as published)
-    last       the performance in the last record window of the adult phase: what the
-               selector reaches once it has learned
+    first      the performance in the first record window of the adult phase, where the
+               selector, from random weights, picks at random
+    last       the performance in the last record window: what the selector reaches
+               once it has learned
     last_gain  last / the best single expert's
 The composition table's colour maps bound what a fixed colour rule could earn from the
 same skills (docs/model.md, "Composition read-outs"). --csv writes one row per life and
@@ -44,7 +46,8 @@ ADULT_KEYS = (
     "life.adult_steps",
     "life.trial_timeout",
 )
-COLUMNS = ["condition", "run", "variant", "fitness", "best_single", "gain", "last", "last_gain"]
+COLUMNS = ["condition", "run", "variant", "fitness", "best_single", "gain", "first", "last", "last_gain"]
+MEASURES = ("fitness", "gain", "first", "last", "last_gain")
 
 
 def parse_variant(text: str) -> dict[str, str]:
@@ -69,12 +72,15 @@ def variant_config(base: dict, changes: dict[str, str]) -> Config:
     return Config.from_dict(data)
 
 
-def last_window(result, cfg: Config, rates) -> float:
-    """Mean over sub-tasks of the normalised rewards in the adult phase's last window."""
-    w = cfg.life.window
-    last = [rec.rewards[-1] / (rate * min(w, cfg.life.adult_steps - w * (len(rec.rewards) - 1))) for rec, rate in
-            zip(result.adult, rates, strict=True)]  # fmt: skip
-    return float(np.mean(last))
+def window(result, cfg: Config, rates, index: int) -> float:
+    """Mean over sub-tasks of the normalised rewards in record window `index` of the adult
+    phase (-1: the last, which may be shorter)."""
+    w, steps = cfg.life.window, cfg.life.adult_steps
+    out = []
+    for rec, rate in zip(result.adult, rates, strict=True):
+        i = index % len(rec.rewards)
+        out.append(rec.rewards[i] / (rate * (min(steps, w * (i + 1)) - w * i)))
+    return float(np.mean(out))
 
 
 def explore(folder: Path, variants: list[dict[str, str]], conditions=CONDITIONS, progress=sys.stderr) -> list[dict]:
@@ -95,10 +101,11 @@ def explore(folder: Path, variants: list[dict[str, str]], conditions=CONDITIONS,
             best = max(a.fitness for a in alone)
             for name, c in configs:
                 result = whole if not name else live(condition, genome, seed, c)
-                last = last_window(result, c, World.build(c).rates)
+                rates = World.build(c).rates
+                first, last = window(result, c, rates, 0), window(result, c, rates, -1)
                 rows.append(
                     dict(condition=condition, run=run, variant=name, fitness=result.fitness, best_single=best,
-                         gain=result.fitness / best, last=last, last_gain=last / best)
+                         gain=result.fitness / best, first=first, last=last, last_gain=last / best)
                 )  # fmt: skip
             if progress:
                 print(f"{condition} run {run}: done", file=progress)
@@ -107,15 +114,12 @@ def explore(folder: Path, variants: list[dict[str, str]], conditions=CONDITIONS,
 
 def table(rows: list[dict]) -> str:
     """Markdown: per condition and variant, the mean over runs of each measure."""
-    lines = ["| condition | variant | runs | fitness | gain | last | last_gain |", "|---|---|---|---|---|---|---|"]
+    lines = ["| condition | variant | runs | " + " | ".join(MEASURES) + " |", "|---|---|---|" + "---|" * len(MEASURES)]
     keys = list(dict.fromkeys((r["condition"], r["variant"]) for r in rows))
     for condition, variant in keys:
         sub = [r for r in rows if (r["condition"], r["variant"]) == (condition, variant)]
-        means = {m: np.mean([r[m] for r in sub]) for m in ("fitness", "gain", "last", "last_gain")}
-        lines.append(
-            f"| {condition} | {variant or 'as published'} | {len(sub)} | {means['fitness']:.3f} | "
-            f"{means['gain']:.2f} | {means['last']:.3f} | {means['last_gain']:.2f} |"
-        )
+        cells = [f"{np.mean([r[m] for r in sub]):.{2 if 'gain' in m else 3}f}" for m in MEASURES]
+        lines.append(f"| {condition} | {variant or 'as published'} | {len(sub)} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
