@@ -1,5 +1,6 @@
 """Fixtures shared by the test files (plain helpers are in helpers.py)."""
 
+import json
 import os
 import subprocess
 import sys
@@ -7,6 +8,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from filelock import FileLock
 
 from helpers import TINY, copy_workflow
 from tdcbim.config import Config
@@ -14,9 +16,11 @@ from tdcbim.experiments.jobs import evolve
 
 # The longest tests, longest first (measured: pytest --durations; the paper's rebuild is
 # about half of the slow tests' time). Under pytest -n they start first, so that the two
-# workers end together. The tiny run's group (test_workflow.py) goes first anyway:
-# --dist loadgroup hands out the largest group first.
+# workers end together. The tiny run's end-to-end test is first: one worker makes the
+# tiny run (the tiny_run fixture) while the other rebuilds the paper scale, and the tests
+# that read the tiny run come after both.
 LONGEST = (
+    "test_workflow.py::test_tiny_config_end_to_end",
     "test_published.py::test_a_published_run_is_rebuilt_from_its_logs_byte_for_byte[paper]",
     "test_published.py::test_a_published_run_is_rebuilt_from_its_logs_byte_for_byte[default]",
     "test_published.py::test_the_published_studies_beyond_the_paper_are_rebuilt_from_their_logs",
@@ -40,13 +44,22 @@ def pytest_collection_modifyitems(config, items):
 
 
 @pytest.fixture(scope="session")
-def tiny_run(tmp_path_factory):
-    """The tiny config run whole on 2 cores, once per test run (the tests that read it are
-    in xdist group "tiny_run", so under pytest -n they share one worker); returns (folder,
-    completed process). Read it; copy it to change it."""
-    folder = copy_workflow(tmp_path_factory.mktemp("tiny"))
+def tiny_run(tmp_path_factory, worker_id):
+    """The tiny config run whole on 2 cores, once per test run; returns (folder, completed
+    process). Under pytest -n the workers share it: the first that needs it runs it in
+    the run's common temporary folder, under a file lock, and the others wait for it and
+    read the same folder (the xdist docs' recipe). Read it; copy it to change it."""
+    root = tmp_path_factory.getbasetemp()
+    root = root.parent if worker_id != "master" else root
+    folder, record = root / "tiny_run", root / "tiny_run.json"
     cmd = [sys.executable, "-m", "snakemake", "--cores", "2", "--configfile", "config/tiny.yaml"]
-    return folder, subprocess.run(cmd, cwd=folder, capture_output=True, text=True)
+    with FileLock(str(root / "tiny_run.lock")):
+        if not record.is_file():
+            folder.mkdir()
+            ran = subprocess.run(cmd, cwd=copy_workflow(folder), capture_output=True, text=True)
+            record.write_text(json.dumps([ran.returncode, ran.stdout, ran.stderr]))
+    status, stdout, stderr = json.loads(record.read_text())
+    return folder, subprocess.CompletedProcess(cmd, status, stdout, stderr)
 
 
 @pytest.fixture

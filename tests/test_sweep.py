@@ -68,7 +68,6 @@ def test_a_bad_sweep_stops_the_workflow_before_any_job(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xdist_group("tiny_run")  # reads the tiny run (conftest.py)
 def test_a_sweep_runs_each_point_in_its_own_folder_and_gathers_their_claims(tiny_run, tmp_path):
     """Two tiny points. "onehot" runs as a whole run under results/sweep/onehot/. "baseline"
     is the tiny config itself, already complete under results/sweep/baseline/ (the tiny

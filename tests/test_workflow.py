@@ -21,7 +21,7 @@ from tdcbim.data.catalog import TABLES
 from tdcbim.data.logs import read_messages
 from tdcbim.data.tables import build_table, read_csv
 from tdcbim.experiments.evolution import EVOLVED
-from tdcbim.experiments.jobs import TRACED
+from tdcbim.experiments.jobs import TRACED, checkpoint_path
 from tdcbim.experiments.learning_tests import LEARNERS
 from tdcbim.model.bounds import to_upper
 
@@ -36,10 +36,6 @@ def workdir(tmp_path):
 
 
 TINY_RUN = ("--configfile", "config/tiny.yaml")
-
-
-# the tests that read the tiny run (conftest.py) go to one worker (pytest -n), so it runs once
-on_tiny_run = pytest.mark.xdist_group("tiny_run")
 
 
 def outputs(folder) -> dict[str, bytes]:
@@ -180,7 +176,6 @@ def test_the_schema_sees_the_config_as_loaded_not_the_typed_one(workdir):
 
 
 @pytest.mark.slow
-@on_tiny_run
 def test_tiny_config_end_to_end(tiny_run):
     workdir, out = tiny_run
     assert out.returncode == 0, out.stderr[-3000:]
@@ -214,7 +209,6 @@ def test_tiny_config_end_to_end(tiny_run):
 
 
 @pytest.mark.slow
-@on_tiny_run
 def test_the_workflow_s_new_figures_come_from_its_tables_alone(tiny_run, tmp_path):
     """The tiny run's tables, provenance records, claims table and report config copied to a
     folder without a single log: each new figure drawn there twice is the workflow's own
@@ -242,7 +236,6 @@ def test_the_workflow_s_new_figures_come_from_its_tables_alone(tiny_run, tmp_pat
 
 
 @pytest.mark.slow
-@on_tiny_run
 def test_every_column_of_every_table_is_in_the_data_dictionary(tiny_run):
     """docs/tables.md lists exactly the columns each table of the tiny run has, in order."""
     folder = tiny_run[0]
@@ -253,7 +246,6 @@ def test_every_column_of_every_table_is_in_the_data_dictionary(tiny_run):
 
 
 @pytest.mark.slow
-@on_tiny_run
 def test_the_data_package_describes_every_table_the_tiny_run_writes(tiny_run):
     """tools/datapackage.py on the tiny run's results/: a resource for each table it wrote, and
     frictionless finds every column there with its type (docs/tables.md) and each key unique."""
@@ -271,7 +263,6 @@ def test_the_data_package_describes_every_table_the_tiny_run_writes(tiny_run):
 
 
 @pytest.mark.slow
-@on_tiny_run
 def test_every_foxglove_message_of_the_traces_is_valid_against_foxglove_s_own_schemas(tiny_run):
     """Each foxglove.* message of the tiny run's trace logs against the official JSON Schema
     of its type (@foxglove/schemas, kept verbatim in data/foxglove_schemas.json), and the
@@ -301,37 +292,40 @@ def test_every_foxglove_message_of_the_traces_is_valid_against_foxglove_s_own_sc
 
 
 @pytest.mark.slow
-@on_tiny_run
 def test_one_core_killed_twice_and_resumed_gives_the_same_bytes_as_two_cores_whole(tiny_run, tmp_path):
-    """SIGKILL to Snakemake and all its jobs at two points, then the same command again:
-    every log, table, summary and figure equals the uninterrupted 2-core run's."""
+    """The tiny run without one GA run's log and its learning tests' log, so that they and
+    every job after them run again, on one core: SIGKILL to Snakemake and all its jobs in
+    that GA run (once it has a checkpoint) and in those learning tests, then the same
+    command again: every log, table, summary and figure equals the uninterrupted 2-core
+    run's."""
     whole = outputs(tiny_run[0])
-    folder = copy_workflow(tmp_path)
+    folder = tmp_path / "copy"
+    shutil.copytree(tiny_run[0], folder, symlinks=True)
+    evo, learn = (folder / f"results/{kind}/reinforcers/run1.mcap" for kind in ("evolution", "learning"))
+    evo.unlink()
+    learn.unlink()
     cmd = [sys.executable, "-m", "snakemake", "--cores", "1", *TINY_RUN]
-    for n_logs in (2, 9):  # inside evolution; inside the learning tests
+    for log in (evo, learn):  # kill inside the GA run, then inside the learning tests
         proc = subprocess.Popen(
             cmd, cwd=folder, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
         )
         deadline = time.time() + 300
-        while time.time() < deadline and proc.poll() is None and len(list(folder.glob("results/**/*.mcap"))) < n_logs:
-            time.sleep(0.05)
+        while time.time() < deadline and proc.poll() is None and not (checkpoint_path(log).exists() or log.exists()):
+            time.sleep(0.02)
         assert proc.poll() is None, f"Snakemake ended (status {proc.returncode}) before it could be killed"
         os.killpg(proc.pid, signal.SIGKILL)
         assert proc.wait() == -signal.SIGKILL
-        made = [p for p in whole if (folder / p).exists()]
-        assert len([p for p in made if p.endswith(".mcap")]) >= n_logs, made  # killed where meant
-        assert len(made) < len(whole), "killed after every output was made"
+        assert not learn.exists() or log == learn, "killed after the learning tests"
         # a killed Snakemake leaves its lock behind: one --unlock, then the same command
         assert snakemake(folder, "--unlock", *TINY_RUN).returncode == 0
-        for log in folder.glob("results/**/*.mcap"):  # whatever exists under a final name is whole
-            assert log.read_bytes() == whole[str(log.relative_to(folder))], log
+        for made in folder.glob("results/**/*.mcap"):  # whatever exists under a final name is whole
+            assert made.read_bytes() == whole[str(made.relative_to(folder))], made
     done = snakemake(folder, *cmd[3:])
     assert done.returncode == 0, done.stderr[-3000:]
     assert outputs(folder) == whole
 
 
 @pytest.mark.slow
-@on_tiny_run
 def test_the_audit_rule_writes_what_the_three_audits_print(tiny_run, tmp_path):
     """One `tdcbim audit` with a --logs group each for the learning tests, the trace and
     the composition logs, and --out, writes the very text that one audit per group
@@ -367,7 +361,6 @@ def test_the_audit_rule_writes_what_the_three_audits_print(tiny_run, tmp_path):
 
 
 @pytest.mark.slow
-@on_tiny_run
 def test_a_damaged_log_stops_every_job_that_reads_it_naming_the_file(tiny_run, tmp_path):
     folder = tmp_path / "copy"
     shutil.copytree(tiny_run[0], folder, symlinks=True)
@@ -406,7 +399,6 @@ def _planned(out) -> dict[str, int]:
 
 
 @pytest.mark.slow
-@on_tiny_run
 @pytest.mark.parametrize(
     "change, reruns, keeps",
     [
@@ -460,7 +452,6 @@ def test_the_test_folder_runs_the_tiny_config(tmp_path):
 
 
 @pytest.mark.slow
-@on_tiny_run
 def test_a_changed_table_stops_the_workflow_before_the_summary(tiny_run, tmp_path):
     folder = tmp_path / "copy"
     shutil.copytree(tiny_run[0], folder, symlinks=True)
@@ -479,7 +470,6 @@ def test_a_changed_table_stops_the_workflow_before_the_summary(tiny_run, tmp_pat
 
 
 @pytest.mark.slow
-@on_tiny_run
 def test_a_deleted_log_is_made_again_and_audited(tiny_run, tmp_path):
     """Snakemake alone would not re-make a missing intermediate file ("Nothing to be
     done"): the audit report names it, so it is removed and the audit runs again."""
@@ -495,7 +485,6 @@ def test_a_deleted_log_is_made_again_and_audited(tiny_run, tmp_path):
 
 
 @pytest.mark.slow
-@on_tiny_run
 def test_a_log_of_another_config_stops_the_workflow_naming_it(tiny_run, tmp_path):
     folder = tmp_path / "copy"
     shutil.copytree(tiny_run[0], folder, symlinks=True)
@@ -544,7 +533,6 @@ spec.loader.exec_module(compare_runs)
 
 
 @pytest.mark.slow
-@on_tiny_run
 def test_the_tiny_config_through_a_cluster_executor_is_the_local_run_byte_for_byte(tiny_run, tmp_path):
     """Snakemake's cluster-generic executor submits every job (the learning tests in groups
     of 5) to a submit script that runs it apart, job by job, on the shared folder: the
