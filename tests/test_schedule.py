@@ -85,7 +85,7 @@ def test_the_reinforcers_ga_runs_have_the_highest_priority_of_the_paper_scale(pa
     assert rank["reinforcers"] == {1283} and rank["experts"] == rank["experts_selector"] == {241}
     assert rank["learn"] == {60, 62} and rank["audit"] == rank["settings"] == {0}
     reinforcers = [job for job in jobs if job["rule"] == "evolve" and job["wildcards"]["condition"] == "reinforcers"]
-    assert len(reinforcers) == 10 and all(job["threads"] == 8 for job in reinforcers)
+    assert len(reinforcers) == 10 and all(job["threads"] == 4 for job in reinforcers)
 
 
 @pytest.mark.slow

@@ -98,13 +98,15 @@ def trace_inputs(wildcards):
 # A job whose lives are independent (a generation's, a job's learning tests) runs them on
 # threads (`tdcbim evolve --threads`; the logs are the same for any number). It asks for
 # at most MAX_THREADS; Snakemake gives it at most --cores (and --max-threads, or
-# --set-threads RULE=N), and SLURM that many CPUs (--cpus-per-task).
-MAX_THREADS = 8
+# --set-threads RULE=N), and SLURM that many CPUs (--cpus-per-task). 4, not 8: a life's
+# serial share makes 4 jobs of 4 threads do more than 2 of 8 (tools/schedule.py: the paper
+# scale on 16 cores 11 min 17 s instead of 12 min 04 s, overlap model; docs/performance.md)
+MAX_THREADS = 4
 
 
 def job_threads(lives):
     """Threads of a job of `lives` lives at a time: the fewest that run them in as few
-    rounds as MAX_THREADS would (10 lives: 5 threads, 2 rounds)."""
+    rounds as MAX_THREADS would (10 lives: 4 threads, 3 rounds)."""
     rounds = math.ceil(lives / MAX_THREADS)
     return max(1, math.ceil(lives / rounds))
 
