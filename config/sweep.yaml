@@ -5,8 +5,8 @@
 # default run under results/ is never touched. Edit the points (or add your own); names
 # are folder names (letters, digits, _ . -).
 #
-# Scale (RECON, chosen to fit about 30 minutes on 2 cores for the first 13 points; the 7
-# of issue 20 add about 40): 3 runs x 20
+# Scale (RECON, chosen to fit about 30 minutes on 2 cores for the first 13 points; the 8
+# of issue 20 add about 45): 3 runs x 20
 # generations, population 20, 100k-step childhoods, 3 learning tests per run of 6 x 100k
 # steps. The numbers are noisier than the default run's; the sweep is for finding which
 # settings move which claim, and by how much.
@@ -93,6 +93,10 @@ points:
   adult_20k_selector_0.3_0.1:
     life: {adult_steps: 20000}
     learning: {selector_actor_lr_adult: 0.3, selector_critic_lr_adult: 0.1}
+  # learned skills as fast as the robot, keeping its translation decision: each expert's
+  # childhood reward times the speed share of the step (life.reinforcer_credit: distance)
+  adult_20k_credit_distance:
+    life: {adult_steps: 20000, reinforcer_credit: distance}
   # the levers together: the layout that needs composing, the speed floor 0.8, and
   # mutation per genome
   adult_20k_junctions_speed_0.8:

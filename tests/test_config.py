@@ -101,15 +101,19 @@ def test_stages_list_the_sections_they_read_in_the_config_order():
 
 
 def test_added_options_leave_the_default_config_and_its_fingerprints_as_they_were():
-    """arena.layout and evolution.mutated_genes, added after the published runs, are left
-    out of the mapping while at their default, so those runs' logs and fingerprints stay
-    valid; set, they are written and change the fingerprint."""
+    """arena.layout, evolution.mutated_genes and life.reinforcer_credit, added after the
+    published runs, are left out of the mapping while at their default, so those runs' logs
+    and fingerprints stay valid; set, they are written and change the fingerprint."""
     cfg = Config()
     before = dataclasses.asdict(cfg)  # every field: the mapping before the options were added
-    del before["arena"]["layout"], before["evolution"]["mutated_genes"]
+    del before["arena"]["layout"], before["evolution"]["mutated_genes"], before["life"]["reinforcer_credit"]
     assert cfg.to_dict() == before
     assert Config.from_dict(cfg.to_dict()) == cfg
-    for key, value in (("arena__layout", "junctions"), ("evolution__mutated_genes", 11.0)):
+    for key, value in (
+        ("arena__layout", "junctions"),
+        ("evolution__mutated_genes", 11.0),
+        ("life__reinforcer_credit", "distance"),
+    ):
         other = cfg.replace(**{key: value})
         section, name = key.split("__")
         assert other.to_dict()[section][name] == value

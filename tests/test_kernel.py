@@ -9,7 +9,7 @@ import pytest
 from numba import njit
 
 from tdcbim.config import Config, LearningConfig
-from tdcbim.constants import N_INPUTS, N_TASKS, SIGNALS
+from tdcbim.constants import CREDITS, N_INPUTS, N_TASKS, SIGNALS
 from tdcbim.model import kernel, reference
 from tdcbim.model.life import World, adult_params, child_params
 from tdcbim.model.selector import SELECTOR_RULES
@@ -81,6 +81,31 @@ def test_childhood_kernel_equals_reference(world, signal, rule):
     b, _, rec = runs[0]
     assert rec.picks.sum() == STEPS
     assert not np.allclose(b.Wc, brain.Wc), "the experts did not learn at all"
+
+
+def test_credit_per_distance_scales_the_reward_by_the_last_step_s_speed_share(world):
+    """life.reinforcer_credit distance (RECON): the reward of expert e at step t is
+    tanh(g_e . x_t) times f + (1 - f) a0_{t-1} (f the speed floor), in both implementations,
+    which agree over a childhood; view (the default) leaves it as it was."""
+    brain, rng = _brain(11)
+    u, z = rng.random(STEPS), rng.standard_normal((STEPS, 2))
+    view = child_params(world.cfg, "td")._replace(window=WINDOW)
+    distance = view._replace(credit=CREDITS.index("distance"))
+    pose = np.array([0.5, 0.22, 0.3])
+    x = world.body.see(pose, world.geo.floor)
+    f = world.cfg.robot.speed_floor
+    for impl in (reference, kernel):
+        for p, share in ((view, 1.0), (distance, f + (1 - f) * 0.3)):
+            b, c, rec = copy.deepcopy(brain), Carry.start(pose, 3), ChildRecord.empty(1, 3)
+            c.ints[HAS_PREV], c.ints[PREV_EXPERT], c.a_prev[:] = 1, 1, (0.3, 0.5)
+            impl.childhood(world, b, c, rec, p, u[:1], z[:1], 0)
+            assert rec.r_sum[0, 1] == pytest.approx(math.tanh(brain.G[1] @ x) * share, abs=1e-12), impl.__name__
+
+    def step(impl, b, c, rec):
+        impl.childhood(world, b, c, rec, distance, u, z, 0)
+
+    runs = _both(step, brain, Carry.start((0.5, 0.22, 0.3), 3), ChildRecord.empty(STEPS // WINDOW, 3))
+    _assert_all_same(runs)
 
 
 @pytest.mark.parametrize("rule", SELECTOR_RULES)

@@ -23,7 +23,7 @@ from typing import Any, get_type_hints
 
 import yaml
 
-from tdcbim.constants import SIGNALS
+from tdcbim.constants import CREDITS, SIGNALS
 
 
 class ConfigError(ValueError):
@@ -123,6 +123,14 @@ class LifeConfig:
         "selector reward in childhood: td (TD-CB-IM, eq. 3), abs_td, reward, random",
         "FACT",
         choices=SIGNALS,
+    )
+    reinforcer_credit: str = _f(
+        "view",
+        "an expert's childhood reward: view (its reinforcer's output for the camera image) or distance (that "
+        "output times the step's translation command as a share of top speed, so faster pays more)",
+        "RECON",
+        choices=CREDITS,
+        added=True,
     )
 
 

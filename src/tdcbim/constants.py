@@ -31,3 +31,8 @@ BASELINES = ("ppo",)
 # the selector's childhood reward (life.childhood_signal): td is eq. 3, the others its
 # ablations; the index is the code the kernel reads
 SIGNALS = ("td", "abs_td", "reward", "random")
+
+# what an expert's childhood reward is credited for (life.reinforcer_credit): its
+# reinforcer's output for the view, or that output times the step's speed share; the
+# index is the code the kernel reads
+CREDITS = ("view", "distance")

@@ -243,6 +243,15 @@ properties:
         - abs_td
         - reward
         - random
+      reinforcer_credit:
+        type: string
+        description: 'an expert''s childhood reward: view (its reinforcer''s output for the camera image)
+          or distance (that output times the step''s translation command as a share of top speed, so faster
+          pays more) (RECON)'
+        default: view
+        enum:
+        - view
+        - distance
     description: 'One life: childhood, adult sub-tasks, records.'
     default: {}
   evolution:

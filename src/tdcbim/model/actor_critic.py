@@ -2,6 +2,7 @@
 
 Every network is linear on the 37 inputs x (36 colour fractions and the bias):
     reinforcer   r^e = tanh(g_e . x)               in [-1, 1]; weights evolved, never learned
+                 (life.reinforcer_credit distance, RECON: times the last step's speed share)
     critic       v^e = w_e . x                      linear state value
     actor        y^e = sigmoid(W_e x)               2 outputs: (translation, rotation)
     command      a   = clip(y^e + sd * z, 0, 1)     z ~ N(0, I): Gaussian exploration

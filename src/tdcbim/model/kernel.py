@@ -29,7 +29,7 @@ import math
 import numpy as np
 from numba import njit
 
-from tdcbim.constants import N_INPUTS, N_PIXELS, SIGNALS
+from tdcbim.constants import CREDITS, N_INPUTS, N_PIXELS, SIGNALS
 from tdcbim.model.selector import SELECTOR_RULES
 from tdcbim.model.state import (
     HAS_PREV,
@@ -52,6 +52,8 @@ SIG_TD = SIGNALS.index("td")
 SIG_ABS_TD = SIGNALS.index("abs_td")
 SIG_REWARD = SIGNALS.index("reward")
 SIG_RANDOM = SIGNALS.index("random")
+# ChildParams.credit, what an expert's reward is credited for: an index into constants.CREDITS
+CREDIT_DISTANCE = CREDITS.index("distance")
 
 # ChildParams.rule and AdultParams.rule, the selector's actor update: an index into
 # selector.SELECTOR_RULES
@@ -345,7 +347,8 @@ def childhood(
 @_loop
 def _childhood(geo, mo, brain, carry, rec, p, u, z, q, t0):
     """The childhood loop (childhood), on the world's geometry and motion."""
-    gamma, lr_ec, lr_ea, sd, lr_sc, lr_sa, mix, signal, window, rule, noise = p
+    gamma, lr_ec, lr_ea, sd, lr_sc, lr_sa, mix, signal, window, rule, noise, credit = p
+    floor_ = mo[1]  # the speed floor: a step's translation is max * (floor + (1 - floor) a0)
     Wa, Wc, G, Ws, Vs = brain.Wa, brain.Wc, brain.G, brain.Ws, brain.Vs  # locals: see the note above
     x, nz, y, a, s, idx, nz_prev, n_prev = _scratch(geo, carry)
     ct, st = _heading(carry.pose)
@@ -357,6 +360,8 @@ def _childhood(geo, mo, brain, carry, rec, p, u, z, q, t0):
         if carry.ints[HAS_PREV]:
             e = carry.ints[PREV_EXPERT]
             r = q[i] if e == noise else math.tanh(_dot(G[e], x, nz, n))
+            if credit == CREDIT_DISTANCE and e != noise:
+                r *= floor_ + (1.0 - floor_) * carry.a_prev[0]  # the speed share of the step that led here
             td_e = (r + gamma * _dot(Wc[e], x, nz, n)) - _dot(Wc[e], carry.x_prev, nz_prev, n_prev)  # eq. 1
             _critic_update(Wc[e], carry.x_prev, nz_prev, n_prev, td_e, lr_ec)
             _actor_update(Wa[e], carry.x_prev, nz_prev, n_prev, carry.y_prev, carry.a_prev, td_e, lr_ea)

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from tdcbim.config import Config
-from tdcbim.constants import N_INPUTS, N_TASKS, SIGNALS
+from tdcbim.constants import CREDITS, N_INPUTS, N_TASKS, SIGNALS
 from tdcbim.model import kernel, reference
 from tdcbim.model.selector import SELECTOR_RULES
 from tdcbim.model.state import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRecord
@@ -108,6 +108,7 @@ def child_params(cfg: Config, signal: str) -> ChildParams:
         SIGNALS.index(signal),
         cfg.life.window,
         SELECTOR_RULES.index(L.selector_rule),
+        credit=CREDITS.index(cfg.life.reinforcer_credit),
     )
 
 

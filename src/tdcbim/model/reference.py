@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from tdcbim.constants import SIGNALS
+from tdcbim.constants import CREDITS, SIGNALS
 from tdcbim.model import actor_critic as ac
 from tdcbim.model import selector as sel
 from tdcbim.model.body import dominant_colour
@@ -68,6 +68,9 @@ def childhood(
         if carry.ints[HAS_PREV]:
             e = int(carry.ints[PREV_EXPERT])
             r = float(q[i]) if e == p.noise else ac.reinforcer_reward(brain.G[e], x)
+            if CREDITS[p.credit] == "distance" and e != p.noise:  # times the speed share of the last step
+                floor_ = body.robot.speed_floor
+                r *= floor_ + (1.0 - floor_) * float(carry.a_prev[0])
             td_e = ac.td_error(r, brain.Wc[e] @ x, brain.Wc[e] @ carry.x_prev, p.gamma)  # eq. 1
             ac.critic_update(brain.Wc[e], carry.x_prev, td_e, p.lr_ec)
             ac.actor_update(brain.Wa[e], carry.x_prev, carry.y_prev, carry.a_prev, td_e, p.lr_ea)

@@ -158,6 +158,7 @@ class ChildParams(NamedTuple):
     window: int
     rule: int  # selector actor rule: index into selector.SELECTOR_RULES
     noise: int = -1  # the expert whose reinforcer is noise (reward q_t, drawn apart; see life.py), -1: none
+    credit: int = 0  # index into constants.CREDITS: 1 scales a reinforcer's reward by the last step's speed share
 
 
 class AdultParams(NamedTuple):
