@@ -105,3 +105,17 @@ def test_raster_equals_the_whole_floor_computation(line_width, raster):
         best = np.where(hit, d, best)
         want[hit] = colour
     assert np.array_equal(rasterise(cfg), want)
+
+
+def test_the_normaliser_is_made_once_per_arena_robot_camera_and_timeout(cfg, monkeypatch):
+    """A config that differs in what the oracle's trials do not read (the adult phase's
+    length, the learning rates) gets the cached rates; another trial timeout runs the
+    trials again, and so would a change of the arena."""
+    ran = []
+    real = oracle._reward_rates
+    monkeypatch.setattr(oracle, "_RATES", {})
+    monkeypatch.setattr(oracle, "_reward_rates", lambda c: ran.append(c) or real(c))
+    first = oracle.reward_rates(cfg)
+    assert oracle.reward_rates(cfg.replace(life__adult_steps=7, learning__gamma=0.5)) is first and len(ran) == 1
+    oracle.reward_rates(cfg.replace(life__trial_timeout=499))
+    assert len(ran) == 2

@@ -90,9 +90,10 @@ class Unsolvable(ConfigError):
 def reward_rates(cfg: Config) -> tuple[float, ...]:
     """Best oracle rewards per step for each sub-task (the performance normaliser);
     Unsolvable if the oracle cannot solve one (no performance could be normalised). Made
-    once per arena, robot, camera and life in a process: a job that reads another stage's
-    config (a learning test and its evolution log) does not run the oracle twice."""
-    key = (cfg.arena, cfg.robot, cfg.camera, cfg.life)  # all that trial() reads
+    once per arena, robot, camera and trial timeout in a process: a job that reads another
+    stage's config (a learning test, whose adult phase is its own, and its evolution log)
+    does not run the oracle twice."""
+    key = (cfg.arena, cfg.robot, cfg.camera, cfg.life.trial_timeout)  # all that trial() reads
     if key not in _RATES:
         _RATES[key] = _reward_rates(cfg)
     return _RATES[key]
