@@ -127,10 +127,16 @@ def test_the_data_package_is_docs_tables_md(tmp_path):
 
 
 def test_a_sweep_s_claims_are_its_package_and_a_study_without_documented_tables_has_none(tmp_path):
-    sweep = datapackage.describe(ROOT / "docs/results/sweep")
-    assert [r["path"] for r in sweep["resources"]] == ["claims.csv"]
-    report = frictionless.Resource(sweep["resources"][0], basepath=str(ROOT / "docs/results/sweep")).validate()
-    assert report.valid, report.flatten(["rowNumber", "fieldName", "type", "note"])[:5]
+    """The sweep's package: its claims and each point's claims table and metrics, each
+    valid against its columns; the studies' folder has no documented table."""
+    folder = ROOT / "docs/results/sweep"
+    sweep = datapackage.describe(folder)
+    points = sorted(p.name for p in folder.iterdir() if p.is_dir())
+    expected = ["claims.csv", *(f"{p}/{name}.csv" for p in points for name in ("metrics", "summary"))]
+    assert sorted(r["path"] for r in sweep["resources"]) == sorted(expected) and len(points) >= 2
+    for resource in sweep["resources"]:
+        report = frictionless.Resource(resource, basepath=str(folder)).validate()
+        assert report.valid, (resource["path"], report.flatten(["rowNumber", "fieldName", "type", "note"])[:5])
     assert datapackage.describe(ROOT / "docs/results/beyond") is None
 
 

@@ -85,7 +85,6 @@ CRATED = (
     "camera_2x2",
     "sweep",
     "in_progress/paper_speed_floor_0.8",
-    "in_progress/sweep_issue20",
 )
 
 
