@@ -97,6 +97,14 @@ points:
   # childhood reward times the speed share of the step (life.reinforcer_credit: distance)
   adult_20k_credit_distance:
     life: {adult_steps: 20000, reinforcer_credit: distance}
+  # the credit lead with the adult selector's levers (they lifted the gains of fixed
+  # elites, tools/adult_selector.py): the critic rate 0.1, then also an actor rate of 3
+  adult_20k_credit_distance_critic_0.1:
+    life: {adult_steps: 20000, reinforcer_credit: distance}
+    learning: {selector_critic_lr_adult: 0.1}
+  adult_20k_credit_distance_selector_3_0.1:
+    life: {adult_steps: 20000, reinforcer_credit: distance}
+    learning: {selector_actor_lr_adult: 3.0, selector_critic_lr_adult: 0.1}
   # the levers together: the layout that needs composing, the speed floor 0.8, and
   # mutation per genome
   adult_20k_junctions_speed_0.8:
