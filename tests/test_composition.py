@@ -16,7 +16,7 @@ from tdcbim.experiments.composition import HANDS, colour_maps, kernel_camera, ma
 from tdcbim.experiments.expected import expected
 from tdcbim.experiments.jobs import compose
 from tdcbim.model.arena import Floor
-from tdcbim.model.life import live, live_alone
+from tdcbim.model.life import live, live_alone, live_readout, run_subtask
 from tdcbim.model.oracle import trial
 from tdcbim.model.selector import probabilities
 
@@ -36,6 +36,34 @@ def test_forced_expert_acts_alone_and_the_default_is_unchanged(tiny_cfg):
         assert picks[j] == picks.sum() == 6 * tiny_cfg.life.adult_steps
     with pytest.raises(ValueError, match="forced_expert"):
         live("flat", None, 9, tiny_cfg, forced_expert=0)
+
+
+def test_a_read_out_freezes_what_each_adult_selector_learned(tiny_cfg):
+    """live_readout: its life is `live` bit for bit; per sub-task, its roulette read-out is
+    the fixed selector of live_alone given the weights that sub-task ended with (run_subtask's
+    `keep`, not the random ones it started from); the greedy one differs from it."""
+    from tdcbim.experiments.composition import map_steps
+    from tdcbim.model.life import _grow
+
+    genome = np.random.default_rng(4).uniform(-1, 1, 3 * 37)
+    steps = map_steps(tiny_cfg)
+    whole, out = live_readout("reinforcers", genome, 9, tiny_cfg, steps)
+    plain = live("reinforcers", genome, 9, tiny_cfg)
+    assert out.shape == (2, 6) and whole.fitness == plain.fitness
+    assert np.array_equal(whole.performance, plain.performance)
+    young = _grow("reinforcers", genome, 9, tiny_cfg)
+    kept = []
+    for k in range(6):
+        rng = np.random.default_rng(young.streams[k])
+        first = np.random.default_rng(young.streams[k]).uniform(-0.1, 0.1, (3, 37))
+        kept.append(np.empty((3, 37)))
+        run_subtask(young.world, young.brain, k, rng, tiny_cfg.life.adult_steps, keep=kept[-1])
+        assert not np.allclose(kept[-1], first)
+    _, _, fixed = live_alone("reinforcers", genome, 9, tiny_cfg, kept, steps)
+    assert np.array_equal(np.diag(fixed), out[0])
+    assert not np.array_equal(out[0], out[1])
+    with pytest.raises(ValueError, match="read-out"):
+        live_readout("experts_selector", np.zeros(1), 9, tiny_cfg, steps)
 
 
 @pytest.mark.parametrize("condition", ["experts", "experts_selector"])
@@ -210,6 +238,8 @@ def test_adult_selector_tool_keeps_the_childhood_and_varies_only_the_adult_phase
     published, again, other = rows
     assert published["variant"] == "" and again["fitness"] == published["fitness"] != other["fitness"]
     assert published["gain"] == published["fitness"] / published["best_single"]
+    assert published["greedy_gain"] == published["greedy"] / published["best_single"]
+    assert again["greedy"] == published["greedy"] != other["greedy"]  # the read-out of what each learned
     assert published["first"] == published["last"] == pytest.approx(published["fitness"])  # 600 steps: one window
     assert "| experts | as published | 1 |" in tool.table(rows)
     with pytest.raises(Exception, match="KEY one of"):

@@ -147,6 +147,26 @@ def test_forced_expert_kernel_equals_reference(world, j):
     np.testing.assert_array_equal(b.Ws, brain.Ws)
 
 
+def test_greedy_pick_kernel_equals_reference(world):
+    """Adult steps with p.greedy (a read-out): the two agree, and the largest output acts
+    at every step, where a roulette would pick each expert about a third of the time."""
+    k = 2
+    brain, rng = _brain(31)
+    brain = brain._replace(Ws=np.zeros_like(brain.Ws))
+    brain.Ws[1, -1] = 0.01  # the bias input: expert 2's output 0.5025, the others' 0.5
+    u, z = rng.random(STEPS), rng.standard_normal((STEPS, 2))
+    p = adult_params(world, k, 0.0, 0.0, 0.3)._replace(window=WINDOW, greedy=1)
+    start = np.array(world.tasks[k].start)
+
+    def step(impl, b, c, rec):
+        impl.adulthood(world, b, c, rec, p, start, u, z, 0)
+
+    runs = _both(step, brain, Carry.start(start, 3), AdultRecord.empty(STEPS // WINDOW, 3))
+    _assert_all_same(runs)
+    picks = runs[0][2].picks.sum(axis=(0, 1))
+    assert picks[1] == STEPS and picks.sum() == STEPS
+
+
 def test_selector_rule_comes_from_the_config():
     """learning.selector_rule reaches both parameter tuples as its SELECTOR_RULES code,
     and the config's choices are SELECTOR_RULES."""

@@ -17,6 +17,12 @@ mean over runs of:
     last       the performance in the last record window: what the selector reaches
                once it has learned
     last_gain  last / the best single expert's
+    frozen     a read-out: each sub-task's selector as it ended the adult phase, frozen, on
+               the sub-task again for the colour maps' steps (two trial timeouts), with the
+               paper's roulette pick
+    greedy     the same read-out with its largest output acting (not the paper's pick)
+    greedy_gain  greedy / the best single expert's, comparable to the colour maps'
+               ceiling (map_gain_<condition> in the run's metrics.csv)
 The composition table's colour maps bound what a fixed colour rule could earn from the
 same skills (docs/model.md, "Composition read-outs"). --csv writes one row per life and
 variant. This is an exploration on fixed elites: a variant that evolution ran under would
@@ -33,9 +39,9 @@ from pathlib import Path
 import numpy as np
 
 from tdcbim.config import Config, ConfigError, read_yaml_file
-from tdcbim.experiments.composition import composition_seeds
+from tdcbim.experiments.composition import composition_seeds, map_steps
 from tdcbim.experiments.jobs import elite
-from tdcbim.model.life import live, live_alone
+from tdcbim.model.life import live_alone, live_readout
 from tdcbim.model.world import World
 
 CONDITIONS = ("reinforcers", "experts")
@@ -46,8 +52,8 @@ ADULT_KEYS = (
     "life.adult_steps",
     "life.trial_timeout",
 )
-COLUMNS = ["condition", "run", "variant", "fitness", "best_single", "gain", "first", "last", "last_gain"]
-MEASURES = ("fitness", "gain", "first", "last", "last_gain")
+MEASURES = ("fitness", "gain", "first", "last", "last_gain", "frozen", "greedy", "greedy_gain")
+COLUMNS = ["condition", "run", "variant", "best_single", *MEASURES]
 
 
 def parse_variant(text: str) -> dict[str, str]:
@@ -97,15 +103,15 @@ def explore(folder: Path, variants: list[dict[str, str]], conditions=CONDITIONS,
             run = int(log.stem[3:])
             genome = elite(log, cfg, condition, run)[0]
             seed = composition_seeds(cfg, condition, run)[0]
-            whole, alone, _ = live_alone(condition, genome, seed, cfg)
-            best = max(a.fitness for a in alone)
+            best = max(a.fitness for a in live_alone(condition, genome, seed, cfg)[1])
             for name, c in configs:
-                result = whole if not name else live(condition, genome, seed, c)
+                result, (frozen, greedy) = live_readout(condition, genome, seed, c, map_steps(c))
                 rates = World.build(c).rates
                 first, last = window(result, c, rates, 0), window(result, c, rates, -1)
                 rows.append(
                     dict(condition=condition, run=run, variant=name, fitness=result.fitness, best_single=best,
-                         gain=result.fitness / best, first=first, last=last, last_gain=last / best)
+                         gain=result.fitness / best, first=first, last=last, last_gain=last / best,
+                         frozen=frozen.mean(), greedy=greedy.mean(), greedy_gain=greedy.mean() / best)
                 )  # fmt: skip
             if progress:
                 print(f"{condition} run {run}: done", file=progress)

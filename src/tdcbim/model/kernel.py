@@ -417,7 +417,7 @@ def adulthood(
 @_loop
 def _adulthood(geo, mo, brain, carry, rec, p, start, u, z, t0):
     """The adult sub-task loop (adulthood), on the world's geometry and motion."""
-    gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window, rule, forced = p
+    gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window, rule, forced, greedy = p
     Wa, Ws, Vs = brain.Wa, brain.Ws, brain.Vs  # locals: see the note above
     x, nz, y, a, s, idx, nz_prev, n_prev = _scratch(geo, carry)
     ct, st = _heading(carry.pose)
@@ -435,7 +435,7 @@ def _adulthood(geo, mo, brain, carry, rec, p, start, u, z, t0):
             if reached or carry.ints[TRIAL_STEPS] >= timeout:
                 ct, st, dom, n = _end_trial(geo, carry, rec, w, rho, start, x, nz, idx)
         _selector_outputs(Ws, x, nz, n, s)
-        k = _pick(s, 0.0, u[i]) if forced < 0 else forced
+        k = forced if forced >= 0 else (np.argmax(s) if greedy else _pick(s, 0.0, u[i]))
         rec.picks[w, dom, k] += 1.0
         _act(Wa[k], x, nz, n, sd, z[i, 0], z[i, 1], y, a)
         ct, st = move(mo, carry.pose, a[0], a[1])
@@ -465,7 +465,7 @@ def flat(
 @_loop
 def _flat(geo, mo, Wa, Wc, carry, rec, p, start, z, t0):
     """The flat learner's loop (flat), on the world's geometry and motion."""
-    gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window, _, _ = p  # the flat learner has no selector
+    gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window, _, _, _ = p  # the flat learner has no selector
     x, nz, y, a, _, idx, nz_prev, n_prev = _scratch(geo, carry)
     ct, st = _heading(carry.pose)
     for i in range(z.shape[0]):

@@ -168,12 +168,16 @@ def run_subtask(
     selector: np.ndarray | None = None,
     trace=None,
     forced: int | None = None,
+    greedy: bool = False,
+    keep: np.ndarray | None = None,
 ) -> AdultRecord:
     """Adult sub-task k with frozen experts. The selector restarts from random weights
     and learns (eq. 2), or, given `selector` weights, acts without learning.
     `forced` = j: expert j acts every step and the selector does not learn; its weights
     and the exploration noise are drawn as without it, so only the pick differs.
-    `trace`: as for run_childhood."""
+    `greedy`: the selector's largest output acts instead of a roulette pick (a read-out,
+    not the paper's pick). `keep`: an (E, N_INPUTS) array that gets the selector's weights
+    as they are at the end. `trace`: as for run_childhood."""
     cfg = world.cfg
     L = cfg.learning
     E = brain.n_experts
@@ -185,6 +189,8 @@ def run_subtask(
     p = adult_params(world, k, lr_c, lr_a, L.expert_noise_adult)
     if forced is not None:
         p = p._replace(forced=forced)
+    if greedy:
+        p = p._replace(greedy=1)
     start = np.array(world.tasks[k].start, dtype=float)
     carry = Carry.start(start, E)
     rec = AdultRecord.empty(n_windows(steps, cfg.life.window), E)
@@ -194,6 +200,8 @@ def run_subtask(
         for a, b, traced in _pieces(t0, len(u), spans):
             impl, kw = _impl(traced, callback)
             impl.adulthood(world, adult_brain, carry, rec, p, start, u[a:b], z[a:b], t0 + a, **kw)
+    if keep is not None:
+        keep[:] = adult_brain.Ws
     return rec
 
 
@@ -256,10 +264,28 @@ def live_alone(
     return whole, alone, fixed
 
 
-def _fixed(young: _Young, k: int, selector: np.ndarray, steps: int) -> float:
-    """Performance on sub-task k of a grown life's experts under a fixed `selector`."""
+def live_readout(
+    condition: str, genome: np.ndarray, seed: int, cfg: Config, steps: int
+) -> tuple[LifeResult, np.ndarray]:
+    """The life of `live` and a read-out of what its adult selectors learned: per sub-task,
+    the selector's weights at the end of the sub-task, frozen, acting `steps` steps on the
+    sub-task's own random stream (as live_alone's fixed selectors), first with the paper's
+    roulette pick, then greedily (its largest output acts): (the life, performance of
+    shape (2, 6), row 0 roulette, row 1 greedy)."""
+    if condition not in ("reinforcers", "experts"):
+        raise ValueError(f"{condition}: only a selector that learns in adulthood has a read-out (reinforcers, experts)")
+    young = _grow(condition, genome, seed, cfg)
+    learned = [np.empty((cfg.life.n_experts, N_INPUTS)) for _ in range(N_TASKS)]
+    whole = _adulthood(young, keep=learned)
+    out = np.array([[_fixed(young, k, W, steps, greedy) for k, W in enumerate(learned)] for greedy in (False, True)])
+    return whole, out
+
+
+def _fixed(young: _Young, k: int, selector: np.ndarray, steps: int, greedy: bool = False) -> float:
+    """Performance on sub-task k of a grown life's experts under a fixed `selector`
+    (`greedy`: its largest output acts, else a roulette pick)."""
     rng = np.random.default_rng(young.streams[k])
-    rec = run_subtask(young.world, young.brain, k, rng, steps, learn=False, selector=selector)
+    rec = run_subtask(young.world, young.brain, k, rng, steps, learn=False, selector=selector, greedy=greedy)
     return float(rec.rewards.sum() / (young.world.rates[k] * steps))
 
 
@@ -308,9 +334,10 @@ def _grow(condition, genome, seed, cfg, trace_child=None, noise_expert=None) -> 
     return _Young(condition, seed, world, brain, child, selectors, s_tasks)
 
 
-def _adulthood(young: _Young, forced: int | None = None, trace_task=None) -> LifeResult:
-    """The six adult sub-tasks of a life grown by _grow (`forced`: run_subtask's); the
-    brain is left as it was (the adult phase writes only its own selector)."""
+def _adulthood(young: _Young, forced: int | None = None, trace_task=None, keep=None) -> LifeResult:
+    """The six adult sub-tasks of a life grown by _grow (`forced`: run_subtask's; `keep`:
+    six arrays for run_subtask's `keep`, one per sub-task); the brain is left as it was
+    (the adult phase writes only its own selector)."""
     world, brain, condition = young.world, young.brain, young.condition
     steps = world.cfg.life.adult_steps
     adult = []
@@ -331,6 +358,7 @@ def _adulthood(young: _Young, forced: int | None = None, trace_task=None) -> Lif
                     selector=young.selectors[k],
                     trace=trace_task(k) if trace_task else None,
                     forced=forced,
+                    keep=None if keep is None else keep[k],
                 )
             )
     perf = np.array([rec.rewards.sum() / (world.rates[k] * steps) for k, rec in enumerate(adult)])

@@ -124,6 +124,8 @@ def adulthood(
 
     With p.lr_a = p.lr_c = 0 the selector does not learn (the evolved-selector condition).
     With p.forced = j >= 0, expert j acts every step; the pick's uniform u is drawn but unused.
+    With p.greedy = 1 (and no expert forced), the selector's largest output acts (the first
+    of a tie), as in a read-out of what it has learned; u is drawn but unused.
     `trace`: as for childhood, with td_e NaN (experts do not learn) and rho the extrinsic
     reward received at this step.
     """
@@ -145,7 +147,7 @@ def adulthood(
             if reached or carry.ints[TRIAL_STEPS] >= p.timeout:
                 x = _end_trial(world, carry, rec, w, rho, start)
         s, prob = sel.probabilities(brain.Ws, x, 0.0)
-        k = sel.pick(prob, u[i]) if p.forced < 0 else p.forced
+        k = p.forced if p.forced >= 0 else (int(np.argmax(s)) if p.greedy else sel.pick(prob, u[i]))
         rec.picks[w, dominant_colour(x, per_cell), k] += 1
         if trace is not None:
             trace(t0 + i, carry.pose, k, prob, x, math.nan, td, rho)

@@ -173,3 +173,4 @@ class AdultParams(NamedTuple):
     window: int
     rule: int  # selector actor rule: index into selector.SELECTOR_RULES (the flat learner ignores it)
     forced: int = -1  # the expert that acts every step, whatever the selector says (life.py), -1: the selector picks
+    greedy: int = 0  # 1: the selector's largest output acts (ties: the first), its u unused; 0: a roulette pick
