@@ -4,6 +4,7 @@ every point's claims into one table and one figure."""
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -69,10 +70,12 @@ def test_a_bad_sweep_stops_the_workflow_before_any_job(tmp_path):
 
 @pytest.mark.slow
 def test_a_sweep_runs_each_point_in_its_own_folder_and_gathers_their_claims(tiny_run, tmp_path):
-    """Two tiny points. "onehot" runs as a whole run under results/sweep/onehot/. "baseline"
-    is the tiny config itself, already complete under results/sweep/baseline/ (the tiny
-    run, copied there with the point's config): it is not run again. The default run's
-    results/ gets nothing else, and claims.csv holds every point's metrics in order."""
+    """Two tiny points. "onehot" runs as a whole run under results/sweep/onehot/, its jobs
+    jobs of this Snakemake (rules sweep_onehot_*, no nested Snakemake). "baseline" is the
+    tiny config itself, already complete under results/sweep/baseline/ (the tiny run,
+    copied there as the sweep would have made it: its audit report names the files under
+    the point's folder): none of its jobs runs again. The default run's results/ gets
+    nothing else, and claims.csv holds every point's metrics in order."""
     for name in ("workflow", "config"):
         shutil.copytree(ROOT / name, tmp_path / name)
     tiny = yaml.safe_load((ROOT / "config/tiny.yaml").read_text())
@@ -81,6 +84,10 @@ def test_a_sweep_runs_each_point_in_its_own_folder_and_gathers_their_claims(tiny
     done = tmp_path / "results/sweep/baseline"
     for name in ("results", "figures"):
         shutil.copytree(tiny_run[0] / name, done / name)
+    audit = done / "results/audit.txt"
+    stamp = audit.stat().st_mtime_ns
+    audit.write_text(re.sub(r"(?<= )(results/)", "results/sweep/baseline/results/", audit.read_text()))
+    os.utime(audit, ns=(stamp, stamp))
     point = json.dumps(points(tmp_path / "config/sweep.yaml")["baseline"], sort_keys=True)
     assert run_cli("config", "--json", point, "--out", done / "config.yaml").returncode == 0  # as rule sweep_config
     made = min((done / "results" / f).stat().st_mtime_ns for f in ("summary.csv", "metrics.csv"))
@@ -90,7 +97,10 @@ def test_a_sweep_runs_each_point_in_its_own_folder_and_gathers_their_claims(tiny
     out = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr[-3000:]
     assert {p: p.read_bytes() for p in done.rglob("*") if p.is_file()} == before  # not run again
-    assert not (tmp_path / "results/sweep/logs/baseline.log").exists()
+    ran = dict((name, where) for where, name in re.findall(r"^(local)?rule (\w+):", out.stderr, flags=re.M))
+    assert ran["sweep_onehot_evolve"] == "" and ran["sweep_onehot_learn"] == ""  # a cluster would get these
+    assert ran["sweep_onehot_summary"] == ran["sweep_onehot_audit"] == ran["sweep_summary"] == "local"
+    assert not {r for r in ran if r.startswith("sweep_baseline_")}, ran
     for point in sweep["points"]:
         assert (tmp_path / f"results/sweep/{point}/results/summary.md").is_file()
         assert (tmp_path / f"results/sweep/{point}/figures/fig4.png").is_file()
@@ -105,3 +115,43 @@ def test_a_sweep_runs_each_point_in_its_own_folder_and_gathers_their_claims(tiny
     onehot = yaml.safe_load((tmp_path / "results/sweep/onehot/config.yaml").read_text())
     assert onehot["learning"]["selector_rule"] == "onehot"
     assert onehot["life"] == Config.from_dict(tiny).to_dict()["life"]
+
+
+def _two_points(folder, points):
+    for name in ("workflow", "config"):
+        shutil.copytree(ROOT / name, folder / name)
+    tiny = yaml.safe_load((ROOT / "config/tiny.yaml").read_text())
+    (folder / "config/sweep.yaml").write_text(yaml.safe_dump({"base": tiny, "points": points}))
+
+
+@pytest.mark.slow
+def test_each_point_s_simulations_are_jobs_of_their_own_also_through_the_slurm_profile(tmp_path):
+    """A dry run of a two-point sweep: each point's jobs are jobs of this run
+    (sweep_<point>_<rule>, `.` in a name as `_`), its GA runs one job each. Through
+    workflow/profiles/slurm the same jobs are planned, the learning tests in groups. The
+    default target alone plans no point."""
+    _two_points(tmp_path, {"baseline": {}, "a.b": {"learning": {"selector_rule": "onehot"}}})
+    cmd = [sys.executable, "-m", "snakemake", "-n"]
+    plans = {}
+    for how in (["--cores", "2"], ["--profile", "workflow/profiles/slurm"]):
+        out = subprocess.run([*cmd, *how, "sweep"], cwd=tmp_path, capture_output=True, text=True)
+        assert out.returncode == 0 and "Warning" not in out.stdout + out.stderr, out.stderr[-3000:]
+        plans[how[0]] = re.findall(r"^ *rule (\w+):", out.stdout, flags=re.M)  # indented: in a group job
+        plans[how[0], "groups"] = out.stdout.count("Group job learn")
+    local = plans["--cores"]
+    for point in ("baseline", "a_b"):
+        assert local.count(f"sweep_{point}_evolve") == 3 * 2  # conditions x runs
+        assert {f"sweep_{point}_{rule}" for rule in ("learn", "trace", "compose", "audit", "summary")} <= set(local)
+    assert {"sweep_config", "sweep_summary", "sweep"} <= set(local)
+    assert sorted(plans["--profile"]) == sorted(local)
+    assert plans["--profile", "groups"] < plans["--cores", "groups"]  # group-components: learn=10
+    plain = subprocess.run([*cmd, "--cores", "1"], cwd=tmp_path, capture_output=True, text=True)
+    assert plain.returncode == 0 and "sweep_" not in plain.stdout
+
+
+def test_points_whose_rules_would_share_a_name_are_refused(tmp_path):
+    _two_points(tmp_path, {"a.b": {}, "a_b": {}})
+    cmd = [sys.executable, "-m", "snakemake", "-n", "--cores", "1", "sweep"]
+    out = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True)
+    assert out.returncode == 1 and "Traceback" not in out.stderr
+    assert "config/sweep.yaml: points a.b and a_b give their rules one name (sweep_a_b_...); rename one" in out.stderr

@@ -24,8 +24,10 @@ from tdcbim.experiments.learning_tests import (
 # results/audit.txt names the sha256 of every file it calls OK. If one has changed or
 # gone since, the report no longer holds: it is removed, so that the audit (and what
 # depends on it) runs again, and a missing log or table is made again on the way
-# (Snakemake alone would not re-make a missing intermediate file).
-AUDIT = "results/audit.txt"
+# (Snakemake alone would not re-make a missing intermediate file). A sweep point's files
+# are under results/sweep/<point>/ (ROOT), which Snakemake puts before the rules' paths.
+ROOT = f"results/sweep/{POINT}/" if POINT is not None else ""
+AUDIT = ROOT + "results/audit.txt"
 _stale = stale_report(AUDIT)
 if _stale:
     try:
@@ -35,6 +37,52 @@ if _stale:
             f"{AUDIT}: {_stale}, and it cannot be removed ({exc.strerror})"
         )
     print(f"{AUDIT}: {_stale}; removed, the audit runs again", file=sys.stderr)
+
+
+# On a cluster, the jobs of seconds (settings, tables, figures, the claims table, the
+# audit, the sweep's and the studies' summaries) run in the Snakemake process itself,
+# not as one cluster job each; the simulations (evolve, learn, trace, compose, the
+# baseline, the study arms and bench) go to the cluster. The Snakefile declares them, and
+# rules/sweep.smk each sweep point's namesakes.
+def defined(rule):
+    """Whether this workflow has a rule of that name."""
+    try:
+        getattr(rules, rule)
+    except (AttributeError, WorkflowError):
+        return False
+    return True
+
+
+LOCAL_RULES = [
+    "all",
+    "baselines",
+    "settings",
+    "aggregate_evolution",
+    "aggregate_learning",
+    "aggregate_traces",
+    "aggregate_composition",
+    "audit",
+    "summary",
+    "fig3a",
+    "fig3b",
+    "fig3b_tasks",
+    "fig4",
+    "specialisation",
+    "claims_figure",
+    "composition_figure",
+    "sweep_config",
+    "sweep_summary",
+    "sweep",
+    "study_aggregate",
+    "study_audit",
+    "study_summary",
+    "study_figure",
+    "ablation",
+    "unlearnable",
+    "experts",
+    "studies",
+    "beyond",
+]
 
 
 # Jobs run `tdcbim` from the environment that runs Snakemake (the bin folder of its

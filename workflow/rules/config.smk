@@ -1,7 +1,9 @@
 # The config, checked before any job: the user's config (as loaded) against the schema,
 # then tdcbim's typed config (cross-key checks too), each refusal one line naming the key
 # and the allowed values. From here on `config` is the typed, complete one (CFG), and
-# SWEEP holds the checked points of config/sweep.yaml.
+# SWEEP holds the checked points of config/sweep.yaml. Where this workflow runs as a point
+# of the sweep (a module of rules/sweep.smk, named SWEEP_MODULE + the point), POINT is the
+# point's name and SWEEP is empty; else POINT is None.
 
 import os
 import sys
@@ -81,9 +83,17 @@ CFG = checked_config(config)
 # from here on the config is typed and complete (--config gives nested values as text)
 config.update(CFG.to_dict())
 
-try:  # the sweep's points (target `sweep`), checked like any config before any job
-    SWEEP = sweep_points(
-        os.path.join(os.path.dirname(workflow.basedir), "config/sweep.yaml")
-    )
-except ConfigError as exc:
-    refuse(f"config/sweep.yaml: {exc}")
+SWEEP_MODULE = "sweep point "
+POINT = (
+    __name__[len(SWEEP_MODULE) :]
+    if isinstance(__name__, str) and __name__.startswith(SWEEP_MODULE)
+    else None
+)
+SWEEP = {}
+if POINT is None:
+    try:  # the sweep's points (target `sweep`), checked like any config before any job
+        SWEEP = sweep_points(
+            os.path.join(os.path.dirname(workflow.basedir), "config/sweep.yaml")
+        )
+    except ConfigError as exc:
+        refuse(f"config/sweep.yaml: {exc}")

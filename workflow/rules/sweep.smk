@@ -1,66 +1,102 @@
 # ---- the RECON sweep (target `sweep`, not part of the default target): every point of
-#      config/sweep.yaml is the whole workflow, run under results/sweep/<point>/
+#      config/sweep.yaml is this whole workflow again, under results/sweep/<point>/. Each
+#      point is a Snakemake module of workflow/Snakefile with the point's config and that
+#      prefix, its rules named sweep_<point>_<rule> (a point's name with _ for . and -).
+#      So a point's jobs are jobs of this run, like the default run's: an executor
+#      (a cluster's) gets each of them, and a point's finished jobs are not run again.
+#      The points are read only where the command line asks for the sweep
+#      (sweep_wanted): reading them costs seconds every time Snakemake starts.
 
 
-rule sweep_config:
-    output:
-        config="results/sweep/{point}/config.yaml",
-    log:
-        "results/sweep/logs/{point}_config.log",
-    conda:
-        ENV
-    params:
-        config=lambda wildcards: json.dumps(SWEEP[wildcards.point], sort_keys=True),
-    shell:
-        "tdcbim config --json {params.config:q} --out {output.config} > {log} 2>&1"
+def point_rules(point):
+    """The prefix of the names of a sweep point's rules."""
+    return "sweep_" + re.sub(r"\W", "_", point) + "_"
 
 
-# one point: the whole default target of this workflow, in the point's own folder (a
-# nested Snakemake, resumable like any run: the same command again finishes it)
-rule sweep_point:
-    input:
-        config=rules.sweep_config.output.config,
-    output:
-        summary="results/sweep/{point}/results/summary.csv",
-        metrics="results/sweep/{point}/results/metrics.csv",
-    log:
-        "results/sweep/logs/{point}.log",
-    benchmark:
-        "results/sweep/benchmarks/{point}.tsv"
-    conda:
-        ENV
-    threads: 1024  # all the cores Snakemake was given (it caps a job's threads at --cores)
-    params:
-        snakemake=f"{sys.executable} -m snakemake",
-        snakefile=workflow.main_snakefile,
-        folder=lambda wildcards: f"results/sweep/{wildcards.point}",
-    shell:
-        "{params.snakemake} --snakefile {params.snakefile} --directory {params.folder}"
-        " --configfile $(realpath {input.config}) --cores {threads} > {log} 2>&1"
+def point_target(point):
+    """What a sweep point makes: its default target's files (its `all` rule's inputs)."""
+    return getattr(rules, point_rules(point) + "all").input
 
 
-# ---- every point's claims as numbers: one table and one figure
-rule sweep_summary:
-    input:
-        metrics=expand(rules.sweep_point.output.metrics, point=SWEEP),
-    output:
-        table="results/sweep/claims.csv",
-        png="results/sweep/claims.png",
-        pdf="results/sweep/claims.pdf",
-    log:
-        "results/sweep/logs/summary.log",
-    conda:
-        ENV
-    params:
-        points=lambda wildcards, input: " ".join(
-            f"--point {p}={m}" for p, m in zip(SWEEP, input.metrics)
-        ),
-        stem=lambda wildcards, output: os.path.splitext(output.png)[0],
-    shell:
-        "tdcbim sweep-summary {params.points} --baseline baseline --table {output.table}"
-        " --figure {params.stem} 2> {log}"
+def sweep_wanted(argv=sys.argv):
+    """Whether the command line asks for a sweep rule or file: a target `sweep`, a rule
+    sweep_... or a file under results/sweep/, as a target or in --forcerun, --until and
+    the like, or the jobs an executor hands a job's own Snakemake (--target-jobs, which
+    names their rules). Snakemake reads the Snakefile before it sets its own view of
+    the targets, so this reads the command line."""
+    return any(
+        arg == "sweep" or arg.startswith("sweep_") or "results/sweep/" in arg
+        for token in argv[1:]
+        for arg in token.split("=", 1)[-1].split(",")
+    )
 
 
-rule sweep:
-    input:
-        rules.sweep_summary.output,
+if POINT is None and sweep_wanted():
+    _names = {}
+    for _point in SWEEP:
+        _other = _names.setdefault(point_rules(_point), _point)
+        if _other != _point:
+            refuse(
+                f"config/sweep.yaml: points {_other} and {_point} give their rules one name"
+                f" ({point_rules(_point)}...); rename one"
+            )
+
+    for _point, _point_config in SWEEP.items():
+        _module = SWEEP_MODULE + _point  # config.smk reads the point back from the name
+        _prefix = point_rules(_point)
+
+        module:
+            name: _module
+            snakefile:
+                "../Snakefile"
+            config:
+                _point_config
+            prefix:
+                f"results/sweep/{_point}"
+
+        use rule * from _module as _prefix*
+
+        # the point's jobs of seconds run in the Snakemake process, as the default run's
+        workflow.localrules(
+            *(_prefix + r for r in LOCAL_RULES if defined(_prefix + r))
+        )
+
+    rule sweep_config:
+        output:
+            config="results/sweep/{point}/config.yaml",
+        log:
+            "results/sweep/logs/{point}_config.log",
+        conda:
+            ENV
+        params:
+            config=lambda wildcards: json.dumps(SWEEP[wildcards.point], sort_keys=True),
+        shell:
+            "tdcbim config --json {params.config:q} --out {output.config} > {log} 2>&1"
+
+    # ---- every point's claims as numbers: one table and one figure
+    rule sweep_summary:
+        input:
+            metrics=[f"results/sweep/{p}/results/metrics.csv" for p in SWEEP],
+        output:
+            table="results/sweep/claims.csv",
+            png="results/sweep/claims.png",
+            pdf="results/sweep/claims.pdf",
+        log:
+            "results/sweep/logs/summary.log",
+        conda:
+            ENV
+        params:
+            points=lambda wildcards, input: " ".join(
+                f"--point {p}={m}" for p, m in zip(SWEEP, input.metrics)
+            ),
+            stem=lambda wildcards, output: os.path.splitext(output.png)[0],
+        shell:
+            "tdcbim sweep-summary {params.points} --baseline baseline --table {output.table}"
+            " --figure {params.stem} 2> {log}"
+
+    # ---- the sweep: every point's whole run and config, and the summary over them
+    rule sweep:
+        input:
+            rules.sweep_summary.output,
+            expand(rules.sweep_config.output, point=SWEEP),
+            [point_target(p) for p in SWEEP],

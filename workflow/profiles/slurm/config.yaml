@@ -23,11 +23,10 @@ printshellcmds: true
 group-components:
   - learn=10
 # A rule that asks for all the cores Snakemake was given (threads: 1024) would ask SLURM
-# for 1024 CPUs: a sweep point (a nested Snakemake, local to its SLURM job) gets 8, the
-# step's timing (`tdcbim bench`, 1 and 2 threads) 2.
+# for 1024 CPUs: the step's timing (`tdcbim bench`, 1 and 2 threads) gets 2. A sweep
+# point's rules are sweep_<point>_<rule> (docs/cluster.md), each job its own SLURM job.
 set-threads:
   - learn=1
-  - sweep_point=8
   - study_bench=2
 default-resources:
   slurm_account: "YOUR_ACCOUNT"
