@@ -8,29 +8,6 @@
 #      (sweep_wanted): reading them costs seconds every time Snakemake starts.
 
 
-def point_rules(point):
-    """The prefix of the names of a sweep point's rules."""
-    return "sweep_" + re.sub(r"\W", "_", point) + "_"
-
-
-def point_target(point):
-    """What a sweep point makes: its default target's files (its `all` rule's inputs)."""
-    return getattr(rules, point_rules(point) + "all").input
-
-
-def sweep_wanted(argv=sys.argv):
-    """Whether the command line asks for a sweep rule or file: a target `sweep`, a rule
-    sweep_... or a file under results/sweep/, as a target or in --forcerun, --until and
-    the like, or the jobs an executor hands a job's own Snakemake (--target-jobs, which
-    names their rules). Snakemake reads the Snakefile before it sets its own view of
-    the targets, so this reads the command line."""
-    return any(
-        arg == "sweep" or arg.startswith("sweep_") or "results/sweep/" in arg
-        for token in argv[1:]
-        for arg in token.split("=", 1)[-1].split(",")
-    )
-
-
 if POINT is None and sweep_wanted():
     _names = {}
     for _point in SWEEP:
@@ -42,7 +19,9 @@ if POINT is None and sweep_wanted():
             )
 
     for _point, _point_config in SWEEP.items():
-        _module = SWEEP_MODULE + _point  # config.smk reads the point back from the name
+        _module = (
+            f"{SWEEP_MODULE}{_point}"  # config.smk reads the point back from the name
+        )
         _prefix = point_rules(_point)
 
         module:
@@ -58,7 +37,7 @@ if POINT is None and sweep_wanted():
 
         # the point's jobs of seconds run in the Snakemake process, as the default run's
         workflow.localrules(
-            *(_prefix + r for r in LOCAL_RULES if defined(_prefix + r))
+            *(f"{_prefix}{r}" for r in LOCAL_RULES if defined(f"{_prefix}{r}"))
         )
 
     rule sweep_config:
