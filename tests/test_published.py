@@ -85,6 +85,7 @@ CRATED = (
     "camera_2x2",
     "sweep",
     "in_progress/paper_speed_floor_0.8",
+    "in_progress/paper_credit_distance",
 )
 
 
