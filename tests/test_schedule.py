@@ -75,7 +75,8 @@ def paper_dry_run():
 @pytest.mark.slow
 def test_the_reinforcers_ga_runs_have_the_highest_priority_of_the_paper_scale(paper_dry_run):
     """A rule's priority is its job's agent steps in millions (workflow/rules/common.smk), so
-    the reinforcers GA runs start first, then the other GA runs, then the learning tests."""
+    the reinforcers GA runs start first, then the other GA runs, then the learning tests;
+    the resolved configs, which take a second and gate them, before all."""
     jobs = schedule.dry_run_jobs(paper_dry_run)
     assert len(jobs) == 132  # 96 jobs, the 30 composition read-outs and 6 figures (with `all`)
     rank = {}
@@ -83,7 +84,7 @@ def test_the_reinforcers_ga_runs_have_the_highest_priority_of_the_paper_scale(pa
         kind = job["wildcards"].get("condition", "") if job["rule"] == "evolve" else job["rule"]
         rank.setdefault(kind, set()).add(job["priority"])
     assert rank["reinforcers"] == {1283} and rank["experts"] == rank["experts_selector"] == {241}
-    assert rank["learn"] == {60, 62} and rank["audit"] == rank["settings"] == {0}
+    assert rank["learn"] == {60, 62} and rank["audit"] == {0} and rank["settings"] == {1284}
     reinforcers = [job for job in jobs if job["rule"] == "evolve" and job["wildcards"]["condition"] == "reinforcers"]
     assert len(reinforcers) == 10 and all(job["threads"] == 4 for job in reinforcers)
 

@@ -200,11 +200,21 @@ def learn_minutes(wildcards, threads):
 # The longest jobs first: a rule's `priority:` is its job's agent steps in millions, so
 # that among the ready jobs Snakemake starts the longest (the reinforcers GA runs at the
 # paper scale: 1,283 M steps; the other GA runs 241 M, a learning-test job 60-62 M). The
-# jobs without a priority (configs, tables, figures) have 0 and take seconds.
+# jobs without a priority (tables, figures) have 0 and take seconds; the resolved configs,
+# which gate every simulation, come before all (before_all).
 def longest_first(steps):
     """The priority of a job of `steps` agent steps: a function of the job's wildcards
     (Snakemake >= 9.17), at least 1."""
     return lambda wildcards: max(1, round(steps(wildcards) / 1e6))
+
+
+def before_all(wildcards):
+    """The priority of a resolved config's job (rules/settings.smk): above every
+    simulation's, since it takes a second and the simulations of its stage wait for it
+    (at 0 the learning tests, ready first, would start before the GA runs' config)."""
+    steps = [run_steps(CFG, condition) for condition in CONDITIONS]
+    steps += [CFG.learning_test.repeats * learning_test_steps(CFG, learner) for learner in LEARNERS]
+    return 1 + max(1, round(max(steps) / 1e6))
 
 
 def baseline_minutes(wildcards, threads):

@@ -7,6 +7,7 @@ rule settings:
         "results/logs/settings_{stage}.log",
     benchmark:
         "results/benchmarks/settings_{stage}.tsv"
+    priority: before_all
     conda:
         ENV
     params:
