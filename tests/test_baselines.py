@@ -11,7 +11,9 @@ import re
 import shutil
 import subprocess
 import sys
+import tempfile
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -52,7 +54,7 @@ def test_stable_baselines3s_env_checker_passes_without_a_warning():
 def test_a_sub_tasks_training_is_the_same_twice_and_counts_every_window():
     """Two trainings of one sub-task on one seed give the same curve; its windows hold
     600 steps' trials (one trial ends at most every step), and performance is rewards
-    over the oracle's rate times the window's steps."""
+    over the oracle's rate times the window's steps. They leave no SB3 log folder."""
     from tdcbim import baselines
     from tdcbim.experiments.learning_tests import learning_config
     from tdcbim.model.world import World
@@ -61,7 +63,9 @@ def test_a_sub_tasks_training_is_the_same_twice_and_counts_every_window():
     tcfg = learning_config(cfg, "flat")
     world = World.build(tcfg)
     seed = learner_seed(cfg, "ppo", 0, 0)
+    before = set(Path(tempfile.gettempdir()).glob("SB3-*"))
     a, b = (baselines.train(tcfg, world, 2, seed) for _ in range(2))
+    assert set(Path(tempfile.gettempdir()).glob("SB3-*")) == before  # no log folder left behind
     assert a.task == 2 and a.rewards.shape == (2,)
     for field in ("rewards", "trials", "performance"):
         assert np.array_equal(getattr(a, field), getattr(b, field))

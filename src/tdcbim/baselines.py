@@ -31,6 +31,7 @@ import numpy as np
 import stable_baselines3
 import torch
 from stable_baselines3 import PPO
+from stable_baselines3.common.logger import Logger
 
 from tdcbim.config import Config
 from tdcbim.constants import BASELINES, N_TASKS, TASK_IDS
@@ -74,6 +75,8 @@ def train(tcfg: Config, world: World, k: int, seed: int) -> Curve:
     lt = tcfg.learning_test
     env = WindowRecorder(gym.make(ENV_ID_V1, task=TASK_IDS[k], config=tcfg), lt.steps, lt.window)
     model = PPO("MlpPolicy", env, seed=subtask_seed(seed, k), device="cpu", verbose=0)
+    # a logger that writes nowhere: SB3's own makes an empty folder in the temp dir per run
+    model.set_logger(Logger(folder=None, output_formats=[]))
     model.learn(total_timesteps=lt.steps)
     env.close()
     sizes = np.minimum(lt.window, lt.steps - lt.window * np.arange(len(env.rewards)))
