@@ -1,4 +1,4 @@
-"""Every published run (docs/results/, docs/results/paper/) is rebuilt from its own logs,
+"""Every published run (docs/results/, docs/results/paper/, docs/results/paper_view/) is rebuilt from its own logs,
 byte for byte: its claims table, metrics and figures, through the workflow, with no
 simulation (tools/publish.py --restore, then snakemake with the run's config)."""
 
@@ -16,7 +16,15 @@ spec.loader.exec_module(publish)
 
 pytestmark = pytest.mark.slow
 
-PUBLISHED = {"default": (ROOT / "docs/results", ()), "paper": (ROOT / "docs/results/paper", ("config/paper.yaml",))}
+PUBLISHED = {
+    "default": (ROOT / "docs/results", ()),
+    "paper": (ROOT / "docs/results/paper", ("config/paper.yaml",)),
+    # the paper scale under the reward per view, as published before issue 20 settled the protocol
+    "paper_view": (
+        ROOT / "docs/results/paper_view",
+        ("config/paper.yaml", str(ROOT / "docs/results/paper_view/view.yaml")),
+    ),
+}
 
 
 @pytest.mark.parametrize("name", PUBLISHED)
@@ -25,7 +33,7 @@ def test_a_published_run_is_rebuilt_from_its_logs_byte_for_byte(name, tmp_path):
     folder = copy_workflow(tmp_path)
     logs = publish.restore(src, folder / "results")
     assert logs, f"{src} holds no logs"
-    args = [arg for c in configfiles for arg in ("--configfile", c)]
+    args = ["--configfile", *configfiles] if configfiles else []  # one flag: a second would replace the first
     plan = subprocess.run(
         [sys.executable, "-m", "snakemake", "-n", "--cores", "2", *args], cwd=folder, capture_output=True, text=True
     )
@@ -81,11 +89,11 @@ def test_the_published_studies_beyond_the_paper_are_rebuilt_from_their_logs(tmp_
 CRATED = (
     "",
     "paper",
+    "paper_view",
     "beyond",
     "camera_2x2",
     "sweep",
     "in_progress/paper_speed_floor_0.8",
-    "in_progress/paper_credit_distance",
 )
 
 

@@ -2,6 +2,7 @@
 the code and the lock, bad configs refused before any job, the tiny config end to end,
 and the same bytes whether run on 1 core or 2, whole or killed and resumed."""
 
+import dataclasses
 import importlib.util
 import os
 import re
@@ -86,7 +87,10 @@ def test_paper_config_restores_the_full_protocol_over_the_default():
     default = yaml.safe_load((ROOT / "config/config.yaml").read_text())
     paper = yaml.safe_load((ROOT / "config/paper.yaml").read_text())
     merged = {k: {**default.get(k, {}), **paper.get(k, {})} for k in default.keys() | paper.keys()}
-    assert Config.from_dict(merged) == Config()
+    # the schema's defaults, but for the credit per distance that issue 20 settled on: a
+    # value added after the first published runs, whose logs leave it out at its default
+    settled = dataclasses.replace(Config().life, reinforcer_credit="distance")
+    assert Config.from_dict(merged) == dataclasses.replace(Config(), life=settled)
     assert Config.from_dict(default) != Config()
 
 

@@ -213,7 +213,10 @@ def before_all(wildcards):
     simulation's, since it takes a second and the simulations of its stage wait for it
     (at 0 the learning tests, ready first, would start before the GA runs' config)."""
     steps = [run_steps(CFG, condition) for condition in CONDITIONS]
-    steps += [CFG.learning_test.repeats * learning_test_steps(CFG, learner) for learner in LEARNERS]
+    steps += [
+        CFG.learning_test.repeats * learning_test_steps(CFG, learner)
+        for learner in LEARNERS
+    ]
     return 1 + max(1, round(max(steps) / 1e6))
 
 

@@ -1,3 +1,0 @@
-# Issue 20 item 3: the paper scale with each expert's childhood reward credited per distance (RECON lever)
-life:
-  reinforcer_credit: distance
