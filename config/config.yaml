@@ -15,6 +15,9 @@ evolution:
 life:
   childhood_steps: 100000
   adult_steps: 5000
+  # the protocol settled by issue 20 (RECON, docs/model.md): each expert's childhood reward
+  # is credited per distance, so a skill pays for moving at the robot's speed
+  reinforcer_credit: distance
 learning_test:
   repeats: 4
   steps: 200000
