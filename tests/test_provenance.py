@@ -159,9 +159,9 @@ def test_learn_and_trace_logs_name_their_evolution_log_and_the_audit_checks_it(m
         )
     ]
     assert out.stdout.splitlines()[:2] == said
-    published = ROOT / "docs/results/learning/experts/run0.mcap"  # no evolution_sha256
+    published = ROOT / "docs/results/default_view/learning/experts/run0.mcap"  # no evolution_sha256
     assert "evolution_sha256" not in read_metadata(published)["run"]
-    out = run_cli("audit", published, ROOT / "docs/results/evolution/experts/run0.mcap")
+    out = run_cli("audit", published, ROOT / "docs/results/default_view/evolution/experts/run0.mcap")
     assert out.returncode == 0, out.stdout
     out = run_cli("audit", published, logs["e0"])  # checked by its config (issue 22)
     said = f"made with another config than {logs['e0']}, the experts run 0 evolution log given"

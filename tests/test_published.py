@@ -1,4 +1,4 @@
-"""Every published run (docs/results/, docs/results/paper/, docs/results/paper_view/) is rebuilt from its own logs,
+"""Every published run (docs/results/, paper/ and the two under the reward per view) is rebuilt from its own logs,
 byte for byte: its claims table, metrics and figures, through the workflow, with no
 simulation (tools/publish.py --restore, then snakemake with the run's config)."""
 
@@ -18,8 +18,10 @@ pytestmark = pytest.mark.slow
 
 PUBLISHED = {
     "default": (ROOT / "docs/results", ()),
+    # the default scale and the paper scale under the reward per view, as published
+    # before issue 20 settled the protocol
+    "default_view": (ROOT / "docs/results/default_view", (str(ROOT / "docs/results/default_view/view.yaml"),)),
     "paper": (ROOT / "docs/results/paper", ("config/paper.yaml",)),
-    # the paper scale under the reward per view, as published before issue 20 settled the protocol
     "paper_view": (
         ROOT / "docs/results/paper_view",
         ("config/paper.yaml", str(ROOT / "docs/results/paper_view/view.yaml")),
@@ -73,13 +75,17 @@ def test_the_published_studies_beyond_the_paper_are_rebuilt_from_their_logs(tmp_
             os.utime(results / to / log.name, ns=(stamp, stamp))
     names = ["summary.md", "claims.csv", "metrics.csv", "ablation.png", "unlearnable.png", "experts.png"]
     targets = [f"results/beyond/all/{n}" for n in names]
+    view = ["--configfile", str(src / "view.yaml")]  # made under the reward per view
     plan = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-n", "--cores", "2", *targets], cwd=folder, capture_output=True, text=True
+        [sys.executable, "-m", "snakemake", "-n", "--cores", "2", *targets, *view],
+        cwd=folder,
+        capture_output=True,
+        text=True,
     )
     assert plan.returncode == 0, plan.stderr[-2000:]
     assert "rule study_arm:" not in plan.stdout and "rule evolve:" not in plan.stdout
     out = subprocess.run(
-        [sys.executable, "-m", "snakemake", "--cores", "2", *targets], cwd=folder, capture_output=True, text=True
+        [sys.executable, "-m", "snakemake", "--cores", "2", *targets, *view], cwd=folder, capture_output=True, text=True
     )
     assert out.returncode == 0, out.stderr[-3000:]
     for name in names:
@@ -88,6 +94,7 @@ def test_the_published_studies_beyond_the_paper_are_rebuilt_from_their_logs(tmp_
 
 CRATED = (
     "",
+    "default_view",
     "paper",
     "paper_view",
     "beyond",

@@ -15,3 +15,4 @@ learning_test:
 life:
   adult_steps: 5000
   childhood_steps: 100000
+  reinforcer_credit: view  # made before config/config.yaml credited the reward per distance

@@ -1,4 +1,4 @@
-# The paper scale as published up to 2026-12-23: each expert's childhood reward is its
+# The paper scale as published up to 2026-12-24: each expert's childhood reward is its
 # reinforcer's output for the view (life.reinforcer_credit: view, the schema's default).
 # config/paper.yaml now credits it per distance; this puts the view back:
 #   snakemake --cores 2 --configfile config/paper.yaml docs/results/paper_view/view.yaml
