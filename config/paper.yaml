@@ -12,10 +12,8 @@ evolution:
 life:
   childhood_steps: 200000
   adult_steps: 20000
-  # the protocol settled by issue 20 (RECON, docs/model.md): each expert's childhood reward
-  # is credited per distance, so a skill pays for moving at the robot's speed. The paper
-  # scale published before it is docs/results/paper_view/, under the reward per view.
-  reinforcer_credit: distance
+  # reinforcer_credit: distance comes from config/config.yaml (issue 20's protocol); the
+  # paper scale under the reward per view is docs/results/paper_view/
 learning_test:
   repeats: 10
   steps: 1000000

@@ -6,6 +6,7 @@ import math
 import os
 import re
 import sys
+from types import SimpleNamespace
 
 from snakemake.exceptions import WorkflowError
 
@@ -212,12 +213,9 @@ def before_all(wildcards):
     """The priority of a resolved config's job (rules/settings.smk): above every
     simulation's, since it takes a second and the simulations of its stage wait for it
     (at 0 the learning tests, ready first, would start before the GA runs' config)."""
-    steps = [run_steps(CFG, condition) for condition in CONDITIONS]
-    steps += [
-        CFG.learning_test.repeats * learning_test_steps(CFG, learner)
-        for learner in LEARNERS
-    ]
-    return 1 + max(1, round(max(steps) / 1e6))
+    steps = [evolve_steps(SimpleNamespace(condition=c)) for c in CONDITIONS]
+    steps += [learn_steps(SimpleNamespace(learner=learner)) for learner in LEARNERS]
+    return 1 + longest_first(lambda _: max(steps))(wildcards)
 
 
 def baseline_minutes(wildcards, threads):
