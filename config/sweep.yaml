@@ -22,6 +22,9 @@ base:
   life:
     childhood_steps: 100000
     adult_steps: 5000
+    # the protocol issue 20 settled on (config/config.yaml's): each expert's childhood
+    # reward is credited per distance; point adult_20k_credit_view puts the view back
+    reinforcer_credit: distance
   learning_test:
     repeats: 3
     steps: 100000
@@ -93,17 +96,14 @@ points:
   adult_20k_selector_0.3_0.1:
     life: {adult_steps: 20000}
     learning: {selector_actor_lr_adult: 0.3, selector_critic_lr_adult: 0.1}
-  # learned skills as fast as the robot, keeping its translation decision: each expert's
-  # childhood reward times the speed share of the step (life.reinforcer_credit: distance)
-  adult_20k_credit_distance:
-    life: {adult_steps: 20000, reinforcer_credit: distance}
-  # the credit lead with the adult selector's levers (they lifted the gains of fixed
-  # elites, tools/adult_selector.py): the critic rate 0.1, then also an actor rate of 3
-  adult_20k_credit_distance_critic_0.1:
-    life: {adult_steps: 20000, reinforcer_credit: distance}
-    learning: {selector_critic_lr_adult: 0.1}
-  adult_20k_credit_distance_selector_3_0.1:
-    life: {adult_steps: 20000, reinforcer_credit: distance}
+  # the reward per view, the protocol before issue 20 settled (each expert's childhood
+  # reward is its reinforcer's output for the view, whatever the step's speed)
+  adult_20k_credit_view:
+    life: {adult_steps: 20000, reinforcer_credit: view}
+  # the adult selector's levers (they lifted the gains of fixed elites,
+  # tools/adult_selector.py): an actor rate of 3 with the critic rate 0.1
+  adult_20k_selector_3_0.1:
+    life: {adult_steps: 20000}
     learning: {selector_actor_lr_adult: 3.0, selector_critic_lr_adult: 0.1}
   # the levers together: the layout that needs composing, the speed floor 0.8, and
   # mutation per genome
