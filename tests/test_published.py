@@ -1,6 +1,7 @@
-"""Every published run (docs/results/, paper/ and the two under the reward per view) is rebuilt from its own logs,
-byte for byte: its claims table, metrics and figures, through the workflow, with no
-simulation (tools/publish.py --restore, then snakemake with the run's config)."""
+"""Every published run (docs/results/, paper/, the studies beyond the paper, and the three
+made under the reward per view) is rebuilt from its own logs, byte for byte: its claims
+table, metrics and figures, through the workflow, with no simulation (tools/publish.py
+--restore, then snakemake with the run's config)."""
 
 import importlib.util
 import subprocess
@@ -53,39 +54,33 @@ def test_a_published_run_is_rebuilt_from_its_logs_byte_for_byte(name, tmp_path):
         assert path.read_bytes() == (src / path.name).read_bytes(), f"{path.name} differs from {src / path.name}"
 
 
-def test_the_published_studies_beyond_the_paper_are_rebuilt_from_their_logs(tmp_path):
-    """docs/results/beyond/: the arms' logs and the evolution logs they read, put back as
-    the README says, give the same claims table, metrics and figures (the bench, a timing,
-    aside), with no arm lived again."""
-    import os
+STUDIES = {
+    "beyond": (ROOT / "docs/results/beyond", ()),
+    # made under the reward per view, before issue 20 settled the protocol
+    "beyond_view": (ROOT / "docs/results/beyond_view", (str(ROOT / "docs/results/beyond_view/view.yaml"),)),
+}
 
-    src = ROOT / "docs/results/beyond"
+
+@pytest.mark.parametrize("name", STUDIES)
+def test_the_published_studies_beyond_the_paper_are_rebuilt_from_their_logs(name, tmp_path):
+    """The arms' logs and the evolution logs they read, put back as results-beyond.md
+    says, give the same claims table, metrics and figures (the bench, a timing, aside),
+    with no arm lived again."""
+    src, configfiles = STUDIES[name]
     folder = copy_workflow(tmp_path)
     results = folder / "results"
-    (results / "evolution/reinforcers").mkdir(parents=True)
-    (results / "beyond/logs").mkdir(parents=True)
-    for cfg in (src / "config").glob("*.yaml"):
-        (results / "config").mkdir(exist_ok=True)
-        (results / "config" / cfg.name).write_bytes(cfg.read_bytes())
-    stamp = max(p.stat().st_mtime_ns for p in (results / "config").glob("*.yaml"))
-    for logs, to in ((src / "evolution", "evolution/reinforcers"), (src / "logs", "beyond/logs")):
-        stamp += 1_000_000_000
-        for log in sorted(logs.glob("*.mcap")):
-            (results / to / log.name).write_bytes(log.read_bytes())
-            os.utime(results / to / log.name, ns=(stamp, stamp))
+    logs = publish.restore(src, results)
+    assert (results / "evolution/reinforcers/run0.mcap") in logs and (results / "beyond/logs/handmade_td.mcap") in logs
     names = ["summary.md", "claims.csv", "metrics.csv", "ablation.png", "unlearnable.png", "experts.png"]
     targets = [f"results/beyond/all/{n}" for n in names]
-    view = ["--configfile", str(src / "view.yaml")]  # made under the reward per view
+    args = [*targets, "--configfile", *configfiles] if configfiles else targets
     plan = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-n", "--cores", "2", *targets, *view],
-        cwd=folder,
-        capture_output=True,
-        text=True,
+        [sys.executable, "-m", "snakemake", "-n", "--cores", "2", *args], cwd=folder, capture_output=True, text=True
     )
     assert plan.returncode == 0, plan.stderr[-2000:]
     assert "rule study_arm:" not in plan.stdout and "rule evolve:" not in plan.stdout
     out = subprocess.run(
-        [sys.executable, "-m", "snakemake", "--cores", "2", *targets, *view], cwd=folder, capture_output=True, text=True
+        [sys.executable, "-m", "snakemake", "--cores", "2", *args], cwd=folder, capture_output=True, text=True
     )
     assert out.returncode == 0, out.stderr[-3000:]
     for name in names:
@@ -98,6 +93,7 @@ CRATED = (
     "paper",
     "paper_view",
     "beyond",
+    "beyond_view",
     "camera_2x2",
     "sweep",
     "in_progress/paper_speed_floor_0.8",

@@ -36,6 +36,7 @@ life:
   trial_timeout: 500
   window: 1000
   childhood_signal: td
+  reinforcer_credit: distance
 evolution:
   generations: 30
   population: 20

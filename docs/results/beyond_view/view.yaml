@@ -2,6 +2,6 @@
 # expert's childhood reward is its reinforcer's output for the view
 # (life.reinforcer_credit: view, the schema's default). config/config.yaml now credits
 # it per distance; this puts the view back:
-#   snakemake --cores 2 --configfile docs/results/beyond/view.yaml results/beyond/all/summary.md
+#   snakemake --cores 2 studies --configfile docs/results/beyond_view/view.yaml
 life:
   reinforcer_credit: view
