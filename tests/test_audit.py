@@ -25,8 +25,7 @@ def log(tiny_log):
 @pytest.fixture(scope="module")
 def table(log, tmp_path_factory):
     path = tmp_path_factory.mktemp("tables") / "evolution.csv"
-    df, record = build(["evolution"], [log], upper=to_upper)["evolution"]
-    write_tables({"evolution": (df, record, path)})
+    write_tables({"evolution": (build(["evolution"], [log], upper=to_upper)["evolution"], path)})
     return path
 
 

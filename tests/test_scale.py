@@ -128,7 +128,8 @@ def test_the_published_evolved_actors_beat_the_oracle_but_not_the_bound():
     folder = ROOT / "docs/results/paper"
     evolution = sorted((folder / "evolution").glob("*/run*.mcap"))
     assert evolution
-    for name, (df, _) in build(["evolution", "elites"], evolution, upper=bounds.to_upper).items():
+    for name, built in build(["evolution", "elites"], evolution, upper=bounds.to_upper).items():
+        df = built.table
         assert (df[PERF_UPPER].to_numpy() <= 1).all(), name
         assert (df.fitness_upper <= 1).all(), name
     learning = build_table("learning", sorted((folder / "learning").glob("*/run*.mcap")), upper=bounds.to_upper)

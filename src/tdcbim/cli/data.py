@@ -79,9 +79,9 @@ def cmd_aggregate(args) -> int:
     outputs(files, [*args.logs, args.config])
     cfg = load_config(args.config) if args.config else None
     built = build(list(outs), args.logs, cfg, config_name(args.config), expected, to_upper)  # all built, then written
-    write_tables({name: (df, record, outs[name]) for name, (df, record) in built.items()})
-    for name, (df, _) in built.items():
-        print(f"{len(args.logs)} logs -> {name}: {len(df)} rows -> {outs[name]}", file=sys.stderr)
+    write_tables({name: (table, outs[name]) for name, table in built.items()})
+    for name, table in built.items():
+        print(f"{len(args.logs)} logs -> {name}: {len(table.table)} rows -> {outs[name]}", file=sys.stderr)
     return 0
 
 
@@ -149,15 +149,16 @@ def cmd_audit(args) -> int:
     evolution = evolution_index([p for logs, _ in groups for p in logs])  # of every group
     report = []  # (ok, line)
     for logs, tables in groups:
+        known = {}  # the group's logs that pass, as read: its tables are built from them, not decoded again
         for path in logs:
             found = audited(path)  # audited once already, by evolution_index
             if not found:
-                found += audit_provenance(path, cfg, config_name(args.config), evolution, expected)
+                found += audit_provenance(path, cfg, config_name(args.config), evolution, expected, known)
             report.append(_log_line(path, found, args.json))
             if args.out is None:
                 print(report[-1][1])
         for name, csv in tables:
-            found = audit_table(name, csv, logs, cfg, config_name(args.config), expected, to_upper)
+            found = audit_table(name, csv, logs, cfg, config_name(args.config), expected, to_upper, known)
             report.append(_table_line(name, csv, found, args.json))
             if args.out is None:
                 print(report[-1][1])

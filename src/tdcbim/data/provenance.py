@@ -240,13 +240,18 @@ def read_log(
 
 
 def read_logs(
-    paths, kind: str, cfg: Config | None = None, config_name: str = "", expect=None
+    paths, kind: str, cfg: Config | None = None, config_name: str = "", expect=None, known=None
 ) -> list[tuple[Path, dict[str, str], list[Message]]]:
     """[(path, run metadata, messages)] of the logs of one table, sorted by path, each read
-    by read_log, all of one config (same_config); logs of different code are said on stderr."""
+    by read_log, all of one config (same_config); logs of different code are said on stderr.
+    `known`: path -> (run metadata, messages) of logs that read_log has passed already with
+    this `cfg` and `expect` (audit_provenance fills it); those of this kind are not read again."""
     logs = []
     for path in sorted(Path(p) for p in paths):
-        meta, msgs = read_log(path, kind, cfg, config_name or "the config given", expect=expect)
+        if known and path in known and known[path][0]["kind"] == kind:
+            meta, msgs = known[path]
+        else:
+            meta, msgs = read_log(path, kind, cfg, config_name or "the config given", expect=expect)
         logs.append((path, meta, msgs))
     same_config([(p, m) for p, m, _ in logs])
     other_code = code_differences([(p, m) for p, m, _ in logs])
@@ -256,15 +261,19 @@ def read_logs(
 
 
 def audit_provenance(
-    path: str | Path, cfg=None, config_name: str = "the config given", evolution=None, expect=None
+    path: str | Path, cfg=None, config_name: str = "the config given", evolution=None, expect=None, known=None
 ) -> list[str]:
     """The provenance checks on one log that passes `audit_log` (problems; empty: OK);
-    `evolution`: an evolution_index of the evolution logs at hand; `expect` as read_log takes it."""
+    `evolution`: an evolution_index of the evolution logs at hand; `expect` as read_log
+    takes it. A log that passes goes into `known` (a dict, if given) as read_logs takes it,
+    so that the tables built from it next do not decode it again."""
     path = Path(path)
     try:
-        read_log(path, log_meta(path)["kind"], cfg, config_name, evolution=evolution, expect=expect)
+        read = read_log(path, log_meta(path)["kind"], cfg, config_name, evolution=evolution, expect=expect)
     except LogError as exc:
         return [reason(exc, path)]
+    if known is not None:
+        known[path] = read
     return []
 
 

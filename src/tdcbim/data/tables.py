@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import NamedTuple
 
 import pandas as pd
 
@@ -67,19 +68,28 @@ def _unique(df: pd.DataFrame, key: list[str]) -> pd.DataFrame:
     return df.drop(columns=_LOG)
 
 
+class Built(NamedTuple):
+    """A table as `build` makes it: the frame, its provenance record and its CSV text."""
+
+    table: pd.DataFrame
+    record: str
+    csv: str
+
+
 def build(
-    names, paths, cfg: Config | None = None, config_name: str = "", expect=None, upper=None
-) -> dict[str, tuple[pd.DataFrame, str]]:
-    """name -> (table, its provenance record) for each of `names`, from `paths`; the logs
-    are read once per kind of log. `upper`: as frame takes it."""
+    names, paths, cfg: Config | None = None, config_name: str = "", expect=None, upper=None, known=None
+) -> dict[str, Built]:
+    """name -> Built for each of `names`, from `paths`; the logs are read once per kind of
+    log. `upper`: as frame takes it; `known`: as provenance.read_logs takes it."""
     reads: dict[str, list] = {}
     out = {}
     for name in names:
         kind = CATALOG[name].kind
         if kind not in reads:
-            reads[kind] = read_logs(paths, kind, cfg, config_name, expect)
+            reads[kind] = read_logs(paths, kind, cfg, config_name, expect, known)
         df = frame(name, reads[kind], upper)
-        out[name] = (df, table_record(name, to_csv(df), [(p, m) for p, m, _ in reads[kind]]))
+        csv = to_csv(df)
+        out[name] = Built(df, table_record(name, csv, [(p, m) for p, m, _ in reads[kind]]), csv)
     return out
 
 
@@ -95,13 +105,13 @@ def to_csv(df: pd.DataFrame) -> str:
     return df.to_csv(index=False, float_format=None, lineterminator="\n")
 
 
-def write_tables(tables: dict[str, tuple[pd.DataFrame, str, str | Path]]) -> None:
-    """Write each table (name -> (table, record, csv path)) and its provenance record:
-    all of them, or (a write fails) none."""
+def write_tables(tables: dict[str, tuple[Built, str | Path]]) -> None:
+    """Write each table (name -> (Built, csv path)) and its provenance record: all of
+    them, or (a write fails) none."""
     files = {}
-    for df, record, path in tables.values():
-        files[Path(path)] = to_csv(df).encode()
-        files[sidecar(path)] = record.encode()
+    for built, path in tables.values():
+        files[Path(path)] = built.csv.encode()
+        files[sidecar(path)] = built.record.encode()
     write_all(files)
 
 
@@ -135,14 +145,22 @@ def _record_view(record: dict) -> tuple | None:
 
 
 def audit_table(
-    name: str, csv_path: str | Path, logs: list[str | Path], cfg=None, config_name: str = "", expect=None, upper=None
+    name: str,
+    csv_path: str | Path,
+    logs: list[str | Path],
+    cfg=None,
+    config_name: str = "",
+    expect=None,
+    upper=None,
+    known=None,
 ) -> list[str]:
-    """The table `name` rebuilt from `logs` (`upper` as frame takes it) against the saved
-    CSV and its provenance record; problems (empty: OK)."""
+    """The table `name` rebuilt from `logs` (`upper` as frame takes it, `known` as
+    provenance.read_logs) against the saved CSV and its provenance record; problems
+    (empty: OK)."""
     try:
         saved = Path(csv_path).read_bytes()
-        df, record = build([name], logs, cfg, config_name, expect, upper)[name]
-        rebuilt = to_csv(df).encode()
+        _, record, csv = build([name], logs, cfg, config_name, expect, upper, known)[name]
+        rebuilt = csv.encode()
     except (LogError, OSError) as exc:
         return [f"cannot compare: {exc}"]
     if saved != rebuilt:
