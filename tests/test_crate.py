@@ -129,7 +129,7 @@ def test_the_data_package_is_docs_tables_md(tmp_path):
 def test_a_sweep_s_claims_are_its_package_and_a_study_without_documented_tables_has_none(tmp_path):
     """The sweep's package: its claims and each point's claims table and metrics, each
     valid against its columns; the studies' folder has no documented table."""
-    folder = ROOT / "docs/results/sweep_view"
+    folder = ROOT / "docs/results/sweep"
     sweep = datapackage.describe(folder)
     points = sorted(p.name for p in folder.iterdir() if p.is_dir())
     expected = ["claims.csv", *(f"{p}/{name}.csv" for p in points for name in ("metrics", "summary"))]

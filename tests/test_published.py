@@ -95,9 +95,9 @@ CRATED = (
     "beyond",
     "beyond_view",
     "camera_2x2",
+    "sweep",
     "sweep_view",
     "in_progress/paper_speed_floor_0.8",
-    "in_progress/sweep",
 )
 
 
