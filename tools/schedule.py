@@ -134,13 +134,15 @@ def seconds_of(text: str) -> float:
 
 
 def measured_times(markdown: str) -> dict[str, float]:
-    """Seconds of one job of each kind (KINDS): the row's "together" over its "number"."""
+    """Seconds of one job of each kind (KINDS): the row's "together" over its "number", from
+    the first job table of the page (the one the scaling table is computed from; a later
+    table, of another machine, is not read)."""
     times = {}
     for line in markdown.splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
         kind = cells[0].split(" (")[0]  # "reinforcers GA runs (100 generations ...)"
         if len(cells) == 5 and kind in KINDS:
-            times[kind] = seconds_of(cells[3]) / int(cells[1])
+            times.setdefault(kind, seconds_of(cells[3]) / int(cells[1]))
     missing = set(KINDS) - set(times)
     if missing:
         raise ValueError(f"{PERFORMANCE.name}: no job-table row for {sorted(missing)}")
