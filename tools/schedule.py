@@ -37,7 +37,8 @@ PAPER_CONFIG = ROOT / "docs/results/paper/config"
 CORES = (2, 4, 8, 16, 64, 256)
 STARTUP = 1.5  # s a job pays before its first life, at a quiet hour (docs/performance.md)
 SERIAL = 0.045  # share of a life that holds the GIL: the Python in a life (4%) and the GA's (0.5%)
-# the rows of the job table of docs/performance.md, and the jobs each one times
+JOB_TABLE = "### The paper scale, run whole"  # the heading of docs/performance.md's job table
+# the rows of that job table, and the jobs each one times
 KINDS = {
     "reinforcers GA runs": ("evolve", "reinforcers"),
     "experts GA runs": ("evolve", "experts"),
@@ -135,14 +136,15 @@ def seconds_of(text: str) -> float:
 
 def measured_times(markdown: str) -> dict[str, float]:
     """Seconds of one job of each kind (KINDS): the row's "together" over its "number", from
-    the first job table of the page (the one the scaling table is computed from; a later
-    table, of another machine, is not read)."""
+    the job table under JOB_TABLE (the one the scaling table is computed from; the page's
+    other job tables, of other runs and machines, are not read)."""
+    section = markdown.partition(JOB_TABLE)[2].split("\n#", 1)[0]  # up to the next heading
     times = {}
-    for line in markdown.splitlines():
+    for line in section.splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
         kind = cells[0].split(" (")[0]  # "reinforcers GA runs (100 generations ...)"
         if len(cells) == 5 and kind in KINDS:
-            times.setdefault(kind, seconds_of(cells[3]) / int(cells[1]))
+            times[kind] = seconds_of(cells[3]) / int(cells[1])
     missing = set(KINDS) - set(times)
     if missing:
         raise ValueError(f"{PERFORMANCE.name}: no job-table row for {sorted(missing)}")

@@ -78,10 +78,10 @@ def cmd_aggregate(args) -> int:
     files = [(f"--out {n}", p) for n, p in outs.items()] + [(f"--out {n}", sidecar(p)) for n, p in outs.items()]
     outputs(files, [*args.logs, args.config])
     cfg = load_config(args.config) if args.config else None
-    built = build(list(outs), args.logs, cfg, config_name(args.config), expected, to_upper)  # all built, then written
-    write_tables({name: (table, outs[name]) for name, table in built.items()})
-    for name, table in built.items():
-        print(f"{len(args.logs)} logs -> {name}: {len(table.table)} rows -> {outs[name]}", file=sys.stderr)
+    made = build(list(outs), args.logs, cfg, config_name(args.config), expected, to_upper)  # all built, then written
+    write_tables({name: (built, outs[name]) for name, built in made.items()})
+    for name, built in made.items():
+        print(f"{len(args.logs)} logs -> {name}: {len(built.table)} rows -> {outs[name]}", file=sys.stderr)
     return 0
 
 
