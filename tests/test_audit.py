@@ -2,12 +2,14 @@
 never a traceback), a saved table must be exactly what the logs give, bad arguments exit 2."""
 
 import json
+import os
+import shutil
 
 import pytest
 from mcap.writer import Writer
 
 from helpers import ROOT, run_cli
-from tdcbim.data import audit
+from tdcbim.data import audit, logs
 from tdcbim.data.files import sha256_file
 from tdcbim.data.logs import SCHEMAS, Message, write_log
 from tdcbim.data.provenance import sidecar
@@ -142,7 +144,7 @@ def test_a_message_that_violates_its_schema_is_bad_naming_the_channel(tmp_path, 
     assert out.returncode == 1 and out.stdout.startswith(f"BAD {path}: /evolution/best: message 1")
 
 
-@pytest.mark.parametrize("number", [b"NaN", b"Infinity", b"-Infinity", b"1e999"])
+@pytest.mark.parametrize("number", [b"NaN", b"Infinity", b"-Infinity", b"1e999", b"-2.5E+0400", b"9" * 309 + b".0"])
 def test_nan_or_infinity_in_a_message_is_bad(tmp_path, number):
     data = b'{"generation":0,"individual":0,"fitness":%s,"genome":[]}' % number
     found = audit.audit_log(raw_log(tmp_path / "nan.mcap", [data]))
@@ -314,3 +316,30 @@ def test_a_schema_with_a_keyword_that_changed_between_drafts_gets_no_fast_check(
     assert fast({"type": "array", "items": {"type": "integer"}, "unevaluatedItems": False}) is None
     assert fast({"$ref": "#/properties/b"}) is None
     assert fast({"type": "integer", "minimum": 0}) is not None
+
+
+KEPT = [
+    "evolution/reinforcers/run0.mcap",
+    "learning/flat/run1.mcap",
+    "traces/handmade.mcap",
+    "composition/experts/run2.mcap",
+]
+
+
+@pytest.mark.parametrize("log", KEPT)
+def test_the_messages_the_audit_keeps_are_those_read_from_the_file(log, tmp_path):
+    """audit_log keeps a sound log's messages, decoded, for the next read_messages of the
+    file: the messages read through its index (in log-time order, a topic or all); handed
+    out once, and not for another version of the file."""
+    path = tmp_path / "log.mcap"
+    shutil.copy(ROOT / "docs/results" / log, path)
+    logs.keep_decoded(path, None, None)  # nothing kept: read from the file
+    fresh = list(logs.read_messages(path))
+    topic = fresh[-1].topic
+    assert not audit.audit_log(path) and logs._kept[0] is not None
+    assert list(logs.read_messages(path)) == fresh and logs._kept[0] is None
+    assert not audit.audit_log(path)
+    assert list(logs.read_messages(path, [topic])) == [m for m in fresh if m.topic == topic]
+    assert not audit.audit_log(path)
+    os.utime(path, ns=(1, 1))  # another version: read from the file, the kept ones left
+    assert list(logs.read_messages(path)) == fresh and logs._kept[0] is not None

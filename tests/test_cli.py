@@ -1,6 +1,7 @@
 """The command line: one JSON line from `life`, clear one-line errors with exit 2 (in this
 process, through `tdcbim.cli.main`; `python -m tdcbim` itself: the smoke tests below)."""
 
+import gc
 import json
 
 import pytest
@@ -154,6 +155,21 @@ def test_main_returns_each_status_and_runs_twice_in_one_process(capsys):
         assert capsys.readouterr().out.startswith("usage: tdcbim [-h] [--version] command ...")
         assert main(["--version"]) == 0
         assert capsys.readouterr().out == f"tdcbim {__version__}\n"
+
+
+def test_a_command_runs_with_few_collections_and_leaves_the_thresholds_as_they_were(monkeypatch, capsys):
+    """A command runs under cli.FEW_COLLECTIONS; the caller's thresholds come back after
+    it, also when it fails."""
+    from tdcbim.cli import config as commands
+
+    seen, before = [], gc.get_threshold()
+    real = commands.cmd_oracle
+    monkeypatch.setattr(commands, "cmd_oracle", lambda args: seen.append(gc.get_threshold()) or real(args))
+    assert cli.main(["oracle"]) == 0 and seen == [cli.FEW_COLLECTIONS] != [before]
+    assert gc.get_threshold() == before
+    with pytest.raises(RuntimeError), cli.few_collections():
+        raise RuntimeError
+    assert gc.get_threshold() == before
 
 
 def test_every_command_is_in_one_command_module():

@@ -48,6 +48,8 @@ a regular file (a device, a FIFO, a folder) is refused before anything is run.
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import importlib
 import sys
 
@@ -111,12 +113,30 @@ def build_parser(modules: tuple[str, ...] = tuple(MODULES)) -> Parser:
     return ap
 
 
+# The garbage collector's thresholds while a command runs. Decoding a log makes millions
+# of small dicts and lists, none in a cycle; under CPython's (700, 10, 10) collecting them
+# again and again took a fifth of `tdcbim audit`'s CPU time (docs/performance.md).
+FEW_COLLECTIONS = (50_000, 20, 100)
+
+
+@contextlib.contextmanager
+def few_collections():
+    """FEW_COLLECTIONS while the block runs, then the thresholds as they were."""
+    before = gc.get_threshold()
+    gc.set_threshold(*FEW_COLLECTIONS)
+    try:
+        yield
+    finally:
+        gc.set_threshold(*before)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run one command (`argv`, default sys.argv[1:]) and return its exit status."""
     argv = sys.argv[1:] if argv is None else argv
     try:
         args = build_parser(modules_for(argv)).parse_args(argv)
-        return args.func(args)
+        with few_collections():
+            return args.func(args)
     except SystemExit as exc:  # --help: argparse prints it and exits 0
         return exc.code
     except LogError as exc:

@@ -151,7 +151,7 @@ def cmd_audit(args) -> int:
     for logs, tables in groups:
         known = {}  # the group's logs that pass, as read: its tables are built from them, not decoded again
         for path in logs:
-            found = audited(path)  # audited once already, by evolution_index
+            found = audited(path)  # an evolution log audited once already, by evolution_index
             if not found:
                 found += audit_provenance(path, cfg, config_name(args.config), evolution, expected, known)
             report.append(_log_line(path, found, args.json))

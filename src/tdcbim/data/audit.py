@@ -2,7 +2,7 @@
 (provenance.read_log), and the first part of `tdcbim audit`.
 
 Checks on one log (`audit_log`), each problem one line:
-    whole       a stream pass with chunk and data-section CRCs holds (logs.verify), and
+    whole       a stream pass with chunk and data-section CRCs holds (logs.read_verified), and
                 the CRCs are there (a zero CRC means "not computed", which our logs never are)
     indexed     a summary section with chunk indexes, and its CRC (in the footer) holds
     statistics  message, schema, channel, attachment, metadata and chunk counts, and the
@@ -35,7 +35,7 @@ from pathlib import Path
 from typing import Any
 
 from tdcbim.data.files import sha256_file
-from tdcbim.data.logs import LogError, verify
+from tdcbim.data.logs import LogError, Message, file_version, keep_decoded, read_verified
 
 
 class Findings(list):
@@ -56,6 +56,9 @@ class _Contents:
     conflicts: list[str] = field(default_factory=list)
     data_crc: int | None = None
     chunk_crcs: list[int] = field(default_factory=list)
+    chunks: list[tuple] = field(default_factory=list)  # each chunk's shape, as its index says it (_shape)
+    loose: int = 0  # messages outside chunks
+    payloads: list[Any] = field(default_factory=list)  # each message's, as check_messages parsed it
 
 
 def reason(exc: Exception, path: Path) -> str:
@@ -65,28 +68,44 @@ def reason(exc: Exception, path: Path) -> str:
 
 
 def _read(path: Path) -> _Contents:
-    from mcap.records import Channel, Chunk, DataEnd, Message, Schema
-    from mcap.stream_reader import StreamReader, breakup_chunk
+    """The log's records in one pass that also checks its CRCs (logs.read_verified)."""
+    from mcap.records import Channel, DataEnd, Schema
+    from mcap.records import Message as Record
 
     out = _Contents()
-    with open(path, "rb") as fh:
-        for rec in StreamReader(fh, skip_magic=False, emit_chunks=True).records:
-            if isinstance(rec, Chunk):
-                out.chunk_crcs.append(rec.uncompressed_crc)
-                inner = breakup_chunk(rec)
-            else:
-                inner = [rec]
-            for r in inner:
-                out.records[type(r).__name__] += 1
-                if isinstance(r, Message):
-                    out.messages.append(r)
-                elif isinstance(r, (Schema, Channel)):
-                    known = out.schemas if isinstance(r, Schema) else out.channels
-                    if known.setdefault(r.id, r) != r:
-                        out.conflicts.append(f"two different {type(r).__name__.lower()}s with id {r.id}")
-                elif isinstance(r, DataEnd):
-                    out.data_crc = r.data_section_crc
+    for chunk, inner in read_verified(path):
+        if chunk is not None:
+            out.chunk_crcs.append(chunk.uncompressed_crc)
+            out.chunks.append(_shape(chunk.message_start_time, chunk.message_end_time, chunk, len(chunk.data)))
+        for r in inner:
+            out.records[type(r).__name__] += 1
+            if isinstance(r, Record):
+                out.messages.append(r)
+                out.loose += chunk is None
+            elif isinstance(r, (Schema, Channel)):
+                known = out.schemas if isinstance(r, Schema) else out.channels
+                if known.setdefault(r.id, r) != r:
+                    out.conflicts.append(f"two different {type(r).__name__.lower()}s with id {r.id}")
+            elif isinstance(r, DataEnd):
+                out.data_crc = r.data_section_crc
     return out
+
+
+def _shape(start: int, end: int, chunk, compressed_size: int) -> tuple:
+    return (start, end, chunk.uncompressed_size, chunk.compression, compressed_size)
+
+
+def _decoded(c: _Contents, summary) -> list[Message] | None:
+    """The messages of a log that passed every check, as logs.read_messages reads them
+    through the summary's chunk indexes (log-time order, a tie in file order); None where
+    the index does not list every chunk in file order, so that reading it may differ."""
+    indexes = sorted(summary.chunk_indexes, key=lambda i: i.chunk_start_offset)
+    shapes = [_shape(i.message_start_time, i.message_end_time, i, i.compressed_size) for i in indexes]
+    if c.loose or shapes != c.chunks or len(c.payloads) != len(c.messages):
+        return None
+    topic = {cid: ch.topic for cid, ch in summary.channels.items()}
+    got = [Message(topic[m.channel_id], m.log_time, p) for m, p in zip(c.messages, c.payloads, strict=True)]
+    return sorted(got, key=lambda m: m.log_time)  # stable
 
 
 def check_crcs(c: _Contents) -> list[str]:
@@ -262,6 +281,7 @@ def check_messages(c: _Contents) -> list[str]:
         except (ValueError, RecursionError) as exc:
             bad[m.channel_id].append(f"message {i} (log time {m.log_time}) is not strict JSON: {exc}")
             continue
+        c.payloads.append(payload)
         error = v.first_error(payload)
         if error is not None:
             where = "/".join(map(str, error.absolute_path)) or "the message"
@@ -277,14 +297,16 @@ def check_messages(c: _Contents) -> list[str]:
 
 
 def audit_log(path: str | Path) -> Findings:
-    """Every check above on one log; never raises for a bad file."""
+    """Every check above on one log; never raises for a bad file. The messages of a log
+    that passes, decoded by the checks, are kept for the next logs.read_messages of the
+    file (logs.keep_decoded), which then does not read it again."""
     from mcap.reader import make_reader
 
     path, found = Path(path), Findings()
     if path.is_file() and path.stat().st_size == 0:
         return Findings(["empty file"])
     try:
-        verify(path)
+        version = file_version(path)
         contents = _read(path)
         with open(path, "rb") as fh:
             summary = make_reader(fh, validate_crcs=True).get_summary()
@@ -293,6 +315,8 @@ def audit_log(path: str | Path) -> Findings:
             found.append("holds no messages")
         found += check_crcs(contents) + check_index(path, summary) + check_statistics(contents, summary)
         found += check_times(contents, summary) + check_encodings(contents) + check_messages(contents)
+        if not found:
+            keep_decoded(path, version, _decoded(contents, summary))
     except LogError as exc:
         found.append(reason(exc, path))
     except Exception as exc:  # mcap raises several kinds for a bad file

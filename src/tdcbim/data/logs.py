@@ -31,7 +31,6 @@ the official schemas stored in the file.
 
 from __future__ import annotations
 
-import functools
 import json
 import math
 import platform
@@ -369,7 +368,33 @@ def verify(path: str | Path) -> int:
     path = Path(path)
     if not path.is_file():
         raise LogError(f"{path}: no such log file")
-    return _verified(str(path), file_version(path))
+    key = (str(path), file_version(path))
+    if key not in _VERIFIED:
+        _remember(key, _count_records(key[0]))
+    return _VERIFIED[key]
+
+
+def read_verified(path: str | Path) -> list[tuple[Any, list[Any]]]:
+    """Every record of a log in file order, read once: (chunk, its records) for a chunk,
+    (None, [record]) for a record outside chunks. The pass checks the CRCs as `verify`
+    does, and the file's version then counts as verified. A damaged log raises what
+    `verify` raises, or else what mcap raised."""
+    from mcap.records import Chunk
+    from mcap.stream_reader import StreamReader, breakup_chunk
+
+    path = Path(path)
+    if not path.is_file():
+        raise LogError(f"{path}: no such log file")
+    key, out = (str(path), file_version(path)), []
+    try:
+        with open(path, "rb") as fh:
+            for rec in StreamReader(fh, skip_magic=False, emit_chunks=True, validate_crcs=True).records:
+                out.append((rec, breakup_chunk(rec, validate_crc=True)) if isinstance(rec, Chunk) else (None, [rec]))
+    except Exception:
+        verify(path)  # the damage named as verify names it
+        raise
+    _remember(key, sum(len(records) for _, records in out))
+    return out
 
 
 def file_version(path: str | Path) -> tuple[int, int, int]:
@@ -379,8 +404,17 @@ def file_version(path: str | Path) -> tuple[int, int, int]:
     return (st.st_ino, st.st_size, st.st_mtime_ns)
 
 
-@functools.lru_cache(maxsize=4096)
-def _verified(path: str, stamp: tuple) -> int:
+# (path, file version) -> records, of the versions whose CRCs passed in this process
+_VERIFIED: dict[tuple[str, tuple], int] = {}
+
+
+def _remember(key: tuple[str, tuple], records: int) -> None:
+    if len(_VERIFIED) >= 4096:
+        del _VERIFIED[next(iter(_VERIFIED))]  # the oldest
+    _VERIFIED[key] = records
+
+
+def _count_records(path: str) -> int:
     from mcap.stream_reader import StreamReader
 
     n = 0
@@ -393,11 +427,29 @@ def _verified(path: str, stamp: tuple) -> int:
     return n
 
 
+# The messages of the last log that passed audit.audit_log, decoded there, for the read
+# that follows it (provenance.read_log: the audit, then the read): ((path, file version), messages)
+_kept: list = [None]
+
+
+def keep_decoded(path: str | Path, version: tuple, messages: list[Message] | None) -> None:
+    """Keep `messages`, those of `path` at `version`, for its next read_messages (one log
+    at a time: the last kept goes)."""
+    _kept[0] = None if messages is None else ((str(path), version), messages)
+
+
 def read_messages(path: str | Path, topics: list[str] | None = None) -> Iterator[Message]:
     """Every message of a log, decoded, in log-time order, once the whole file has
-    passed `verify` (so a damaged log yields nothing, not its first part)."""
+    passed `verify` (so a damaged log yields nothing, not its first part). Those that
+    audit.audit_log kept for this version of the file are taken, not read again."""
     path = Path(path)
     verify(path)
+    kept = _kept[0]
+    if kept is not None and kept[0] == (str(path), file_version(path)):
+        _kept[0] = None  # the caller's now: not handed out twice
+        wanted = None if topics is None else {topics} if isinstance(topics, str) else set(topics)
+        yield from (m for m in kept[1] if wanted is None or m.topic in wanted)
+        return
     with open(path, "rb") as fh:
         reader = _reader(fh, path)
         try:
@@ -435,7 +487,9 @@ __all__ = [
     "message_schema",
     "pose_in_frame",
     "provenance",
+    "keep_decoded",
     "read_messages",
+    "read_verified",
     "read_metadata",
     "robot_scene",
     "verify",

@@ -161,9 +161,11 @@ def evolution_index(logs) -> Index:
     (any kind), those that pass the audit; the others are left out (read_log refuses them by name)."""
     index: Index = {}
     for path in logs:
-        try:
+        try:  # its metadata first: only an evolution log is audited here (the others when read)
+            if read_metadata(path).get("run", {}).get("kind") != "evolve":
+                continue
             meta = log_meta(path)
-        except LogError:
+        except (LogError, OSError):
             continue
         if meta["kind"] == "evolve":
             entry = (Path(path), sha256_file(path), meta["fingerprint"])
