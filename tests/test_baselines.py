@@ -122,6 +122,22 @@ def test_c2_gets_a_row_vs_ppo_and_the_other_numbers_stay_the_same():
     assert c2.rows(slow)[1]["reproduced"] == "no"
 
 
+def test_ppo_has_its_final_on_the_upper_bound_scale_too_and_c2_s_own_numbers_stay():
+    """With the table's upper-bound scale (performance_upper), PPO's final on it is in
+    C2's details and in the row "C2 vs PPO"'s metrics; C2's own metrics are those without PPO."""
+    speeds = {"reinforcers": 2, "experts": 2, "flat": 8, "flat_tuned": 8}
+
+    def table(s):
+        t = learning_table(s)
+        return t.assign(performance_upper=t.performance * 0.8)
+
+    without, result = c2.compute({"learning": table(speeds)}), c2.compute({"learning": table(speeds | {"ppo": 8})})
+    assert c2.metrics(result)[: len(c2.metrics(without))] == c2.metrics(without)
+    upper = {m["metric"]: m for m in c2.metrics(result) if m["claim"] == "C2 vs PPO"}["final_upper_ppo"]
+    assert upper["value"] == pytest.approx(0.8 * result["finals"]["ppo"].value, rel=0.02)
+    assert "| ppo |" in c2.details(result) and "final_upper_ppo" not in [m["metric"] for m in c2.metrics(without)]
+
+
 def test_figure_3b_draws_ppo_as_one_more_line(tmp_path):
     from tdcbim.analysis import figures
 

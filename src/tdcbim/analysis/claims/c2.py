@@ -93,18 +93,21 @@ def compute(tables: Mapping[str, pd.DataFrame], seed: int = 0) -> dict:
     units = {c: learning_units(learning, c) for c in present if c not in BASELINES}
     out, at_once = _ratios(units, FLAT, rng)
     finals = {c: _final(u, rng) for c, (u, _) in units.items()}
+    baselines_upper = {}
     for b in (b for b in BASELINES if b in present):
         brng = np.random.default_rng([seed, 1 + BASELINES.index(b)])
         theirs, there = _ratios(units | {b: learning_units(learning, b)}, (b,), brng)
         out |= theirs
         at_once |= there
         finals[b] = _final(learning_units(learning, b)[0], brng)
+        baselines_upper |= _finals_upper(learning, [b], brng)
     finals_upper = _finals_upper(learning, sorted(units), rng)  # rng's last draws: the others stay as they were
     return {
         "ratios": out,
         "first_window": at_once,
         "finals": dict(sorted(finals.items())),
         "finals_upper": finals_upper,
+        "baselines_upper": baselines_upper,  # a baseline's, from its own stream: C2's own numbers leave it out
     }
 
 
@@ -218,7 +221,8 @@ def metrics(result: dict) -> list[dict]:
 
 
 def _baseline_metrics(result: dict, b: str) -> list[dict]:
-    """The row "C2 vs PPO"'s numbers, named as C2's: speedup<level>_<hierarchy>_<baseline>, final_<baseline>."""
+    """The row "C2 vs PPO"'s numbers, named as C2's: speedup<level>_<hierarchy>_<baseline>, final_<baseline>
+    and, where the table has the upper-bound scale, final_upper_<baseline>."""
     r, v, claim = result["ratios"], verdict_vs(result, b), f"C2 vs {BASELINE_NAMES[b]}"
     out = [
         estimate_metric(
@@ -232,7 +236,9 @@ def _baseline_metrics(result: dict, b: str) -> list[dict]:
         for frac in LEVELS
         if (h, b, frac) in r
     ]
-    return out + [estimate_metric(claim, f"final_{b}", result["finals"][b], v)]
+    upper = result.get("baselines_upper", {})
+    out.append(estimate_metric(claim, f"final_{b}", result["finals"][b], v))
+    return out + ([estimate_metric(claim, f"final_upper_{b}", upper[b], v)] if b in upper else [])
 
 
 def details(result: dict) -> str:
@@ -252,10 +258,13 @@ def details(result: dict) -> str:
             if (h, f, 0.5) in r:
                 lines.append(f"| {h} | {f} | {_ratio(result, (h, f, 0.5))} | {_ratio(result, (h, f, 0.9))} |")
     lines += ["", "Final performance (mean of the last tenth of the windows):", ""]
-    upper = result["finals_upper"]
+    upper = result["finals_upper"] | result.get("baselines_upper", {})
     if upper:
         lines += ["| learner | final | against the upper bound of any policy |", "|---|---|---|"]
-        lines += [f"| {c} | {e.text(3)} | {upper[c].text(3)} |" for c, e in sorted(result["finals"].items())]
+        lines += [
+            f"| {c} | {e.text(3)} | {upper[c].text(3) if c in upper else 'n/a'} |"
+            for c, e in sorted(result["finals"].items())
+        ]
     else:
         lines += ["| learner | final |", "|---|---|"]
         lines += [f"| {c} | {e.text(3)} |" for c, e in sorted(result["finals"].items())]
