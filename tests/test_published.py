@@ -19,6 +19,8 @@ pytestmark = pytest.mark.slow
 
 PUBLISHED = {
     "default": (ROOT / "docs/results", ()),
+    # the default run's logs with PPO's (snakemake --cores 2 baselines)
+    "baselines": (ROOT / "docs/results/baselines", ()),
     # the default scale and the paper scale under the reward per view, as published
     # before issue 20 settled the protocol
     "default_view": (ROOT / "docs/results/default_view", (str(ROOT / "docs/results/default_view/view.yaml"),)),
@@ -89,6 +91,7 @@ def test_the_published_studies_beyond_the_paper_are_rebuilt_from_their_logs(name
 
 CRATED = (
     "",
+    "baselines",
     "default_view",
     "paper",
     "paper_view",
