@@ -321,7 +321,6 @@ def test_a_schema_with_a_keyword_that_changed_between_drafts_gets_no_fast_check(
 KEPT = [
     "evolution/reinforcers/run0.mcap",
     "learning/flat/run1.mcap",
-    "traces/handmade.mcap",
     "composition/experts/run2.mcap",
 ]
 

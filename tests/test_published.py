@@ -19,8 +19,6 @@ pytestmark = pytest.mark.slow
 
 PUBLISHED = {
     "default": (ROOT / "docs/results", ()),
-    # the default run's logs with PPO's (snakemake --cores 2 baselines)
-    "baselines": (ROOT / "docs/results/baselines", ()),
     # the default scale and the paper scale under the reward per view, as published
     # before issue 20 settled the protocol
     "default_view": (ROOT / "docs/results/default_view", (str(ROOT / "docs/results/default_view/view.yaml"),)),
@@ -54,6 +52,36 @@ def test_a_published_run_is_rebuilt_from_its_logs_byte_for_byte(name, tmp_path):
     assert len(rebuilt) >= 7
     for path in rebuilt:
         assert path.read_bytes() == (src / path.name).read_bytes(), f"{path.name} differs from {src / path.name}"
+
+
+def test_the_published_ppo_baseline_is_rebuilt_from_its_logs(tmp_path):
+    """docs/results/baselines, the default run's logs with PPO's: what PPO's logs change
+    (the claims table, metrics, Figure 3b and its sub-tasks) is rebuilt from the logs
+    byte for byte, with no simulation; every other figure is the default run's own file
+    (whose rebuild the test above checks)."""
+    src = ROOT / "docs/results/baselines"
+    folder = copy_workflow(tmp_path)
+    logs = publish.restore(src, folder / "results")
+    assert sum(1 for p in logs if p.parent.name == "ppo") == 5
+    changed = ["results/summary.md", "results/summary.csv", "results/metrics.csv"]
+    changed += ["figures/fig3b.png", "figures/fig3b_tasks.png"]
+    plan = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "--cores", "2", *changed], cwd=folder, capture_output=True, text=True
+    )
+    assert plan.returncode == 0, plan.stderr[-2000:]
+    assert not [r for r in ("evolve", "learn", "trace", "baseline") if f"rule {r}:" in plan.stdout]
+    out = subprocess.run(
+        [sys.executable, "-m", "snakemake", "--cores", "2", *changed], cwd=folder, capture_output=True, text=True
+    )
+    assert out.returncode == 0, out.stderr[-3000:]
+    for name in changed:
+        path = folder / name
+        assert path.read_bytes() == (src / path.name).read_bytes(), f"{path.name} differs from {src / path.name}"
+    assert "| C2 vs PPO |" in (src / "summary.md").read_text()
+    default = ROOT / "docs/results"
+    for png in sorted(src.glob("*.png")):
+        if f"figures/{png.name}" not in changed:
+            assert png.read_bytes() == (default / png.name).read_bytes(), f"{png.name} is not the default's"
 
 
 STUDIES = {
