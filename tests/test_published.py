@@ -30,23 +30,28 @@ PUBLISHED = {
 }
 
 
+def _rebuild(folder, args, simulations=("evolve", "learn", "trace")):
+    """Snakemake in `folder` with `args`: a dry run that plans none of the `simulations`
+    rules (nothing is simulated again), then the run."""
+    plan = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "--cores", "2", *args], cwd=folder, capture_output=True, text=True
+    )
+    assert plan.returncode == 0, plan.stderr[-2000:]
+    for rule in simulations:
+        assert f"rule {rule}:" not in plan.stdout, f"the rebuild in {folder} would run {rule}"
+    out = subprocess.run(
+        [sys.executable, "-m", "snakemake", "--cores", "2", *args], cwd=folder, capture_output=True, text=True
+    )
+    assert out.returncode == 0, out.stderr[-3000:]
+
+
 @pytest.mark.parametrize("name", PUBLISHED)
 def test_a_published_run_is_rebuilt_from_its_logs_byte_for_byte(name, tmp_path):
     src, configfiles = PUBLISHED[name]
     folder = copy_workflow(tmp_path)
     logs = publish.restore(src, folder / "results")
     assert logs, f"{src} holds no logs"
-    args = ["--configfile", *configfiles] if configfiles else []  # one flag: a second would replace the first
-    plan = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-n", "--cores", "2", *args], cwd=folder, capture_output=True, text=True
-    )
-    assert plan.returncode == 0, plan.stderr[-2000:]
-    for rule in ("evolve", "learn", "trace"):  # nothing is simulated again
-        assert f"rule {rule}:" not in plan.stdout, f"the rebuild of {src} would run {rule}"
-    out = subprocess.run(
-        [sys.executable, "-m", "snakemake", "--cores", "2", *args], cwd=folder, capture_output=True, text=True
-    )
-    assert out.returncode == 0, out.stderr[-3000:]
+    _rebuild(folder, ["--configfile", *configfiles] if configfiles else [])  # one flag: a second replaces the first
     rebuilt = [folder / "results" / f for f in ("summary.md", "summary.csv", "metrics.csv")]
     rebuilt += sorted((folder / "figures").glob("*.png"))
     assert len(rebuilt) >= 7
@@ -65,15 +70,7 @@ def test_the_published_ppo_baseline_is_rebuilt_from_its_logs(tmp_path):
     assert sum(1 for p in logs if p.parent.name == "ppo") == 5
     changed = ["results/summary.md", "results/summary.csv", "results/metrics.csv"]
     changed += ["figures/fig3b.png", "figures/fig3b_tasks.png"]
-    plan = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-n", "--cores", "2", *changed], cwd=folder, capture_output=True, text=True
-    )
-    assert plan.returncode == 0, plan.stderr[-2000:]
-    assert not [r for r in ("evolve", "learn", "trace", "baseline") if f"rule {r}:" in plan.stdout]
-    out = subprocess.run(
-        [sys.executable, "-m", "snakemake", "--cores", "2", *changed], cwd=folder, capture_output=True, text=True
-    )
-    assert out.returncode == 0, out.stderr[-3000:]
+    _rebuild(folder, changed, ("evolve", "learn", "trace", "baseline"))
     for name in changed:
         path = folder / name
         assert path.read_bytes() == (src / path.name).read_bytes(), f"{path.name} differs from {src / path.name}"
@@ -103,16 +100,7 @@ def test_the_published_studies_beyond_the_paper_are_rebuilt_from_their_logs(name
     assert (results / "evolution/reinforcers/run0.mcap") in logs and (results / "beyond/logs/handmade_td.mcap") in logs
     names = ["summary.md", "claims.csv", "metrics.csv", "ablation.png", "unlearnable.png", "experts.png"]
     targets = [f"results/beyond/all/{n}" for n in names]
-    args = [*targets, "--configfile", *configfiles] if configfiles else targets
-    plan = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-n", "--cores", "2", *args], cwd=folder, capture_output=True, text=True
-    )
-    assert plan.returncode == 0, plan.stderr[-2000:]
-    assert "rule study_arm:" not in plan.stdout and "rule evolve:" not in plan.stdout
-    out = subprocess.run(
-        [sys.executable, "-m", "snakemake", "--cores", "2", *args], cwd=folder, capture_output=True, text=True
-    )
-    assert out.returncode == 0, out.stderr[-3000:]
+    _rebuild(folder, [*targets, "--configfile", *configfiles] if configfiles else targets, ("study_arm", "evolve"))
     for name in names:
         assert (results / "beyond/all" / name).read_bytes() == (src / name).read_bytes(), f"{name} differs"
 

@@ -167,9 +167,8 @@ def evolution_index(logs) -> Index:
             meta = log_meta(path)
         except (LogError, OSError):
             continue
-        if meta["kind"] == "evolve":
-            entry = (Path(path), sha256_file(path), meta["fingerprint"])
-            index.setdefault((meta["condition"], meta["run"]), []).append(entry)
+        entry = (Path(path), sha256_file(path), meta["fingerprint"])
+        index.setdefault((meta["condition"], meta["run"]), []).append(entry)
     return index
 
 

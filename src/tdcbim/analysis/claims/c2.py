@@ -236,7 +236,7 @@ def _baseline_metrics(result: dict, b: str) -> list[dict]:
         for frac in LEVELS
         if (h, b, frac) in r
     ]
-    upper = result.get("baselines_upper", {})
+    upper = result["baselines_upper"]
     out.append(estimate_metric(claim, f"final_{b}", result["finals"][b], v))
     return out + ([estimate_metric(claim, f"final_upper_{b}", upper[b], v)] if b in upper else [])
 
@@ -258,13 +258,10 @@ def details(result: dict) -> str:
             if (h, f, 0.5) in r:
                 lines.append(f"| {h} | {f} | {_ratio(result, (h, f, 0.5))} | {_ratio(result, (h, f, 0.9))} |")
     lines += ["", "Final performance (mean of the last tenth of the windows):", ""]
-    upper = result["finals_upper"] | result.get("baselines_upper", {})
+    upper = result["finals_upper"] | result["baselines_upper"]  # every learner's, or {} without the scale
     if upper:
         lines += ["| learner | final | against the upper bound of any policy |", "|---|---|---|"]
-        lines += [
-            f"| {c} | {e.text(3)} | {upper[c].text(3) if c in upper else 'n/a'} |"
-            for c, e in sorted(result["finals"].items())
-        ]
+        lines += [f"| {c} | {e.text(3)} | {upper[c].text(3)} |" for c, e in sorted(result["finals"].items())]
     else:
         lines += ["| learner | final |", "|---|---|"]
         lines += [f"| {c} | {e.text(3)} |" for c, e in sorted(result["finals"].items())]
