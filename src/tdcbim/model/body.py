@@ -23,6 +23,7 @@ its patch, R, G, B channels: 36 inputs; layout RECON)
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -59,33 +60,41 @@ class Body:
 
         Cell by cell (row-major), so the samples of one cell are consecutive.
         """
-        c, S = self.camera.cell, self.camera.samples
-        fwd, left, cell = [], [], []
-        for row in range(ROWS):
-            for col in range(COLS):
-                for i in range(S):
-                    for j in range(S):
-                        fwd.append(self.camera.offset + row * c + (i + 0.5) * c / S)
-                        left.append((COLS / 2 - col) * c - (j + 0.5) * c / S)
-                        cell.append(row * COLS + col)
+        fwd, left, cell = zip(*_samples(self.camera))
         return np.array(fwd), np.array(left), np.array(cell, dtype=np.int64)
 
     def see(self, pose: np.ndarray, floor: np.ndarray) -> np.ndarray:
         """The 37 inputs (36 colour fractions and the bias) seen from `pose`."""
-        fwd, left, cell = self.sample_points()
+        px, py = float(pose[0]), float(pose[1])
         ct, st = math.cos(pose[2]), math.sin(pose[2])
         n = floor.shape[0]
         scale = n / self.arena.side
         counts = np.zeros(N_INPUTS)
-        for f, lt, k in zip(fwd, left, cell):
-            wx = pose[0] + f * ct - lt * st
-            wy = pose[1] + f * st + lt * ct
+        for f, lt, k in _samples(self.camera):
+            wx = px + f * ct - lt * st
+            wy = py + f * st + lt * ct
             colour = floor_colour(floor, wx * scale, wy * scale)
             if colour:
                 counts[3 * k + colour - 1] += 1.0
         x = counts * (1.0 / self.camera.samples**2)
         x[N_PIXELS] = 1.0
         return x
+
+
+@functools.cache
+def _samples(camera: CameraConfig) -> tuple[tuple[float, float, int], ...]:
+    """(forward, left, cell) of each camera sample, cell by cell (Body.sample_points),
+    made once per camera: every step of the reference and of the oracle reads them."""
+    c, S = camera.cell, camera.samples
+    samples = []
+    for row in range(ROWS):
+        for col in range(COLS):
+            for i in range(S):
+                for j in range(S):
+                    forward = camera.offset + row * c + (i + 0.5) * c / S
+                    left = (COLS / 2 - col) * c - (j + 0.5) * c / S
+                    samples.append((forward, left, row * COLS + col))
+    return tuple(samples)
 
 
 def floor_colour(floor: np.ndarray, u: float, v: float) -> int:
