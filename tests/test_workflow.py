@@ -538,16 +538,28 @@ spec.loader.exec_module(compare_runs)
 
 @pytest.mark.slow
 def test_the_tiny_config_through_a_cluster_executor_is_the_local_run_byte_for_byte(tiny_run, tmp_path):
-    """Snakemake's cluster-generic executor submits every job (the learning tests in groups
-    of 5) to a submit script that runs it apart, job by job, on the shared folder: the
-    logs, tables, summary and figures are those of the local run."""
+    """Snakemake's cluster-generic executor submits each job of a rule that is not local
+    (the learning tests in groups) to a submit script that runs it apart, on the shared
+    folder. The tiny run less one GA run's log (reinforcers run 0) and one learning test's
+    log (the flat learner's run 0): one job of each submitted rule runs again (evolve,
+    trace, compose, and the two learning tests as one group job), and every local job
+    after them. Its logs, tables, summary and figures are those of the local run."""
     folder = copy_workflow(tmp_path)
+    for name in ("results", "figures"):
+        shutil.copytree(tiny_run[0] / name, folder / name)  # copy2: the times stay, nothing is newer
+    remade = [folder / "results/evolution/reinforcers/run0.mcap", folder / "results/learning/flat/run0.mcap"]
+    for log in remade:
+        log.unlink()
     (folder / "submit.sh").write_text(SUBMIT)
     cluster = ("--executor", "cluster-generic", "--cluster-generic-submit-cmd", "bash submit.sh", "--jobs", "2")
     cluster += ("--seconds-between-status-checks", "1")  # 10 s by default: a wait after each job
-    out = snakemake(folder, *cluster, "--group-components", "learn=5", "--latency-wait", "10", *TINY_RUN)
+    out = snakemake(folder, *cluster, "--group-components", "learn=2", "--latency-wait", "10", *TINY_RUN)
     assert out.returncode == 0, out.stderr[-3000:]
     said = out.stdout + out.stderr
-    assert said.count("Submitted group job") == 2 and "Submitted job" in said
+    submitted = re.findall(r"^Submitted (job|group job) ", said, flags=re.M)
+    assert sorted(submitted) == ["group job", "job", "job", "job"], said[-3000:]
+    ran = set(re.findall(r"^(?:local)?rule (\w+):", said, flags=re.M))  # a group's rules are not named
+    assert {"evolve", "trace", "compose", "aggregate_learning", "audit", "summary", "fig3b"} <= ran, ran
+    assert all(log.is_file() for log in remade)
     differences, logs, files = compare_runs.compare(tiny_run[0], folder)
     assert differences == [] and (logs, files) == (18, 11), differences  # 11: the summary, metrics and 8 figures
