@@ -69,3 +69,39 @@ def test_nmi_and_entropy_take_the_c_library_s_log_and_exact_sums():
     h = [-math.fsum(v * math.log(v) for v in q) for q in (pc, pe)]
     assert stats.nmi(counts) == mi / ((h[0] + h[1]) / 2)
     assert stats.entropy(pc) == h[0] and stats.entropy(np.array([0.5, 0.5, 0.0]), base=2) == 1.0
+
+
+def _bootstrap_one_at_a_time(runs, statistic, rng, n=stats.BOOTSTRAP):
+    """The bootstrap as written before its resamples were drawn in one call: one draw of
+    k indices per resample, the statistic of each, the 2.5th and 97.5th percentiles."""
+    k = len(runs)
+    values = np.array([statistic(runs[rng.integers(0, k, k)]) for _ in range(n)], dtype=float)
+    values = values[np.isfinite(values)]
+    if values.size < n * 0.5:
+        return float("nan"), float("nan")
+    lo, hi = np.percentile(values, [2.5, 97.5])
+    return float(lo), float(hi)
+
+
+@pytest.mark.parametrize("k", [1, 2, 3, 5, 10, 17, 20, 33, 50, 129])
+def test_the_bootstrap_draws_its_resamples_at_once_and_gets_the_same_bits(k):
+    """bootstrap_ci (a statistic of 2-D units, with NaN) and bootstrap_mean_ci give exactly
+    what one draw per resample gives, and leave the generator where it would be: the
+    published claims tables do not change (test_published rebuilds them)."""
+    data = np.random.default_rng(k)
+    runs = data.normal(size=(k, 7)) * 10.0 ** data.integers(-3, 4)
+    v = np.round(runs[:, 0], 1)  # ties too
+
+    def statistic(r):
+        return stats.first_reaching(r.mean(axis=0), 0.0)  # NaN where never reached
+
+    pairs = (
+        (lambda g: stats.bootstrap_ci(runs, statistic, g), lambda g: _bootstrap_one_at_a_time(runs, statistic, g)),
+        (lambda g: stats.bootstrap_mean_ci(v, g), lambda g: _bootstrap_one_at_a_time(v, np.mean, g)),
+    )
+    for seed in range(3):
+        for mine, reference in pairs:
+            a, b = np.random.default_rng(seed), np.random.default_rng(seed)
+            got, want = mine(a), reference(b)
+            assert np.array_equal(got, want, equal_nan=True), (seed, got, want)
+            assert a.bit_generator.state == b.bit_generator.state

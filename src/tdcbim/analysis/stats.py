@@ -6,7 +6,8 @@ The claims themselves (what each computes, its verdict rule and its row) live in
     best_curves, learning_units   the tables reshaped to (runs or tests, generations or windows)
     final_value, first_reaching, steps_to   where a curve ends and when it gets somewhere
     bootstrap_ci, Estimate        a 95% percentile bootstrap CI over units resampled with
-                                  replacement (a seeded Generator, so it is reproducible)
+                                  replacement (a seeded Generator, so it is reproducible);
+                                  bootstrap_mean_ci, the same for the mean, at once
     estimate                      the mean and that CI over the units where a value is defined
     mann_whitney                  a two-sided Mann-Whitney U p-value
     wilcoxon, paired, Diff        paired units: a two-sided Wilcoxon signed-rank p, and the
@@ -49,8 +50,24 @@ def first_reaching(curve: np.ndarray, level: float) -> float:
 
 def bootstrap_ci(runs: np.ndarray, statistic, rng: np.random.Generator, n: int = BOOTSTRAP):
     """95% percentile CI of statistic(runs[idx]) over runs resampled with replacement."""
-    k = len(runs)
-    values = np.array([statistic(runs[rng.integers(0, k, k)]) for _ in range(n)], dtype=float)
+    values = np.array([statistic(runs[idx]) for idx in _resamples(len(runs), rng, n)], dtype=float)
+    return _percentile_ci(values, n)
+
+
+def bootstrap_mean_ci(v: np.ndarray, rng: np.random.Generator, n: int = BOOTSTRAP):
+    """bootstrap_ci(v, np.mean, rng, n) for a 1-D v, the same bits: the same resamples,
+    and each one's mean taken by one reduction along the rows."""
+    return _percentile_ci(v[_resamples(len(v), rng, n)].mean(axis=1), n)
+
+
+def _resamples(k: int, rng: np.random.Generator, n: int) -> np.ndarray:
+    """(n, k) indices into k units, row i the i-th resample: the same draws as n calls of
+    rng.integers(0, k, k), one after another (the bit generator keeps any half-used
+    word between calls; tests/test_stats.py checks it), in one call."""
+    return rng.integers(0, k, (n, k))
+
+
+def _percentile_ci(values: np.ndarray, n: int):
     values = values[np.isfinite(values)]
     if values.size < n * 0.5:  # mostly undefined (e.g. a level not reached)
         return float("nan"), float("nan")
@@ -78,7 +95,7 @@ def estimate(v: np.ndarray, rng: np.random.Generator) -> Estimate:
     v = v[np.isfinite(v)]
     if not v.size:
         return Estimate(float("nan"), float("nan"), float("nan"), 0)
-    return Estimate(float(v.mean()), *bootstrap_ci(v, np.mean, rng), len(v))
+    return Estimate(float(v.mean()), *bootstrap_mean_ci(v, rng), len(v))
 
 
 def mann_whitney(a, b) -> float:
