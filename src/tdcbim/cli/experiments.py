@@ -24,7 +24,6 @@ from tdcbim.numba_cache import load_kernel
 
 load_kernel()  # first: this module imports the model, whose kernel needs a numba cache
 
-from tdcbim.analysis.claims.c3_c4 import childhood_values, edge_windows  # noqa: E402
 from tdcbim.cli.arguments import (  # noqa: E402
     UsageError,
     add_config,
@@ -142,6 +141,8 @@ def _load_genome(path: Path | None):
 def _childhood_json(picks: np.ndarray, window: int) -> dict:
     """`life`'s "childhood": its C3/C4 values at the start and the end (the first and the
     last tenth of its windows), by the claims' own `childhood_values`."""
+    from tdcbim.analysis.claims.c3_c4 import childhood_values, edge_windows  # pandas, scipy: for `life` alone
+
     first, _ = edge_windows(len(picks))
     return {"windows": len(picks), "window_steps": window, "edge_windows": first.stop, **childhood_values(picks)}
 
