@@ -70,16 +70,18 @@ def test_a_bad_sweep_stops_the_workflow_before_any_job(tmp_path):
 
 @pytest.mark.slow
 def test_a_sweep_runs_each_point_in_its_own_folder_and_gathers_their_claims(tiny_run, tmp_path):
-    """Two tiny points. "onehot" runs as a whole run under results/sweep/onehot/, its jobs
-    jobs of this Snakemake (rules sweep_onehot_*, no nested Snakemake). "baseline" is the
-    tiny config itself, already complete under results/sweep/baseline/ (the tiny run,
-    copied there as the sweep would have made it: its audit report names the files under
-    the point's folder): none of its jobs runs again. The default run's results/ gets
-    nothing else, and claims.csv holds every point's metrics in order."""
+    """Two tiny points. "onehot" (one GA run per condition, to be quicker) runs as a whole
+    run under results/sweep/onehot/, its jobs jobs of this Snakemake (rules sweep_onehot_*,
+    no nested Snakemake). "baseline" is the tiny config itself, already complete under
+    results/sweep/baseline/ (the tiny run, copied there as the sweep would have made it:
+    its audit report names the files under the point's folder): none of its jobs runs
+    again. The default run's results/ gets nothing else, and claims.csv holds every
+    point's metrics in order."""
     for name in ("workflow", "config"):
         shutil.copytree(ROOT / name, tmp_path / name)
     tiny = yaml.safe_load((ROOT / "config/tiny.yaml").read_text())
-    sweep = {"base": tiny, "points": {"baseline": {}, "onehot": {"learning": {"selector_rule": "onehot"}}}}
+    onehot = {"learning": {"selector_rule": "onehot"}, "experiment": {"runs": 1}}
+    sweep = {"base": tiny, "points": {"baseline": {}, "onehot": onehot}}
     (tmp_path / "config/sweep.yaml").write_text(yaml.safe_dump(sweep))
     done = tmp_path / "results/sweep/baseline"
     for name in ("results", "figures"):
