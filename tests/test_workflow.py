@@ -51,6 +51,12 @@ def outputs(folder) -> dict[str, bytes]:
     return {str(p.relative_to(folder)): p.read_bytes() for p in paths}
 
 
+def logs_and_tables(folder) -> dict[str, bytes]:
+    """Every log and table of a run, by relative path."""
+    paths = [*folder.glob("results/**/*.mcap"), *folder.glob("results/**/*.csv")]
+    return {str(p.relative_to(folder)): p.read_bytes() for p in paths}
+
+
 def test_schema_file_is_the_one_the_typed_config_makes():
     assert (ROOT / "workflow/schemas/config.schema.yaml").read_text() == schema_yaml()
 
@@ -297,18 +303,25 @@ def test_every_foxglove_message_of_the_traces_is_valid_against_foxglove_s_own_sc
 
 @pytest.mark.slow
 def test_one_core_killed_twice_and_resumed_gives_the_same_bytes_as_two_cores_whole(tiny_run, tmp_path):
-    """The tiny run without one GA run's log and its learning tests' log, so that they and
-    every job after them run again, on one core: SIGKILL to Snakemake and all its jobs in
-    that GA run (once it has a checkpoint) and in those learning tests, then the same
-    command again: every log, table, summary and figure equals the uninterrupted 2-core
-    run's."""
-    whole = outputs(tiny_run[0])
+    """The tiny run without one GA run's log, its learning tests' log and the tables, so
+    that they and every job that reads them run again, on one core, up to the tables: SIGKILL to
+    Snakemake and all its jobs in that GA run (once it has a checkpoint) and in those
+    learning tests, then the same command again: every log and table equals the
+    uninterrupted 2-core run's (the summary and figures are made from the tables alone;
+    the published rebuilds check those)."""
+    whole = logs_and_tables(tiny_run[0])
     folder = tmp_path / "copy"
     shutil.copytree(tiny_run[0], folder, symlinks=True)
     evo, learn = (folder / f"results/{kind}/reinforcers/run1.mcap" for kind in ("evolution", "learning"))
-    evo.unlink()
-    learn.unlink()
-    cmd = [sys.executable, "-m", "snakemake", "--cores", "1", *TINY_RUN]
+    tables = sorted(str(p.relative_to(folder)) for p in folder.glob("results/tables/*.csv"))
+    assert len(tables) == 7, tables
+    for path in (
+        evo,
+        learn,
+        *(folder / t for t in tables),
+    ):  # Snakemake re-makes a missing log only for a missing table
+        path.unlink()
+    cmd = [sys.executable, "-m", "snakemake", "--cores", "1", *tables, *TINY_RUN]  # --configfile last: it takes 1+
     for log in (evo, learn):  # kill inside the GA run, then inside the learning tests
         proc = subprocess.Popen(
             cmd, cwd=folder, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
@@ -316,7 +329,7 @@ def test_one_core_killed_twice_and_resumed_gives_the_same_bytes_as_two_cores_who
         deadline = time.time() + 300
         while time.time() < deadline and proc.poll() is None and not (checkpoint_path(log).exists() or log.exists()):
             time.sleep(0.02)
-        assert proc.poll() is None, f"Snakemake ended (status {proc.returncode}) before it could be killed"
+        assert proc.poll() is None, f"Snakemake ended (status {proc.returncode}) before it could be killed in {log}"
         os.killpg(proc.pid, signal.SIGKILL)
         assert proc.wait() == -signal.SIGKILL
         assert not learn.exists() or log == learn, "killed after the learning tests"
@@ -326,7 +339,9 @@ def test_one_core_killed_twice_and_resumed_gives_the_same_bytes_as_two_cores_who
             assert made.read_bytes() == whole[str(made.relative_to(folder))], made
     done = snakemake(folder, *cmd[3:])
     assert done.returncode == 0, done.stderr[-3000:]
-    assert outputs(folder) == whole
+    ran = set(re.findall(r"^(?:local)?rule (\w+):", done.stderr, flags=re.M))
+    assert {"learn", "aggregate_evolution", "aggregate_learning"} <= ran, ran  # the GA run ended in the second
+    assert logs_and_tables(folder) == whole
 
 
 @pytest.mark.slow
