@@ -21,7 +21,7 @@ from tdcbim.analysis.studies.figures import FIGURES
 from tdcbim.config import Config
 from tdcbim.constants import N_INPUTS, SIGNALS
 from tdcbim.data.tables import build_table
-from tdcbim.experiments import studies
+from tdcbim.experiments import arms, studies
 from tdcbim.experiments.handmade import handmade_genome
 from tdcbim.model import kernel, reference
 from tdcbim.model.bounds import to_upper
@@ -113,7 +113,7 @@ def test_arms_and_their_genes():
     np.testing.assert_array_equal(six, np.vstack([rows, rows]))
     noise = studies.ARMS["noise_abs_td"]
     g = studies.arm_genome(cfg, noise, 0, 0).reshape(3, N_INPUTS)
-    assert not g[studies.UNLEARNABLE_EXPERT].any() and noise.colours() == [1, 2, -1]
+    assert not g[arms.UNLEARNABLE_EXPERT].any() and noise.colours() == [1, 2, -1]
     r3, r12 = (studies.arm_genome(cfg, studies.ARMS[n], 1, 2) for n in ("random_td", "random_td_12"))
     np.testing.assert_array_equal(r3, r12[: 3 * N_INPUTS])  # the 12 begin with the 3
     assert not np.array_equal(r3, studies.arm_genome(cfg, studies.ARMS["random_td"], 1, 3))

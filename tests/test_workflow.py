@@ -139,11 +139,12 @@ def test_bad_config_is_refused_before_any_job_and_results_stay(workdir, bad, key
 
 
 @pytest.mark.slow
-def test_no_writable_numba_cache_is_one_warning_line_for_the_snakefile_too(tmp_path):
+def test_no_writable_numba_cache_is_one_warning_line_and_the_snakefile_loads_no_kernel(tmp_path):
     """numba finds no cache folder (a file where the source's __pycache__ and the user's
-    numba cache folder would go; NUMBA_CACHE_DIR unset): the Snakefile, which imports
-    tdcbim, and a command of the model fall back to a temporary folder with one warning
-    line. A config command loads neither the kernel nor pandas: no warning."""
+    numba cache folder would go; NUMBA_CACHE_DIR unset): a command of the model falls back
+    to a temporary folder with one warning line. The Snakefile, which imports tdcbim but
+    no model, plans the tiny run with no warning and no numba. A config command loads
+    neither the kernel nor pandas: no warning."""
     src = tmp_path / "src"
     shutil.copytree(ROOT / "src/tdcbim", src / "tdcbim", ignore=shutil.ignore_patterns("__pycache__"))
     (src / "tdcbim/model/__pycache__").write_text("a file, not a folder\n")
@@ -152,15 +153,16 @@ def test_no_writable_numba_cache_is_one_warning_line_for_the_snakefile_too(tmp_p
     env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
     env |= {"PYTHONPATH": str(src), "XDG_CACHE_HOME": str(tmp_path / "cache"), "TMPDIR": str(tmp_path)}
     warning = f"tdcbim: warning: no writable numba cache folder; compiling into {tmp_path / 'tdcbim-numba-'}"
-    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "workflow/Snakefile"), "-n", "--configfile"]
+    plan = "import sys, snakemake.cli\ntry: snakemake.cli.main(sys.argv[1:])\nexcept SystemExit as e: code = e.code\n"
+    plan += "print(code, sorted({'numba', 'tdcbim.model.kernel'} & {*sys.modules}))"
+    cmd = [sys.executable, "-c", plan, "-s", str(ROOT / "workflow/Snakefile"), "-n", "--configfile"]
     cmd.append(str(ROOT / "config/tiny.yaml"))
     (tmp_path / "work").mkdir()
-    for out in (
-        subprocess.run(cmd, cwd=tmp_path / "work", env=env, capture_output=True, text=True),
-        subprocess.run([sys.executable, "-m", "tdcbim", "life", "--help"], env=env, capture_output=True, text=True),
-    ):
-        assert out.returncode == 0 and "Traceback" not in out.stderr, out.stderr[-2000:]
-        assert [line for line in out.stderr.splitlines() if "numba" in line] == [f"{warning}{os.getuid()}"]
+    out = subprocess.run(cmd, cwd=tmp_path / "work", env=env, capture_output=True, text=True)
+    assert out.stdout.endswith("\n0 []\n") and "numba" not in out.stderr, out.stdout[-500:] + out.stderr[-2000:]
+    out = subprocess.run([sys.executable, "-m", "tdcbim", "life", "--help"], env=env, capture_output=True, text=True)
+    assert out.returncode == 0 and "Traceback" not in out.stderr, out.stderr[-2000:]
+    assert [line for line in out.stderr.splitlines() if "numba" in line] == [f"{warning}{os.getuid()}"]
     loaded = (
         "import sys; from tdcbim.cli import main; main(['schema']); print(sorted({'numba', 'pandas'} & {*sys.modules}))"
     )

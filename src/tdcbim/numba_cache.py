@@ -4,8 +4,8 @@ The kernel's functions are compiled with cache=True, and numba refuses to even d
 them (at import) where it finds no writable cache folder: not beside the source, not in
 the user's cache folder (NUMBA_CACHE_DIR unset). `load_kernel` then falls back to a
 temporary folder, reused by later runs, with a one-line warning on stderr. The command
-modules that import the model (cli/experiments.py, cli/data.py) and the Snakefile
-(workflow/rules/config.smk) call it before anything imports the model.
+modules that import the model (cli/experiments.py, cli/data.py) call it before anything
+imports the model. The Snakefile imports no model (experiments/plan.py).
 """
 
 from __future__ import annotations

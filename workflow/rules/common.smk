@@ -13,13 +13,15 @@ from snakemake.exceptions import WorkflowError
 from tdcbim.config import STAGES
 from tdcbim.constants import BASELINES, N_TASKS
 from tdcbim.data.audit import stale_report
-from tdcbim.experiments.composition import composition_steps
-from tdcbim.experiments.evolution import EVOLVED, lives_per_individual, run_steps
-from tdcbim.experiments.jobs import TRACED
-from tdcbim.experiments.learning_tests import (
+from tdcbim.experiments.plan import (  # no model: a Snakemake start imports no numba
+    EVOLVED,
     EVOLVED_LEARNERS,
     LEARNERS,
+    TRACED,
+    composition_steps,
     learning_test_steps,
+    lives_per_individual,
+    run_steps,
 )
 
 # results/audit.txt names the sha256 of every file it calls OK. If one has changed or

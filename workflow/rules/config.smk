@@ -12,9 +12,6 @@ from jsonschema import ValidationError
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-from tdcbim.numba_cache import load_kernel
-
-load_kernel()  # first: where no numba cache folder is writable, one warning line, no traceback
 from tdcbim.config import Config, ConfigError, number_from_text, read_yaml_file, schema
 from tdcbim.model.oracle import reward_rates
 from tdcbim.experiments.sweep import points as sweep_points

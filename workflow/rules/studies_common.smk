@@ -1,8 +1,8 @@
 # The arms and scopes of the studies beyond the paper (studies.smk's rules), and the
 # functions its rules call.
 
-from tdcbim.experiments.studies import ARMS as STUDY_ARMS
-from tdcbim.experiments.studies import STUDIES
+from tdcbim.experiments.arms import ARMS as STUDY_ARMS
+from tdcbim.experiments.arms import STUDIES
 
 STUDY_SCOPES = {
     **STUDIES,

@@ -17,13 +17,12 @@ need composing at all: those no single follower (one colour, one hand) reaches.
 
 from __future__ import annotations
 
-import itertools
-
 import numpy as np
 
 from tdcbim.config import Config
-from tdcbim.constants import CHANNELS, N_INPUTS, N_PIXELS, N_TASKS
-from tdcbim.experiments.evolution import life_steps, reevaluation_seeds
+from tdcbim.constants import CHANNELS, N_INPUTS, N_PIXELS
+from tdcbim.experiments.evolution import reevaluation_seeds
+from tdcbim.experiments.plan import colour_maps, composition_steps, map_steps  # noqa: F401 (re-exported)
 from tdcbim.model import kernel
 from tdcbim.model.arena import Floor
 from tdcbim.model.life import World, live_alone
@@ -38,24 +37,6 @@ MAP_BIAS = 15.0  # its bias: with no track colour in view, the expert given blac
 def composition_seeds(cfg: Config, condition: str, run: int) -> list[int]:
     """The seeds of a run's composition lives: its elite's re-evaluation seeds."""
     return reevaluation_seeds(cfg, condition, run)
-
-
-def composition_steps(cfg: Config, condition: str) -> int:
-    """Agent steps of one composition life: the life, E more adult phases, the maps."""
-    E, L = cfg.life.n_experts, cfg.life
-    return life_steps(cfg, condition) + E * N_TASKS * L.adult_steps + len(colour_maps(E)) * N_TASKS * map_steps(cfg)
-
-
-def map_steps(cfg: Config) -> int:
-    """Steps of one colour map on one sub-task: two trial timeouts, at most the adult
-    phase (a fixed selector of noiseless experts repeats one trial, so its rate shows
-    within them)."""
-    return min(cfg.life.adult_steps, 2 * cfg.life.trial_timeout)
-
-
-def colour_maps(n_experts: int) -> list[tuple[int, int, int, int]]:
-    """Every map (expert on red, on green, on blue, on black), in itertools order."""
-    return list(itertools.product(range(n_experts), repeat=4))
 
 
 def map_selector(mapping, n_experts: int) -> np.ndarray:

@@ -25,29 +25,10 @@ from functools import partial
 import numpy as np
 
 from tdcbim.config import Config
-from tdcbim.constants import N_TASKS
+from tdcbim.experiments.plan import EVOLVED, life_steps, lives_per_individual, run_steps  # noqa: F401 (re-exported)
 from tdcbim.experiments.seeds import LIFE, REEVALUATION, genes_rng, life_seed
 from tdcbim.experiments.workers import in_order
 from tdcbim.model.life import genome_size, live
-
-EVOLVED = ("reinforcers", "experts", "experts_selector")
-
-
-def lives_per_individual(cfg: Config, condition: str) -> int:
-    return cfg.evolution.childhood_seeds if condition == "reinforcers" else 1
-
-
-def life_steps(cfg: Config, condition: str) -> int:
-    """Agent steps of one life (for progress and speed reports)."""
-    child = cfg.life.childhood_steps if condition == "reinforcers" else 0
-    return child + N_TASKS * cfg.life.adult_steps
-
-
-def run_steps(cfg: Config, condition: str) -> int:
-    """Agent steps of one whole GA run, re-evaluation included."""
-    ev = cfg.evolution
-    lives = ev.generations * ev.population * lives_per_individual(cfg, condition) + ev.reevaluations
-    return lives * life_steps(cfg, condition)
 
 
 @dataclass(frozen=True)

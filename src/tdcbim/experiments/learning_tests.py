@@ -25,30 +25,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from tdcbim.config import Config
-from tdcbim.constants import BASELINES, N_TASKS
+from tdcbim.constants import BASELINES
 from tdcbim.experiments.handmade import handmade_genome
+from tdcbim.experiments.plan import EVOLVED_LEARNERS, LEARNERS, LIVES_AS, learning_test_steps  # noqa: F401
 from tdcbim.experiments.seeds import learning_seed
 from tdcbim.model.life import LifeResult, World, live
 
-LEARNERS = ("reinforcers", "experts", "flat", "flat_tuned", "handmade")
-EVOLVED_LEARNERS = ("reinforcers", "experts")  # they learn the elite of their run's evolution log
-# the condition of model/life.py each learner lives as
-LIVES_AS = {
-    "reinforcers": "reinforcers",
-    "experts": "experts",
-    "flat": "flat",
-    "flat_tuned": "flat",
-    "handmade": "reinforcers",
-}
 # the condition whose learning-test seeds each learner takes (a baseline: the flat learner's)
 SEEDS_AS = LIVES_AS | {b: "flat" for b in BASELINES}
-
-
-def learning_test_steps(cfg: Config, learner: str) -> int:
-    """Agent steps of one learning test of a learner (those that live as reinforcers live
-    a childhood first), for progress reports and the workflow's wall-time requests."""
-    child = cfg.life.childhood_steps if LIVES_AS[learner] == "reinforcers" else 0
-    return child + N_TASKS * cfg.learning_test.steps
 
 
 def learner_seed(cfg: Config, learner: str, run: int, test: int) -> int:

@@ -33,6 +33,7 @@ from tdcbim.config import Config
 from tdcbim.constants import EXPERT_RGB, TASK_IDS
 from tdcbim.data.logs import SECOND, arena_scene, log_entry, pose_in_frame, robot_scene
 from tdcbim.experiments.learning_tests import learning_config
+from tdcbim.experiments.plan import TRACED  # noqa: F401 (re-exported)
 from tdcbim.experiments.seeds import trace_seed
 from tdcbim.model.actor_critic import reinforcer_reward
 from tdcbim.model.arena import Floor
@@ -41,7 +42,6 @@ from tdcbim.model.life import World, live
 
 STEP_NS = 100_000_000  # a traced step lasts 0.1 s of log time
 GAP_NS = 2 * SECOND  # log time between the last step of a segment and the first of the next
-TRACED = ("reinforcers", "handmade")  # the learners a trace job traces
 SEGMENTS = ("childhood_start", "childhood_end", *(f"task_{k}" for k in TASK_IDS))
 FIELDS = ("t", "x", "y", "heading", "expert", "floor", "view", "td_expert", "td_selector", "reward")
 

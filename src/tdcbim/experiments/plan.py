@@ -1,0 +1,76 @@
+"""What the workflow plans, without the model: the jobs' names and their lengths.
+
+EVOLVED              the evolved conditions, one GA job per run      (evolution.py)
+LEARNERS             the learning tests' learners, one job per run   (learning_tests.py)
+EVOLVED_LEARNERS     those that learn their run's elite
+LIVES_AS             the condition of model/life.py each learner lives as
+TRACED               the learners a trace job traces                 (traces.py)
+life_steps, lives_per_individual, run_steps, learning_test_steps, map_steps,
+colour_maps, composition_steps
+                     agent steps of a life and of a job, for progress reports and the
+                     workflow's wall-time requests
+
+The Snakefile reads these (workflow/rules/common.smk). Nothing here imports the model, so
+a Snakemake start imports no numba and no kernel.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+from tdcbim.config import Config
+from tdcbim.constants import N_TASKS
+
+EVOLVED = ("reinforcers", "experts", "experts_selector")
+LEARNERS = ("reinforcers", "experts", "flat", "flat_tuned", "handmade")
+EVOLVED_LEARNERS = ("reinforcers", "experts")  # they learn the elite of their run's evolution log
+LIVES_AS = {
+    "reinforcers": "reinforcers",
+    "experts": "experts",
+    "flat": "flat",
+    "flat_tuned": "flat",
+    "handmade": "reinforcers",
+}
+TRACED = ("reinforcers", "handmade")
+
+
+def lives_per_individual(cfg: Config, condition: str) -> int:
+    return cfg.evolution.childhood_seeds if condition == "reinforcers" else 1
+
+
+def life_steps(cfg: Config, condition: str) -> int:
+    """Agent steps of one life (for progress and speed reports)."""
+    child = cfg.life.childhood_steps if condition == "reinforcers" else 0
+    return child + N_TASKS * cfg.life.adult_steps
+
+
+def run_steps(cfg: Config, condition: str) -> int:
+    """Agent steps of one whole GA run, re-evaluation included."""
+    ev = cfg.evolution
+    lives = ev.generations * ev.population * lives_per_individual(cfg, condition) + ev.reevaluations
+    return lives * life_steps(cfg, condition)
+
+
+def learning_test_steps(cfg: Config, learner: str) -> int:
+    """Agent steps of one learning test of a learner (those that live as reinforcers live
+    a childhood first), for progress reports and the workflow's wall-time requests."""
+    child = cfg.life.childhood_steps if LIVES_AS[learner] == "reinforcers" else 0
+    return child + N_TASKS * cfg.learning_test.steps
+
+
+def map_steps(cfg: Config) -> int:
+    """Steps of one colour map on one sub-task: two trial timeouts, at most the adult
+    phase (a fixed selector of noiseless experts repeats one trial, so its rate shows
+    within them)."""
+    return min(cfg.life.adult_steps, 2 * cfg.life.trial_timeout)
+
+
+def colour_maps(n_experts: int) -> list[tuple[int, int, int, int]]:
+    """Every map (expert on red, on green, on blue, on black), in itertools order."""
+    return list(itertools.product(range(n_experts), repeat=4))
+
+
+def composition_steps(cfg: Config, condition: str) -> int:
+    """Agent steps of one composition life: the life, E more adult phases, the maps."""
+    E, L = cfg.life.n_experts, cfg.life
+    return life_steps(cfg, condition) + E * N_TASKS * L.adult_steps + len(colour_maps(E)) * N_TASKS * map_steps(cfg)
