@@ -4,6 +4,8 @@ table, metrics and figures, through the workflow, with no simulation (tools/publ
 --restore, then snakemake with the run's config)."""
 
 import importlib.util
+import os
+import signal
 import subprocess
 import sys
 
@@ -31,18 +33,29 @@ PUBLISHED = {
 
 
 def _rebuild(folder, args, simulations=("evolve", "learn", "trace")):
-    """Snakemake in `folder` with `args`: a dry run that plans none of the `simulations`
-    rules (nothing is simulated again), then the run."""
-    plan = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-n", "--cores", "2", *args], cwd=folder, capture_output=True, text=True
+    """Snakemake in `folder` with `args`, its plan read as it prints it: the job stats
+    before the first job. A plan with one of the `simulations` rules is stopped at once
+    (nothing is simulated again) and fails the test; the run must end well."""
+    cmd = [sys.executable, "-m", "snakemake", "--cores", "2", *args]
+    proc = subprocess.Popen(
+        cmd, cwd=folder, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True
     )
-    assert plan.returncode == 0, plan.stderr[-2000:]
-    for rule in simulations:
-        assert f"rule {rule}:" not in plan.stdout, f"the rebuild in {folder} would run {rule}"
-    out = subprocess.run(
-        [sys.executable, "-m", "snakemake", "--cores", "2", *args], cwd=folder, capture_output=True, text=True
-    )
-    assert out.returncode == 0, out.stderr[-3000:]
+    said, planned = [], None
+    for line in proc.stdout:
+        said.append(line)
+        if line.startswith("Job stats:"):
+            planned = []
+        elif planned is not None and line.split()[:1] == ["total"]:
+            rerun = sorted(set(planned) & set(simulations))
+            if rerun:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait()
+                pytest.fail(f"the rebuild in {folder} would run {', '.join(rerun)}")
+            planned = None
+        elif planned is not None and line.strip() and not line.startswith(("job ", "---")):
+            planned.append(line.split()[0])
+    assert proc.wait() == 0, "".join(said)[-3000:]
+    assert any(line.startswith("Job stats:") for line in said), "nothing was rebuilt"
 
 
 @pytest.mark.parametrize("name", PUBLISHED)
