@@ -32,7 +32,7 @@ PUBLISHED = {
 }
 
 
-def _rebuild(folder, args, simulations=("evolve", "learn", "trace")):
+def _rebuild(folder, args, simulations=("evolve", "learn", "trace", "compose")):
     """Snakemake in `folder` with `args`, its plan read as it prints it: the job stats
     before the first job. A plan with one of the `simulations` rules is stopped at once
     (nothing is simulated again) and fails the test; the run must end well."""
@@ -83,7 +83,7 @@ def test_the_published_ppo_baseline_is_rebuilt_from_its_logs(tmp_path):
     assert sum(1 for p in logs if p.parent.name == "ppo") == 5
     changed = ["results/summary.md", "results/summary.csv", "results/metrics.csv"]
     changed += ["figures/fig3b.png", "figures/fig3b_tasks.png"]
-    _rebuild(folder, changed, ("evolve", "learn", "trace", "baseline"))
+    _rebuild(folder, changed, ("evolve", "learn", "trace", "compose", "baseline"))
     for name in changed:
         path = folder / name
         assert path.read_bytes() == (src / path.name).read_bytes(), f"{path.name} differs from {src / path.name}"
