@@ -6,6 +6,7 @@ from tdcbim.config import Config
 from tdcbim.data.logs import read_messages, read_metadata
 from tdcbim.experiments import evolution as ga
 from tdcbim.experiments.jobs import checkpoint_path, evolve
+from tdcbim.experiments.plan import run_steps
 
 
 def test_log_holds_every_generation_the_best_genome_and_the_reevaluation(tiny_cfg, tmp_path):
@@ -43,7 +44,7 @@ def test_evolve_command_shows_progress_and_refuses_bad_input(tiny_file, tmp_path
     assert bad.returncode == 2 and "--condition" in bad.stderr and "Traceback" not in bad.stderr
     bad = run_cli("evolve", "--config", tiny_file, "--condition", "experts", "--run", "-1", "--out", out)
     assert bad.returncode == 2 and "--run" in bad.stderr
-    assert ga.run_steps(Config.from_dict(TINY), "experts") == (3 * 4 + 2) * 6 * 600
+    assert run_steps(Config.from_dict(TINY), "experts") == (3 * 4 + 2) * 6 * 600
 
 
 def test_genome_writes_the_elite_that_life_re_runs(tiny_log, tiny_file, tmp_path):

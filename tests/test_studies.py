@@ -106,8 +106,8 @@ def test_a_noise_life_is_reproducible_and_its_noise_is_apart(tiny_cfg):
 
 def test_arms_and_their_genes():
     cfg = Config()
-    assert all(a in studies.ARMS for arms in studies.STUDIES.values() for a in arms)
-    assert set(studies.STUDIES["ablation"]) == {f"{k}_{s}" for k in ("handmade", "evolved") for s in SIGNALS}
+    assert all(a in studies.ARMS for arms in arms.STUDIES.values() for a in arms)
+    assert set(arms.STUDIES["ablation"]) == {f"{k}_{s}" for k in ("handmade", "evolved") for s in SIGNALS}
     rows = handmade_genome(3).reshape(3, N_INPUTS)
     six = studies.arm_genome(cfg, studies.ARMS["handmade_td_6"], 0, 0).reshape(6, N_INPUTS)
     np.testing.assert_array_equal(six, np.vstack([rows, rows]))

@@ -46,8 +46,7 @@ from tdcbim.constants import TASK_IDS  # noqa: E402
 from tdcbim.data.files import write_text  # noqa: E402
 from tdcbim.data.logs import read_messages, read_metadata  # noqa: E402
 from tdcbim.experiments import bench, jobs  # noqa: E402
-from tdcbim.experiments.evolution import EVOLVED  # noqa: E402
-from tdcbim.experiments.learning_tests import LEARNERS  # noqa: E402
+from tdcbim.experiments.plan import EVOLVED, LEARNERS  # noqa: E402
 from tdcbim.experiments.seeds import genes_of_life  # noqa: E402
 from tdcbim.experiments.studies import ARMS, run_arm  # noqa: E402
 from tdcbim.model.life import CONDITIONS, genome_size, live, random_genome  # noqa: E402

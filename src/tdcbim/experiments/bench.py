@@ -136,7 +136,7 @@ def parallel(cfg: Config, threads: int = 2, lives: int = 8, rounds: int = 3) -> 
 
 def time_lives(cfg: Config, condition: str, lives: int, seed: int = 0) -> float:
     """Steps per second of `lives` whole lives of `condition` (random genes), one core."""
-    from tdcbim.experiments.evolution import life_steps
+    from tdcbim.experiments.plan import life_steps
     from tdcbim.model.life import genome_size
 
     rng = np.random.default_rng(seed)
@@ -230,7 +230,7 @@ def profile_generation(cfg: Config, condition: str, seed: int = 0) -> dict[str, 
     `evolve` job, in-process, less its lives, per generation)."""
     import tempfile
 
-    from tdcbim.experiments import evolution, jobs
+    from tdcbim.experiments import evolution, jobs, plan
     from tdcbim.model import life
 
     ev_cfg = cfg.replace(evolution__generations=2, evolution__reevaluations=1)
@@ -251,7 +251,7 @@ def profile_generation(cfg: Config, condition: str, seed: int = 0) -> dict[str, 
         wall = time.perf_counter() - t
     s = timers.seconds
     n_gen = ev_cfg.evolution.generations + ev_cfg.evolution.reevaluations / (
-        cfg.evolution.population * evolution.lives_per_individual(cfg, condition)
+        cfg.evolution.population * plan.lives_per_individual(cfg, condition)
     )
     steps = sum(s[k] for k in ("childhood steps", "adult steps", "flat steps", "random numbers"))
     out = {k: s[k] / n_gen for k in ("childhood steps", "adult steps", "random numbers")}
@@ -263,7 +263,7 @@ def profile_generation(cfg: Config, condition: str, seed: int = 0) -> dict[str, 
 def profile(cfg: Config | None = None) -> dict:
     """`tdcbim bench --profile`: profile_generation for each evolved condition and the
     start-up of a job, at the paper scale (the default config) unless told otherwise."""
-    from tdcbim.experiments.evolution import EVOLVED
+    from tdcbim.experiments.plan import EVOLVED
 
     cfg = cfg or Config()
     out: dict = {"start-up of a job (s)": {k: round(v, 3) for k, v in startup(cfg).items()}}

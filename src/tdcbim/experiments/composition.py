@@ -22,7 +22,7 @@ import numpy as np
 from tdcbim.config import Config
 from tdcbim.constants import CHANNELS, N_INPUTS, N_PIXELS
 from tdcbim.experiments.evolution import reevaluation_seeds
-from tdcbim.experiments.plan import colour_maps, composition_steps, map_steps  # noqa: F401 (re-exported)
+from tdcbim.experiments.plan import colour_maps, map_steps
 from tdcbim.model import kernel
 from tdcbim.model.arena import Floor
 from tdcbim.model.life import World, live_alone

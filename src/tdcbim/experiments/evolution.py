@@ -25,7 +25,7 @@ from functools import partial
 import numpy as np
 
 from tdcbim.config import Config
-from tdcbim.experiments.plan import EVOLVED, life_steps, lives_per_individual, run_steps  # noqa: F401 (re-exported)
+from tdcbim.experiments.plan import lives_per_individual
 from tdcbim.experiments.seeds import LIFE, REEVALUATION, genes_rng, life_seed
 from tdcbim.experiments.workers import in_order
 from tdcbim.model.life import genome_size, live

@@ -35,10 +35,11 @@ from tdcbim.constants import BASELINES, N_COLOURS, N_TASKS, TASK_IDS, TRACK_RGB
 from tdcbim.data.contents import Contents, Shape
 from tdcbim.data.provenance import ALL_RUNS
 from tdcbim.experiments.composition import HANDS, composition_seeds
-from tdcbim.experiments.evolution import EVOLVED, generation_seeds, reevaluation_seeds
-from tdcbim.experiments.learning_tests import LEARNERS, LIVES_AS, learner_seed
+from tdcbim.experiments.evolution import generation_seeds, reevaluation_seeds
+from tdcbim.experiments.learning_tests import learner_seed
+from tdcbim.experiments.plan import EVOLVED, LEARNERS, LIVES_AS, TRACED
 from tdcbim.experiments.studies import ARMS, arm_about, arm_metadata
-from tdcbim.experiments.traces import SEGMENTS, TRACED
+from tdcbim.experiments.traces import SEGMENTS
 from tdcbim.model.life import genome_size, n_windows
 
 

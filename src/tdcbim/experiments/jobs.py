@@ -50,7 +50,16 @@ from tdcbim.data.provenance import read_log
 from tdcbim.experiments import composition as comp
 from tdcbim.experiments import evolution as ga
 from tdcbim.experiments.expected import expected
-from tdcbim.experiments.traces import TRACED
+from tdcbim.experiments.plan import (
+    EVOLVED,
+    EVOLVED_LEARNERS,
+    LEARNERS,
+    TRACED,
+    composition_steps,
+    learning_test_steps,
+    life_steps,
+    lives_per_individual,
+)
 from tdcbim.experiments.workers import in_order
 
 
@@ -96,8 +105,8 @@ def evolve(
 ) -> Path:
     """One GA run of `condition`; writes the MCAP log `out` and returns its path. A
     generation's lives, and the re-evaluation's, run on `threads` threads (workers.py)."""
-    if condition not in ga.EVOLVED:
-        raise ValueError(f"unknown condition {condition!r} (allowed: {', '.join(ga.EVOLVED)})")
+    if condition not in EVOLVED:
+        raise ValueError(f"unknown condition {condition!r} (allowed: {', '.join(EVOLVED)})")
     out = Path(out)
     ev = cfg.evolution
     ckpt = checkpoint_path(out)
@@ -117,7 +126,7 @@ def evolve(
     else:
         bar.say(f"resuming after generation {state['generation']}/{ev.generations} from {ckpt}")
 
-    steps_per_generation = ev.population * ga.lives_per_individual(cfg, condition) * ga.life_steps(cfg, condition)
+    steps_per_generation = ev.population * lives_per_individual(cfg, condition) * life_steps(cfg, condition)
     while state["generation"] < ev.generations:
         g = state["generation"]
         population = np.array(state["population"], dtype=np.float64)
@@ -311,9 +320,9 @@ def learn(
     `threads` threads, each checkpointed in order."""
     from tdcbim.experiments import learning_tests as learning
 
-    if condition not in learning.LEARNERS:
-        raise ValueError(f"unknown learner {condition!r} (allowed: {', '.join(learning.LEARNERS)})")
-    if (condition in learning.EVOLVED_LEARNERS) != (evolution_log is not None):
+    if condition not in LEARNERS:
+        raise ValueError(f"unknown learner {condition!r} (allowed: {', '.join(LEARNERS)})")
+    if (condition in EVOLVED_LEARNERS) != (evolution_log is not None):
         raise ValueError(
             f"{condition}: "
             + ("needs --evolution (the run's evolution log)" if evolution_log is None else "takes no evolution log")
@@ -331,7 +340,7 @@ def learn(
     state = _load_checkpoint(ckpt, fingerprint, bar) or {"fingerprint": fingerprint, "done": 0, "messages": []}
     if state["done"]:
         bar.say(f"resuming after test {state['done']}/{lt.repeats} from {ckpt}")
-    steps = learning.learning_test_steps(cfg, condition)
+    steps = learning_test_steps(cfg, condition)
     todo = range(state["done"], lt.repeats)
     tests = in_order(partial(learning.run_test, cfg, condition, genome, run), todo, threads)
     for test, (result, curves) in zip(todo, tests, strict=True):
@@ -419,8 +428,8 @@ def compose(
     """Composition read-outs (composition.py) of the final elite of `evolution_log`: one
     /composition/life message per re-evaluation seed, and the oracle's single-follower
     table. Checkpointed after every life, resumable like `learn`; lives run on `threads`."""
-    if condition not in ga.EVOLVED:
-        raise ValueError(f"unknown condition {condition!r} (allowed: {', '.join(ga.EVOLVED)})")
+    if condition not in EVOLVED:
+        raise ValueError(f"unknown condition {condition!r} (allowed: {', '.join(EVOLVED)})")
     out = Path(out)
     genome = elite(evolution_log, cfg, condition, run, config_name)[0]
     source = _source(evolution_log)
@@ -435,7 +444,7 @@ def compose(
         state["messages"].append(
             {"topic": "/composition/followers", "log_time": 0, "payload": comp.followers_table(cfg)}
         )
-    steps = comp.composition_steps(cfg, condition)
+    steps = composition_steps(cfg, condition)
     todo = range(state["done"], reps)
     lives = in_order(partial(comp.life_payload, cfg, condition, genome, run), todo, threads)
     for rep, payload in zip(todo, lives, strict=True):

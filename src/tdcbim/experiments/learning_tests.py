@@ -27,7 +27,7 @@ import numpy as np
 from tdcbim.config import Config
 from tdcbim.constants import BASELINES
 from tdcbim.experiments.handmade import handmade_genome
-from tdcbim.experiments.plan import EVOLVED_LEARNERS, LEARNERS, LIVES_AS, learning_test_steps  # noqa: F401
+from tdcbim.experiments.plan import LIVES_AS
 from tdcbim.experiments.seeds import learning_seed
 from tdcbim.model.life import LifeResult, World, live
 

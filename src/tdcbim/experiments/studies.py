@@ -45,7 +45,8 @@ from tdcbim.config import Config
 from tdcbim.constants import N_INPUTS, N_TASKS
 from tdcbim.data.logs import SECOND, LogError
 from tdcbim.experiments import learning_tests as learning
-from tdcbim.experiments.arms import ARMS, STUDIES, Arm  # noqa: F401 (re-exported)
+from tdcbim.experiments import plan
+from tdcbim.experiments.arms import ARMS, Arm
 from tdcbim.experiments.handmade import handmade_genome
 from tdcbim.experiments.seeds import study_genes_rng
 from tdcbim.experiments.workers import in_order
@@ -156,7 +157,7 @@ def run_arm(
     state = _load_checkpoint(ckpt, fingerprint, bar) or {"fingerprint": fingerprint, "done": 0, "messages": []}
     if state["done"]:
         bar.say(f"resuming after test {state['done']}/{total} from {ckpt}")
-    steps = learning.learning_test_steps(cfg, "handmade")
+    steps = plan.learning_test_steps(cfg, "handmade")
     todo = [divmod(i, lt.repeats) for i in range(state["done"], total)]  # (run, test)
     tests = in_order(lambda job: arm_messages(cfg, arm, *job, elites.get(job[0])), todo, threads)
     for msgs in tests:

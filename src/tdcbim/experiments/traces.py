@@ -33,7 +33,6 @@ from tdcbim.config import Config
 from tdcbim.constants import EXPERT_RGB, TASK_IDS
 from tdcbim.data.logs import SECOND, arena_scene, log_entry, pose_in_frame, robot_scene
 from tdcbim.experiments.learning_tests import learning_config
-from tdcbim.experiments.plan import TRACED  # noqa: F401 (re-exported)
 from tdcbim.experiments.seeds import trace_seed
 from tdcbim.model.actor_critic import reinforcer_reward
 from tdcbim.model.arena import Floor
