@@ -7,6 +7,7 @@ from tdcbim.config import Config, ConfigError
 from tdcbim.experiments import evolution as ga
 from tdcbim.experiments.seeds import genes_rng
 from tdcbim.model.life import genome_size, live
+from tdcbim.model.normal import standard_normal
 
 
 def test_best_parents_get_the_offspring_and_the_elite_is_an_exact_copy():
@@ -57,7 +58,7 @@ def test_mutated_genes_gives_offspring_of_every_genome_size_as_many_mutations():
 
 def test_mutated_genes_draws_the_same_numbers_and_is_off_by_default():
     """The default children are today's rule, draw for draw (one uniform per gene, then one
-    normal per gene, from the generation's generator); mutated_genes = 0.1 x genes gives
+    normal per gene (model/normal.py), from the generation's generator); mutated_genes = 0.1 x genes gives
     the very same children as mutation_rate 0.1."""
     cfg = Config.from_dict({"evolution": {"population": 20, "parents": 5, "elites": 1}})
     assert cfg.evolution.mutated_genes == 0.0
@@ -66,7 +67,7 @@ def test_mutated_genes_draws_the_same_numbers_and_is_off_by_default():
     got, parent = ga.next_generation(cfg, "experts", 0, 3, pop, fitness)
     rng = genes_rng(cfg, "experts", 0, 4)
     want = pop[parent].copy()
-    want += (rng.random(want.shape) < 0.1) * rng.normal(0.0, 1.0, want.shape)
+    want += (rng.random(want.shape) < 0.1) * standard_normal(rng, want.shape)
     want[0] = pop[parent[0]]  # the elite
     assert np.array_equal(got, want)
     same = cfg.replace(evolution__mutated_genes=200.0)

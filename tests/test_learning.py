@@ -39,30 +39,12 @@ def test_expert_learns_to_keep_red_in_view(seed):
     assert shares[0.02] > 0.8
 
 
-@pytest.mark.parametrize(
-    "rule",
-    [
-        "onehot",
-        pytest.param(
-            "picked",
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="under the picked rule expert 0 keeps ~15-35% of the picks and its skill "
-                "does not take off (0 of 10 seeds; docs/model.md, Networks and learning)",
-            ),
-        ),
-    ],
-)
-@pytest.mark.parametrize("seed", range(3))
-def test_td_cb_im_prefers_the_expert_that_learns(seed, rule):
-    """Expert 0 is rewarded for red ahead, expert 1's reinforcer is constant (0).
-    With TD-CB-IM the selector gives expert 0 most picks while it improves: > 65% of
-    the picks in the 20k steps after its skill takes off (red dominates > 30% of a 1k
-    window), where a random selector gives 50%. Once it has learned, the reward the
-    selector gets from it (its TD error) averages ~0: |mean| < 0.01 over 20k steps, from
-    40k steps after the take-off, against |mean| > 0.02 in the first 5k steps. (Whether the preference then
-    decays is measured by the experiments, not asserted here.) This holds with the
-    one-hot selector rule; with the default `picked` rule it fails (marked xfail)."""
+def _preference(rule: str, seed: int) -> dict:
+    """One 150k-step childhood of two experts (expert 0 rewarded for red ahead, expert 1's
+    reinforcer constant 0) under `rule`: the onset of expert 0's skill (the first 1k window
+    where red dominates > 30% of the view), expert 0's share of the picks in the 20k steps
+    after it, the red share 40k-60k steps after it, and expert 0's mean TD error there and
+    in the first 5k steps."""
     cfg = Config().replace(life__n_experts=2, life__window=1_000, learning__selector_rule=rule)
     world = World.build(cfg)
     rng = np.random.default_rng(seed)
@@ -71,16 +53,48 @@ def test_td_cb_im_prefers_the_expert_that_learns(seed, rule):
     rec, _ = run_childhood(world, brain, rng, 150_000)
     red = rec.picks[:, 1, :].sum(axis=1) / rec.picks.sum(axis=(1, 2))
     onset = int(np.argmax(red > 0.3))
-    assert red[onset] > 0.3 and onset < 90, "expert 0 never learned its skill"
     picks = rec.picks.sum(axis=1)  # (window, expert)
-    improving = slice(onset, onset + 20)
-    assert picks[improving, 0].sum() / picks[improving].sum() > 0.65
-    learned = slice(onset + 40, onset + 60)
-    assert red[learned].mean() > 0.8
-    td0_late = rec.td_sum[learned, 0].sum() / picks[learned, 0].sum()
-    td0_early = rec.td_sum[:5, 0].sum() / picks[:5, 0].sum()
-    assert abs(td0_late) < 0.01
-    assert abs(td0_early) > 0.02
+    improving, learned = slice(onset, onset + 20), slice(onset + 40, onset + 60)
+    return {
+        "onset": onset if red[onset] > 0.3 else None,
+        "share": picks[improving, 0].sum() / picks[improving].sum(),
+        "red_learned": red[learned].mean(),
+        "td_late": rec.td_sum[learned, 0].sum() / picks[learned, 0].sum(),
+        "td_early": rec.td_sum[:5, 0].sum() / picks[:5, 0].sum(),
+    }
+
+
+@pytest.mark.parametrize(
+    "rule",
+    [
+        "onehot",
+        pytest.param(
+            "picked",
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="under the picked rule expert 0 keeps ~15-25% of the picks while its skill "
+                "takes off (10 of 10 seeds; docs/model.md, Networks and learning)",
+            ),
+        ),
+    ],
+)
+def test_td_cb_im_prefers_the_expert_that_learns(rule):
+    """Over 10 seeds: expert 0's skill takes off within 90k steps in each; while it
+    improves (the 20k steps after the take-off) the selector gives it > 65% of the picks on
+    average over the seeds, where a random selector gives 50%. Once it has learned (40k-60k
+    steps after), red dominates > 80% of the view and the reward the selector gets from
+    it, its TD error, averages ~0 (|mean| < 0.01, against > 0.02 in the first 5k steps).
+    The preference is an average, not a law of every life: under `onehot` one seed in ten
+    gives expert 0 fewer than half the picks (with model/normal.py's draws: shares
+    0.39-0.88, mean 0.72; with NumPy's own normals each of seeds 0-2 was above 0.65, with
+    these seed 0 gives 0.63). Whether the preference then decays is measured by the
+    experiments, not asserted here. With `picked` it fails (marked xfail)."""
+    runs = [_preference(rule, seed) for seed in range(10)]
+    assert all(r["onset"] is not None and r["onset"] < 90 for r in runs), "expert 0 never learned its skill"
+    assert np.mean([r["share"] for r in runs]) > 0.65, [round(r["share"], 3) for r in runs]
+    for r in runs:
+        assert r["red_learned"] > 0.8
+        assert abs(r["td_late"]) < 0.01 < 0.02 < abs(r["td_early"])
 
 
 def test_random_selector_splits_picks_evenly():

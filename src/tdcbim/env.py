@@ -30,6 +30,7 @@ from gymnasium import spaces
 
 from tdcbim.config import Config
 from tdcbim.constants import BLACK, N_INPUTS, TASK_IDS, TRACK_RGB
+from tdcbim.model import elementary as el
 from tdcbim.model import kernel
 from tdcbim.model.world import World
 
@@ -213,7 +214,7 @@ class HexArenaEnv(gym.Env):
         x = self._see()
         tx, ty = self.world.tasks[self._k].target
         # the loops' own test of the pose the command reached (reference.adulthood)
-        terminated = math.hypot(self._pose[0] - tx, self._pose[1] - ty) < self.cfg.arena.target_radius
+        terminated = el.hypot(self._pose[0] - tx, self._pose[1] - ty) < self.cfg.arena.target_radius
         truncated = not terminated and self._steps >= self.cfg.life.trial_timeout
         if terminated or truncated:
             self._state = "ended"

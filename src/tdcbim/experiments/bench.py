@@ -25,6 +25,7 @@ from tdcbim.config import Config
 from tdcbim.experiments import evolution as ga
 from tdcbim.model import kernel, reference
 from tdcbim.model.life import child_params, live, n_windows
+from tdcbim.model.normal import standard_normal
 from tdcbim.model.state import Brain, Carry, ChildRecord
 from tdcbim.model.world import World
 
@@ -37,7 +38,7 @@ def _setup(world: World, steps: int, seed: int, n_experts: int | None = None):
     carry = Carry.start((0.5, 0.3, 0.0), brain.n_experts)
     rec = ChildRecord.empty(n_windows(steps, cfg.life.window), brain.n_experts)
     p = child_params(cfg, "td")
-    return brain, carry, rec, p, rng.random(steps), rng.standard_normal((steps, 2))
+    return brain, carry, rec, p, rng.random(steps), standard_normal(rng, (steps, 2))
 
 
 def time_kernel(world: World, steps: int, seed: int = 0, n_experts: int | None = None) -> float:

@@ -29,6 +29,7 @@ from tdcbim.experiments.plan import lives_per_individual
 from tdcbim.experiments.seeds import LIFE, REEVALUATION, genes_rng, life_seed
 from tdcbim.experiments.workers import in_order
 from tdcbim.model.life import genome_size, live
+from tdcbim.model.normal import standard_normal
 
 
 @dataclass(frozen=True)
@@ -89,7 +90,7 @@ def next_generation(
     parent_of = np.repeat(parents, ev.population // ev.parents)
     children = population[parent_of].copy()
     mutate = rng.random(children.shape) < gene_mutation_probability(cfg, children.shape[1])
-    children += mutate * rng.normal(0.0, ev.mutation_sd, children.shape)
+    children += mutate * (ev.mutation_sd * standard_normal(rng, children.shape))
     elite_slots = np.arange(ev.population) % (ev.population // ev.parents) == 0
     keep = np.flatnonzero(elite_slots)[: ev.elites]  # first child of each of the best parents
     children[keep] = population[parent_of[keep]]

@@ -13,21 +13,27 @@ Every network is linear on the 37 inputs x (36 colour fractions and the bias):
                  away from it when TD^e < 0, in proportion to |TD^e| (the delta rule on a
                  sigmoid unit; keeping the y(1 - y) factor is RECON).
 Both values in eq. 1 use the critic's current weights.  The same equations serve the
-flat learner baseline, whose reward is the extrinsic one.
+flat learner baseline, whose reward is the extrinsic one. exp and tanh are the project's
+own (elementary.py) and every sum runs in one order (ordered.py): the same bits as the
+kernel, on every machine.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from tdcbim.model import elementary as el
+from tdcbim.model.ordered import dot, matvec
 
-def sigmoid(z):
-    return 1.0 / (1.0 + np.exp(-z))
+
+def sigmoid(z: np.ndarray) -> np.ndarray:
+    """1 / (1 + exp(-z)), element by element."""
+    return np.array([el.sigmoid(v) for v in np.asarray(z, dtype=float).tolist()])
 
 
 def reinforcer_reward(g: np.ndarray, x: np.ndarray) -> float:
     """The reinforcer's reward for the state x: tanh of a linear unit, in [-1, 1]."""
-    return float(np.tanh(g @ x))
+    return el.tanh(dot(g, x))
 
 
 def td_error(r: float, v_now: float, v_prev: float, gamma: float) -> float:
@@ -37,7 +43,7 @@ def td_error(r: float, v_now: float, v_prev: float, gamma: float) -> float:
 
 def act(W: np.ndarray, x: np.ndarray, sd: float, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Actor outputs y (the Gaussian centres) and the executed command a."""
-    y = sigmoid(W @ x)
+    y = sigmoid(matvec(W, x))
     a = np.clip(y + sd * z, 0.0, 1.0)
     return y, a
 

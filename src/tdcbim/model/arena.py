@@ -73,6 +73,7 @@ import numpy as np
 
 from tdcbim.config import ArenaConfig
 from tdcbim.constants import BLACK, BLUE, GREEN, RED
+from tdcbim.model import elementary as el
 
 
 @dataclass(frozen=True)
@@ -87,7 +88,7 @@ class SubTask:
 
 def _polar(c, r, deg):
     t = math.radians(deg)
-    return (c[0] + r * math.cos(t), c[1] + r * math.sin(t))
+    return (c[0] + r * el.cos(t), c[1] + r * el.sin(t))
 
 
 @dataclass(frozen=True)
@@ -149,7 +150,7 @@ def _point_segment_distance(x, y, a, b):
     dx, dy = bx - ax, by - ay
     t = ((x - ax) * dx + (y - ay) * dy) / (dx * dx + dy * dy)
     t = min(1.0, max(0.0, t))
-    return math.hypot(x - ax - t * dx, y - ay - t * dy)
+    return el.hypot(x - ax - t * dx, y - ay - t * dy)
 
 
 def _mid(a, b):
@@ -157,7 +158,7 @@ def _mid(a, b):
 
 
 def _heading(a, b):
-    return math.atan2(b[1] - a[1], b[0] - a[0])
+    return el.atan2(b[1] - a[1], b[0] - a[0])
 
 
 def _subtasks(f: Floor) -> tuple[SubTask, ...]:
@@ -235,7 +236,8 @@ def rasterise(cfg: ArenaConfig) -> np.ndarray:
         Xb, Yb = X[box], Y[box]
         dx, dy = bx - ax, by - ay
         t = np.clip(((Xb - ax) * dx + (Yb - ay) * dy) / (dx * dx + dy * dy), 0.0, 1.0)
-        d = np.hypot(Xb - ax - t * dx, Yb - ay - t * dy)
+        ex, ey = Xb - ax - t * dx, Yb - ay - t * dy
+        d = np.sqrt(ex * ex + ey * ey)  # IEEE sqrt: the same bits everywhere (np.hypot is the C library's)
         hit = d <= best[box]
         best[box] = np.where(hit, d, best[box])
         out[box][hit] = colour

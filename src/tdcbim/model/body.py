@@ -31,6 +31,7 @@ import numpy as np
 
 from tdcbim.config import ArenaConfig, CameraConfig, RobotConfig
 from tdcbim.constants import CHANNELS, COLS, N_INPUTS, N_PIXELS, ROWS
+from tdcbim.model import elementary as el
 
 
 @dataclass(frozen=True)
@@ -51,8 +52,8 @@ class Body:
         theta = wrap_angle(pose[2] + (a1 - 0.5) * 2.0 * self.max_rotation)
         d = r.max_translation * (r.speed_floor + (1.0 - r.speed_floor) * a0)
         lo, hi = self.arena.wall_margin, self.arena.side - self.arena.wall_margin
-        x = min(hi, max(lo, pose[0] + d * math.cos(theta)))
-        y = min(hi, max(lo, pose[1] + d * math.sin(theta)))
+        x = min(hi, max(lo, pose[0] + d * el.cos(theta)))
+        y = min(hi, max(lo, pose[1] + d * el.sin(theta)))
         return np.array([x, y, theta])
 
     def sample_points(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -66,7 +67,7 @@ class Body:
     def see(self, pose: np.ndarray, floor: np.ndarray) -> np.ndarray:
         """The 37 inputs (36 colour fractions and the bias) seen from `pose`."""
         px, py = float(pose[0]), float(pose[1])
-        ct, st = math.cos(pose[2]), math.sin(pose[2])
+        ct, st = el.cos(pose[2]), el.sin(pose[2])
         n = floor.shape[0]
         scale = n / self.arena.side
         counts = np.zeros(N_INPUTS)

@@ -38,6 +38,7 @@ from functools import lru_cache
 import numpy as np
 
 from tdcbim.config import Config
+from tdcbim.model import elementary as el
 from tdcbim.model.arena import Floor, SubTask
 from tdcbim.model.oracle import reward_rates
 
@@ -54,7 +55,7 @@ def _corners(segments, half: float) -> list[tuple[float, float]]:
     out: dict[tuple[float, float], list[float]] = {}
     for a, b, _ in segments:
         for p, q in ((a, b), (b, a)):
-            out.setdefault(_key(p), []).append(math.atan2(q[1] - p[1], q[0] - p[0]))
+            out.setdefault(_key(p), []).append(el.atan2(q[1] - p[1], q[0] - p[0]))
     corners = []
     for (vx, vy), angles in out.items():
         angles = sorted(angles)
@@ -62,8 +63,8 @@ def _corners(segments, half: float) -> list[tuple[float, float]]:
             t1 = angles[(i + 1) % len(angles)] + (2 * math.pi if i + 1 == len(angles) else 0.0)
             gap = t1 - t0
             if 1e-9 < gap < math.pi - 1e-9:
-                r, mid = half / math.sin(gap / 2), t0 + gap / 2
-                corners.append((vx + r * math.cos(mid), vy + r * math.sin(mid)))
+                r, mid = half / el.sin(gap / 2), t0 + gap / 2
+                corners.append((vx + r * el.cos(mid), vy + r * el.sin(mid)))
     return corners
 
 
@@ -71,7 +72,8 @@ def _on_track(points: np.ndarray, a: np.ndarray, d: np.ndarray, half: float) -> 
     """Whether every point (n, 2) lies within `half` of some side (from a to a + d, (m, 2))."""
     rel = points[:, None, :] - a[None, :, :]
     t = np.clip(np.einsum("nmk,mk->nm", rel, d) / np.einsum("mk,mk->m", d, d), 0.0, 1.0)
-    gap = np.hypot(*(rel - t[..., None] * d[None, :, :]).transpose(2, 0, 1))
+    ex, ey = (rel - t[..., None] * d[None, :, :]).transpose(2, 0, 1)
+    gap = np.sqrt(ex * ex + ey * ey)
     return bool((gap.min(axis=1) <= half * (1 + 1e-6)).all())
 
 
@@ -94,7 +96,7 @@ def track_length(cfg: Config, task: SubTask) -> float:
         if d > dist[i]:
             continue
         for j in range(len(nodes)):
-            step = float(np.hypot(*(pts[j] - pts[i])))
+            step = el.hypot(*(pts[j] - pts[i]).tolist())
             if j == i or step > reach or d + step >= dist.get(j, math.inf):
                 continue
             n = max(2, int(step / SAMPLE) + 2)
@@ -107,7 +109,7 @@ def track_length(cfg: Config, task: SubTask) -> float:
 
 def flight_length(task: SubTask) -> float:
     """Length (m) of the straight line from the start to the target centre."""
-    return math.hypot(task.target[0] - task.start[0], task.target[1] - task.start[1])
+    return el.hypot(task.target[0] - task.start[0], task.target[1] - task.start[1])
 
 
 def steps_for(cfg: Config, length: float) -> int:

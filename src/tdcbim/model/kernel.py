@@ -14,11 +14,16 @@ load. The loops release the GIL (nogil) and share nothing between calls: each al
 its own work arrays, and the world's arrays are read-only. So lives run on several
 threads at once, each on its own state objects.
 
+The elementary functions are the project's own (elementary.py: exp, tanh, sin, cos,
+hypot), inlined, and every sum runs in one order over the inputs, as the reference's do:
+the same bits on any CPU (docs/checks.md, Same numbers everywhere).
+
 The module-level integers the loops read (sizes, Carry.ints slots, signal and rule codes)
 are frozen into the compiled code, and numba's cache is keyed on this file and the
 argument types only. A new state field changes the types, so it recompiles. But after
 changing one of those integers where it is defined (constants.py, state.py, selector.py),
-or renaming or reordering state fields, delete the cache (__pycache__/kernel.*.nbi and
+changing elementary.py (its functions are inlined here), or renaming or reordering state
+fields, delete the cache (__pycache__/kernel.*.nbi and
 .nbc) or touch this file.
 """
 
@@ -30,6 +35,7 @@ import numpy as np
 from numba import njit
 
 from tdcbim.constants import CREDITS, N_INPUTS, N_PIXELS, SIGNALS
+from tdcbim.model import elementary as el
 from tdcbim.model.selector import SELECTOR_RULES
 from tdcbim.model.state import (
     HAS_PREV,
@@ -76,7 +82,7 @@ def _clip01(v):
 
 @_helper
 def _sigmoid(v):
-    return 1.0 / (1.0 + math.exp(-v))
+    return 1.0 / (1.0 + el.exp(-v))
 
 
 @_helper
@@ -172,8 +178,8 @@ def move(mo, pose, a0, a1):
     th = pose[2] + (a1 - 0.5) * 2.0 * max_r
     th = th - 2.0 * math.pi * math.floor((th + math.pi) / (2.0 * math.pi))
     d = max_t * (floor_ + (1.0 - floor_) * a0)
-    ct = math.cos(th)
-    st = math.sin(th)
+    ct = el.cos(th)
+    st = el.sin(th)
     x = pose[0] + d * ct
     y = pose[1] + d * st
     pose[0] = min(hi, max(lo, x))
@@ -184,7 +190,7 @@ def move(mo, pose, a0, a1):
 
 @_helper
 def _heading(pose):
-    return math.cos(pose[2]), math.sin(pose[2])
+    return el.cos(pose[2]), el.sin(pose[2])
 
 
 # The inputs are sparse: most of the floor is black, so a step's 37 inputs have ~5 non-zero
@@ -359,7 +365,7 @@ def _childhood(geo, mo, brain, carry, rec, p, u, z, q, t0):
         dom, n = _see(geo, carry.pose, ct, st, x, nz, idx)
         if carry.ints[HAS_PREV]:
             e = carry.ints[PREV_EXPERT]
-            r = q[i] if e == noise else math.tanh(_dot(G[e], x, nz, n))
+            r = q[i] if e == noise else el.tanh(_dot(G[e], x, nz, n))
             if credit == CREDIT_DISTANCE and e != noise:
                 r *= floor_ + (1.0 - floor_) * carry.a_prev[0]  # the speed share of the step that led here
             td_e = (r + gamma * _dot(Wc[e], x, nz, n)) - _dot(Wc[e], carry.x_prev, nz_prev, n_prev)  # eq. 1
@@ -426,7 +432,7 @@ def _adulthood(geo, mo, brain, carry, rec, p, start, u, z, t0):
         dom, n = _see(geo, carry.pose, ct, st, x, nz, idx)
         if carry.ints[HAS_PREV]:
             e = carry.ints[PREV_EXPERT]
-            reached = math.hypot(carry.pose[0] - tx, carry.pose[1] - ty) < radius
+            reached = el.hypot(carry.pose[0] - tx, carry.pose[1] - ty) < radius
             rho = 1.0 if reached else 0.0  # eq. 2
             v_now = 0.0 if reached else _dot(Vs, x, nz, n)
             td = (rho + gamma * v_now) - _dot(Vs, carry.x_prev, nz_prev, n_prev)  # eq. 2
@@ -472,7 +478,7 @@ def _flat(geo, mo, Wa, Wc, carry, rec, p, start, z, t0):
         w = (t0 + i) // window
         dom, n = _see(geo, carry.pose, ct, st, x, nz, idx)
         if carry.ints[HAS_PREV]:
-            reached = math.hypot(carry.pose[0] - tx, carry.pose[1] - ty) < radius
+            reached = el.hypot(carry.pose[0] - tx, carry.pose[1] - ty) < radius
             r = 1.0 if reached else 0.0
             v_now = 0.0 if reached else _dot(Wc, x, nz, n)
             td = (r + gamma * v_now) - _dot(Wc, carry.x_prev, nz_prev, n_prev)

@@ -33,6 +33,7 @@ import numpy as np
 from tdcbim.config import Config
 from tdcbim.constants import CREDITS, N_INPUTS, N_TASKS, SIGNALS
 from tdcbim.model import kernel, reference
+from tdcbim.model.normal import standard_normal
 from tdcbim.model.selector import SELECTOR_RULES
 from tdcbim.model.state import AdultParams, AdultRecord, Brain, Carry, ChildParams, ChildRecord
 from tdcbim.model.world import World
@@ -72,7 +73,7 @@ def _blocks(rng: np.random.Generator, n: int):
     """(t0, u, z) blocks of random numbers for n steps."""
     for t0 in range(0, n, BLOCK):
         m = min(BLOCK, n - t0)
-        yield t0, rng.random(m), rng.standard_normal((m, 2))
+        yield t0, rng.random(m), standard_normal(rng, (m, 2))
 
 
 def _pieces(t0: int, n: int, spans):

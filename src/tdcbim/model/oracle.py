@@ -23,8 +23,10 @@ import numpy as np
 
 from tdcbim.config import Config, ConfigError
 from tdcbim.constants import COLS
+from tdcbim.model import elementary as el
 from tdcbim.model.arena import Floor, SubTask, rasterise
 from tdcbim.model.body import Body
+from tdcbim.model.ordered import total
 
 CODE = {"R": 1, "G": 2, "B": 3}
 
@@ -41,7 +43,7 @@ def follow(x: np.ndarray, colour: int, hand: int, gain: float = 1.0) -> tuple[fl
     # split into contiguous blobs; take the leftmost (hand +1) or rightmost (hand -1)
     blobs = np.split(cols, np.flatnonzero(np.diff(cols) > 1) + 1)
     blob = blobs[0] if hand > 0 else blobs[-1]
-    centre = float(np.sum(cov[blob] * blob) / np.sum(cov[blob]))
+    centre = total(cov[blob] * blob) / total(cov[blob])  # sums in one order (ordered.py)
     offset = (centre - (COLS - 1) / 2) / ((COLS - 1) / 2)  # -1 left edge .. +1 right edge
     return 1.0, float(np.clip(0.5 - 0.5 * gain * offset, 0.0, 1.0))
 
@@ -78,7 +80,7 @@ def trial(cfg: Config, task: SubTask, hand: int, sequence: str | None = None, se
         pose = body.move(pose, a0, a1)
         path.append((pose[0], pose[1]))
         used.append(c)
-        if np.hypot(pose[0] - task.target[0], pose[1] - task.target[1]) < cfg.arena.target_radius:
+        if el.hypot(pose[0] - task.target[0], pose[1] - task.target[1]) < cfg.arena.target_radius:
             return OracleTrial(step, tuple(path), tuple(used))
     return OracleTrial(None, tuple(path), tuple(used))
 

@@ -6,7 +6,9 @@ same arguments (the world, the state objects of state.py, the parameters, the ra
 numbers), so either module can run any piece of a life; tests run both from the same
 state and random numbers and compare. Random numbers are drawn outside (u: a uniform per
 step for the pick, z: two normals per step for exploration), so the two consume the very
-same stream. Only the reference takes a `trace` callback.
+same stream. Only the reference takes a `trace` callback. Its sums run left to right
+(ordered.py) and its exp and tanh are elementary.py's, as the kernel's: no BLAS, no
+NumPy function whose bits depend on the CPU.
 
 Step t (childhood):  see x_t; learn from the transition (x_{t-1}, a_{t-1}) -> x_t for
 the expert e picked at t-1 (eq. 1) and for the selector (eq. 3); pick e_t from x_t;
@@ -21,8 +23,10 @@ import numpy as np
 
 from tdcbim.constants import CREDITS, SIGNALS
 from tdcbim.model import actor_critic as ac
+from tdcbim.model import elementary as el
 from tdcbim.model import selector as sel
 from tdcbim.model.body import dominant_colour
+from tdcbim.model.ordered import dot
 from tdcbim.model.state import (
     HAS_PREV,
     PREV_COLOUR,
@@ -71,12 +75,12 @@ def childhood(
             if CREDITS[p.credit] == "distance" and e != p.noise:  # times the speed share of the last step
                 floor_ = body.robot.speed_floor
                 r *= floor_ + (1.0 - floor_) * float(carry.a_prev[0])
-            td_e = ac.td_error(r, brain.Wc[e] @ x, brain.Wc[e] @ carry.x_prev, p.gamma)  # eq. 1
+            td_e = ac.td_error(r, dot(brain.Wc[e], x), dot(brain.Wc[e], carry.x_prev), p.gamma)  # eq. 1
             ac.critic_update(brain.Wc[e], carry.x_prev, td_e, p.lr_ec)
             ac.actor_update(brain.Wa[e], carry.x_prev, carry.y_prev, carry.a_prev, td_e, p.lr_ea)
             rho = sel.intrinsic_reward(signal, td_e, r)  # eq. 3: reward = expert's TD error
             if signal != "random":
-                td = ac.td_error(rho, brain.Vs @ x, brain.Vs @ carry.x_prev, p.gamma)  # eq. 3
+                td = ac.td_error(rho, dot(brain.Vs, x), dot(brain.Vs, carry.x_prev), p.gamma)  # eq. 3
                 ac.critic_update(brain.Vs, carry.x_prev, td, p.lr_sc)
                 sel.actor_update(brain.Ws, carry.x_prev, carry.s_prev, e, td, p.lr_sa, rule)
             rec.td_sum[w, e] += td_e
@@ -138,10 +142,10 @@ def adulthood(
         td = rho = math.nan
         if carry.ints[HAS_PREV]:
             e = int(carry.ints[PREV_EXPERT])
-            reached = math.hypot(carry.pose[0] - p.tx, carry.pose[1] - p.ty) < p.radius
+            reached = el.hypot(carry.pose[0] - p.tx, carry.pose[1] - p.ty) < p.radius
             rho = 1.0 if reached else 0.0  # eq. 2: extrinsic reward of the sub-task
-            v_now = 0.0 if reached else brain.Vs @ x  # a reached target ends the trial
-            td = ac.td_error(rho, v_now, brain.Vs @ carry.x_prev, p.gamma)  # eq. 2
+            v_now = 0.0 if reached else dot(brain.Vs, x)  # a reached target ends the trial
+            td = ac.td_error(rho, v_now, dot(brain.Vs, carry.x_prev), p.gamma)  # eq. 2
             ac.critic_update(brain.Vs, carry.x_prev, td, p.lr_c)
             sel.actor_update(brain.Ws, carry.x_prev, carry.s_prev, e, td, p.lr_a, rule)
             if reached or carry.ints[TRIAL_STEPS] >= p.timeout:
@@ -176,10 +180,10 @@ def flat(
         w = (t0 + i) // p.window
         x = body.see(carry.pose, floor)
         if carry.ints[HAS_PREV]:
-            reached = math.hypot(carry.pose[0] - p.tx, carry.pose[1] - p.ty) < p.radius
+            reached = el.hypot(carry.pose[0] - p.tx, carry.pose[1] - p.ty) < p.radius
             r = 1.0 if reached else 0.0
-            v_now = 0.0 if reached else Wc @ x
-            td = ac.td_error(r, v_now, Wc @ carry.x_prev, p.gamma)
+            v_now = 0.0 if reached else dot(Wc, x)
+            td = ac.td_error(r, v_now, dot(Wc, carry.x_prev), p.gamma)
             ac.critic_update(Wc, carry.x_prev, td, p.lr_c)
             ac.actor_update(Wa, carry.x_prev, carry.y_prev, carry.a_prev, td, p.lr_a)
             if reached or carry.ints[TRIAL_STEPS] >= p.timeout:

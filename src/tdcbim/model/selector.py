@@ -29,14 +29,15 @@ from __future__ import annotations
 import numpy as np
 
 from tdcbim.model.actor_critic import sigmoid
+from tdcbim.model.ordered import matvec, total
 
 SELECTOR_RULES = ("picked", "onehot")  # learning.selector_rule; the index is the code the kernel reads
 
 
 def probabilities(W: np.ndarray, x: np.ndarray, mix: float) -> tuple[np.ndarray, np.ndarray]:
     """Sigmoid outputs s and pick probabilities p (with a share `mix` of uniform)."""
-    s = sigmoid(W @ x)
-    p = s / s.sum()
+    s = sigmoid(matvec(W, x))
+    p = s / total(s)  # summed left to right, as the kernel's _pick does
     return s, (1.0 - mix) * p + mix / len(s)
 
 

@@ -50,7 +50,7 @@ def _build(cfg: Config, oracle: bool) -> World:
     fwd, left, cell = body.sample_points()
     floor = rasterise(cfg.arena)
     scale = cfg.arena.raster / cfg.arena.side
-    reach = float(np.max(np.hypot(fwd, left)))  # farthest sample from the robot centre (m)
+    reach = float(np.max(np.sqrt(fwd * fwd + left * left)))  # farthest sample from the robot centre (m)
     pad = int(np.ceil(max(0.0, reach - cfg.arena.wall_margin) * scale)) + 2
     padded = np.pad(floor, pad).ravel()
     for shared in (fwd, left, cell, padded):  # every life reads them, none may write
