@@ -1,4 +1,4 @@
-# Default scale: every figure at a reduced but meaningful scale, in about 3 minutes on
+# Default scale: every figure at a reduced but meaningful scale, in about 6-9 minutes on
 # 2 cores (measured times in the README). Keys not given take their paper-scale
 # defaults (see `tdcbim schema` or docs/model.md). For the full protocol add
 #   --configfile config/paper.yaml
@@ -15,9 +15,11 @@ evolution:
 life:
   childhood_steps: 100000
   adult_steps: 5000
-  # the protocol settled by issue 20 (RECON, docs/model.md): each expert's childhood reward
-  # is credited per distance, so a skill pays for moving at the robot's speed
-  reinforcer_credit: distance
+# The model itself is the paper's closest reading (issue 34; docs/model.md): each expert's
+# childhood reward is its reinforcer's output for the view (life.reinforcer_credit: view),
+# the selector learns by the one-hot delta rule (learning.selector_rule: onehot), on the
+# layout whose sub-tasks each need a switch of expert (arena.layout: junctions): all the
+# built-in defaults. Each lever that moves away from it is a file of config/levers/.
 learning_test:
   repeats: 4
   steps: 200000

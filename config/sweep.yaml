@@ -25,6 +25,12 @@ base:
     # the protocol issue 20 settled on (config/config.yaml's): each expert's childhood
     # reward is credited per distance; point adult_20k_credit_view puts the view back
     reinforcer_credit: distance
+  # the model of the runs published before 2026-12-25 (config/levers/picked.yaml and
+  # rings.yaml): the sweep, published then, explores the RECON values around it
+  learning:
+    selector_rule: picked
+  arena:
+    layout: rings
   learning_test:
     repeats: 3
     steps: 100000

@@ -534,8 +534,8 @@ def test_an_unsolvable_arena_is_refused_before_any_job(tmp_path):
     cfg = tmp_path / "c.yaml"
     cfg.write_text("arena: {side: 0.2}\n")
     said = (
-        "--config: arena: the oracle cannot solve sub-task '1 outer loop' in this arena (side 0.2, hex_side 0.14, "
-        "wall_margin 0.02, target_radius 0.04); change the arena"
+        "--config: arena: the oracle cannot solve sub-task '1 spoke, ring, spoke (right)' in this arena "
+        "(side 0.2, hex_side 0.14, wall_margin 0.02, target_radius 0.04); change the arena"
     )
     one_line(run_cli("oracle", "--config", cfg), 2, said)
     out = run_cli("evolve", "--config", cfg, "--condition", "experts", "--run", 0, "--out", tmp_path / "e.mcap")

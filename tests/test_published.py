@@ -19,15 +19,23 @@ spec.loader.exec_module(publish)
 
 pytestmark = pytest.mark.slow
 
+# The model of every run published before 2026-12-25 (the picked selector rule and the
+# rings layout were then the defaults), and the reward per distance of issue 20's protocol
+BEFORE = tuple(str(ROOT / f"config/levers/{name}.yaml") for name in ("picked", "rings"))
+DISTANCE = str(ROOT / "config/levers/distance.yaml")
+
 PUBLISHED = {
     "default": (ROOT / "docs/results", ()),
     # the default scale and the paper scale under the reward per view, as published
     # before issue 20 settled the protocol
-    "default_view": (ROOT / "docs/results/default_view", (str(ROOT / "docs/results/default_view/view.yaml"),)),
-    "paper": (ROOT / "docs/results/paper", ("config/paper.yaml",)),
+    "default_view": (
+        ROOT / "docs/results/default_view",
+        (str(ROOT / "docs/results/default_view/view.yaml"), *BEFORE),
+    ),
+    "paper": (ROOT / "docs/results/paper", ("config/paper.yaml", DISTANCE, *BEFORE)),
     "paper_view": (
         ROOT / "docs/results/paper_view",
-        ("config/paper.yaml", str(ROOT / "docs/results/paper_view/view.yaml")),
+        ("config/paper.yaml", str(ROOT / "docs/results/paper_view/view.yaml"), *BEFORE),
     ),
 }
 
@@ -73,31 +81,27 @@ def test_a_published_run_is_rebuilt_from_its_logs_byte_for_byte(name, tmp_path):
 
 
 def test_the_published_ppo_baseline_is_rebuilt_from_its_logs(tmp_path):
-    """docs/results/baselines, the default run's logs with PPO's: what PPO's logs change
-    (the claims table, metrics, Figure 3b and its sub-tasks) is rebuilt from the logs
-    byte for byte, with no simulation; every other figure is the default run's own file
-    (whose rebuild the test above checks)."""
+    """docs/results/baselines, the default run published before 2026-12-25 with PPO's
+    logs: what PPO's logs change (the claims table, metrics, Figure 3b and its sub-tasks)
+    is rebuilt from the logs byte for byte, with no simulation."""
     src = ROOT / "docs/results/baselines"
     folder = copy_workflow(tmp_path)
     logs = publish.restore(src, folder / "results")
     assert sum(1 for p in logs if p.parent.name == "ppo") == 5
     changed = ["results/summary.md", "results/summary.csv", "results/metrics.csv"]
     changed += ["figures/fig3b.png", "figures/fig3b_tasks.png"]
-    _rebuild(folder, changed, ("evolve", "learn", "trace", "compose", "baseline"))
+    configs = ["--configfile", DISTANCE, *BEFORE]  # the default run published before 2026-12-25
+    _rebuild(folder, [*changed, *configs], ("evolve", "learn", "trace", "compose", "baseline"))
     for name in changed:
         path = folder / name
         assert path.read_bytes() == (src / path.name).read_bytes(), f"{path.name} differs from {src / path.name}"
     assert "| C2 vs PPO |" in (src / "summary.md").read_text()
-    default = ROOT / "docs/results"
-    for png in sorted(src.glob("*.png")):
-        if f"figures/{png.name}" not in changed:
-            assert png.read_bytes() == (default / png.name).read_bytes(), f"{png.name} is not the default's"
 
 
 STUDIES = {
-    "beyond": (ROOT / "docs/results/beyond", ()),
+    "beyond": (ROOT / "docs/results/beyond", (DISTANCE, *BEFORE)),
     # made under the reward per view, before issue 20 settled the protocol
-    "beyond_view": (ROOT / "docs/results/beyond_view", (str(ROOT / "docs/results/beyond_view/view.yaml"),)),
+    "beyond_view": (ROOT / "docs/results/beyond_view", (str(ROOT / "docs/results/beyond_view/view.yaml"), *BEFORE)),
 }
 
 

@@ -31,7 +31,8 @@ def test_the_paper_rebuild_plans_no_simulation_after_a_default_run_in_the_same_c
     assert (folder / ".snakemake").is_dir()
     code = publish.main(["--restore", str(ROOT / "docs/results/paper"), "--directory", str(folder / "rebuild/paper")])
     assert code == 0
-    plan = _snakemake(folder, "-n", "--configfile", "config/paper.yaml", "--directory", "rebuild/paper")
+    levers = [f"config/levers/{name}.yaml" for name in ("distance", "picked", "rings")]  # its model (2026-12-24)
+    plan = _snakemake(folder, "-n", "--configfile", "config/paper.yaml", *levers, "--directory", "rebuild/paper")
     assert plan.returncode == 0, plan.stderr[-2000:]
     planned = set(re.findall(r"^rule (\w+):", plan.stdout, flags=re.M))
     for rule in ("evolve", "learn", "trace", "compose"):

@@ -2,7 +2,6 @@
 the code and the lock, bad configs refused before any job, the tiny config end to end,
 and the same bytes whether run on 1 core or 2, whole or killed and resumed."""
 
-import dataclasses
 import importlib.util
 import os
 import re
@@ -92,10 +91,7 @@ def test_paper_config_restores_the_full_protocol_over_the_default():
     default = yaml.safe_load((ROOT / "config/config.yaml").read_text())
     paper = yaml.safe_load((ROOT / "config/paper.yaml").read_text())
     merged = {k: {**default.get(k, {}), **paper.get(k, {})} for k in default.keys() | paper.keys()}
-    # the schema's defaults, but for the credit per distance that issue 20 settled on: a
-    # value added after the first published runs, whose logs leave it out at its default
-    settled = dataclasses.replace(Config().life, reinforcer_credit="distance")
-    assert Config.from_dict(merged) == dataclasses.replace(Config(), life=settled)
+    assert Config.from_dict(merged) == Config()  # the model: the built-in defaults (issue 34)
     assert Config.from_dict(default) != Config()
 
 
@@ -120,7 +116,10 @@ def test_lint_and_format_are_clean():
         ("experiment: {runs: 2.5}", "experiment.runs: expected an integer"),
         ("evolution: {population: 20, parents: 3}", "evolution.parents: 3 must divide"),
         ("evolution: {elites: 9, parents: 5}", "evolution.elites: 9 is more than evolution.parents"),
-        ("arena: {side: 0.2}", "config: arena: the oracle cannot solve sub-task '1 outer loop' in this arena"),
+        (
+            "arena: {side: 0.2}",
+            "config: arena: the oracle cannot solve sub-task '1 spoke, ring, spoke (right)' in this arena",
+        ),
     ],
 )
 def test_bad_config_is_refused_before_any_job_and_results_stay(workdir, bad, key):

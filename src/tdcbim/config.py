@@ -7,9 +7,12 @@ keys and out-of-range values with a message that names the key and the allowed r
 `schema()` derives a JSON Schema from the same fields, so the docs, the validation and
 the workflow's schema never disagree. `parse_yaml` is how tdcbim reads YAML, here and
 everywhere else: safe, and refusing with a ConfigError a key given twice in one mapping
-(not the last one silently winning), nesting past Python's recursion limit, and a value
-its tag cannot make (a 5000-digit integer, February 30). `read_yaml_file` reads a config
-file so, and refuses YTE templating (`__use_yte__`, which Snakemake would run as Python).
+(not the last one silently winning), nesting past Python's recursion limit, a value
+its tag cannot make (a 5000-digit integer, February 30), and aliases past a small budget
+(more than MAX_ALIASES of them, or more than MAX_EXPANDED values once expanded: an alias
+bomb of 429 bytes names 10^9 values). `read_yaml_file` reads a config file so, and
+refuses YTE templating (`__use_yte__`, which Snakemake would run as Python). A message
+shows a value as `excerpt` gives it: at most EXCERPT characters, whatever its size.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
+import reprlib
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, get_type_hints
@@ -30,17 +34,55 @@ class ConfigError(ValueError):
     """A config value or key that is not allowed; the message names the key."""
 
 
+EXCERPT = 80  # the most characters of a value that a message shows (excerpt)
+_SHORT = reprlib.Repr()
+_SHORT.maxlevel, _SHORT.maxstring, _SHORT.maxother, _SHORT.maxlong = 3, EXCERPT, EXCERPT, EXCERPT
+
+
+def excerpt(value, limit: int = EXCERPT) -> str:
+    """repr(value) if it is at most `limit` characters, else its beginning and "...": made
+    from a bounded walk of the value (reprlib's) when the value is large, so that a value
+    of 10^9 shared leaves is shown in microseconds."""
+    try:
+        text = repr(value) if _small(value) else _SHORT.repr(value)
+    except Exception:  # a repr that fails (an integer past Python's digit limit)
+        text = f"<{type(value).__name__}>"
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _small(value, most: int = 256) -> bool:
+    """Whether `value` holds at most `most` items and strings, all short (a bounded walk)."""
+    todo, seen = [value], 0
+    while todo:
+        item = todo.pop()
+        seen += 1
+        if seen > most or (isinstance(item, (str, bytes)) and len(item) > EXCERPT):
+            return False
+        if isinstance(item, dict):
+            todo += [*item.keys(), *item.values()]
+        elif isinstance(item, (list, tuple, set, frozenset)):
+            todo += list(item)
+    return True
+
+
 LAYOUTS = ("rings", "junctions")  # the sub-task layouts of arena.layout (arena.py draws each)
 
 
-def _f(default, doc: str, tag: str, lo=None, hi=None, choices=None, added=False):
+_DEFAULT = object()
+
+
+def _f(default, doc: str, tag: str, lo=None, hi=None, choices=None, added=False, legacy=_DEFAULT):
     """A dataclass field with its documentation and allowed range in the metadata.
 
-    added: an option added after the published runs. While it holds its default it is
+    added: an option added after the published runs. While it holds its legacy value
+    (the behaviour of the runs made before it existed; by default its default) it is
     left out of the config as a mapping (to_dict: the logs' config, their fingerprints),
-    so that the logs of a run that does not use it stay what they were.
+    so that the logs of a run that does not use it stay what they were. An option whose
+    default moved away from its legacy value is written out at every other value, the
+    new default included.
     """
     meta = {"doc": doc, "tag": tag, "min": lo, "max": hi, "choices": choices, "added": added}
+    meta["legacy"] = default if legacy is _DEFAULT else legacy
     return field(default=default, metadata=meta)
 
 
@@ -55,12 +97,13 @@ class ArenaConfig:
     raster: int = _f(1024, "floor raster resolution (pixels per side)", "RECON", 64, 4096)
     target_radius: float = _f(0.04, "radius of an adult target disk (m)", "RECON", 0.005, 0.2)
     layout: str = _f(
-        "rings",
-        "the six adult sub-tasks on the flower: rings (the first layout; one colour follower solves 1-4) "
-        "or junctions (each needs a switch of follower at a junction)",
+        "junctions",
+        "the six adult sub-tasks on the flower: junctions (each needs a switch of follower at a junction) "
+        "or rings (the first layout; one colour follower solves 1-4)",
         "RECON",
         choices=LAYOUTS,
         added=True,
+        legacy="rings",  # the runs published before 2026-12-25 lived on rings
     )
 
 
@@ -97,9 +140,9 @@ class LearningConfig:
     selector_critic_lr_adult: float = _f(0.02, "selector critic learning rate in adulthood", "RECON", 0.0, 10.0)
     uniform_mix: float = _f(0.1, "share of a uniform pick mixed into the childhood selector", "RECON", 0.0, 1.0)
     selector_rule: str = _f(
-        "picked",
-        "selector actor update: picked (only the picked unit learns) or onehot (every unit "
-        "moves towards the one-hot pick), in childhood and adulthood",
+        "onehot",
+        "selector actor update: onehot (every unit moves towards the one-hot pick: the paper's delta "
+        "rule) or picked (only the picked unit learns), in childhood and adulthood",
         "RECON",
         choices=("picked", "onehot"),
     )
@@ -218,6 +261,21 @@ class Config:
         return _build(cls, data or {}, "")
 
     @classmethod
+    def from_record(cls, data: dict[str, Any] | None) -> Config:
+        """The config as a log or a table's record holds it (to_dict's mapping): an added
+        option that a section leaves out held its legacy value when the log was made, not
+        today's default (from_dict, for a config file, gives the default)."""
+        if not isinstance(data, dict):
+            return cls.from_dict(data)
+        hints = get_type_hints(cls)
+        filled = dict(data)
+        for s in fields(cls):
+            if isinstance(data.get(s.name), dict):
+                legacy = {f.name: f.metadata["legacy"] for f in fields(hints[s.name]) if f.metadata["added"]}
+                filled[s.name] = legacy | data[s.name]
+        return cls.from_dict(filled)
+
+    @classmethod
     def from_file(cls, path: str | Path) -> Config:
         data = read_yaml_file(path)
         if data is not None and not isinstance(data, dict):
@@ -251,14 +309,14 @@ class Config:
         return Config.from_dict(out)
 
     def to_dict(self) -> dict[str, Any]:
-        """Every section as a mapping of its keys, less the added options at their default."""
+        """Every section as a mapping of its keys, less the added options at their legacy value."""
         out = {}
         for s in fields(self):
             sec = getattr(self, s.name)
             out[s.name] = {
                 f.name: getattr(sec, f.name)
                 for f in fields(sec)
-                if not (f.metadata["added"] and getattr(sec, f.name) == f.default)
+                if not (f.metadata["added"] and getattr(sec, f.name) == f.metadata["legacy"])
             }
         return out
 
@@ -342,28 +400,58 @@ def _check_value(key: str, value, typ, meta) -> Any:
     value = number_from_text(value, typ)
     if typ is bool or typ == "bool":
         if not isinstance(value, bool):
-            raise ConfigError(f"{key}: expected true or false, got {value!r}")
+            raise ConfigError(f"{key}: expected true or false, got {excerpt(value)}")
         return value
     if typ is int or typ == "int":
         if isinstance(value, bool) or not isinstance(value, int):
-            raise ConfigError(f"{key}: expected an integer in {_range(meta)}, got {value!r}")
+            raise ConfigError(f"{key}: expected an integer in {_range(meta)}, got {excerpt(value)}")
     elif typ is float or typ == "float":
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            raise ConfigError(f"{key}: expected a number in {_range(meta)}, got {value!r}")
+            raise ConfigError(f"{key}: expected a number in {_range(meta)}, got {excerpt(value)}")
         value = float(value)
     elif typ is str or typ == "str":
         if meta.get("choices") and value not in meta["choices"]:
             allowed = ", ".join(meta["choices"])
-            raise ConfigError(f"{key}: expected one of {allowed}, got {value!r}")
+            raise ConfigError(f"{key}: expected one of {allowed}, got {excerpt(value)}")
         return value
     lo, hi = meta.get("min"), meta.get("max")
     if (lo is not None and value < lo) or (hi is not None and value > hi):
-        raise ConfigError(f"{key}: {value!r} is outside the allowed range {_range(meta)}")
+        raise ConfigError(f"{key}: {excerpt(value)} is outside the allowed range {_range(meta)}")
     return value
 
 
+# The aliases a YAML document may hold (`*name`, a second mention of an anchored value),
+# and the values it may name once they are expanded. A config needs none (the project's
+# hold none); a bomb of 429 bytes (9 anchors, each a list of ten aliases of the one
+# before) names 10^9 values, and even an error message walking them takes minutes.
+MAX_ALIASES = 100
+MAX_EXPANDED = 100_000
+
+
+class _AliasBudget(yaml.YAMLError):
+    """A document whose aliases are past the budget (MAX_ALIASES, MAX_EXPANDED)."""
+
+
 class _UniqueKeyLoader(yaml.SafeLoader):
-    """yaml.SafeLoader that refuses a key given twice in one mapping (merge keys aside)."""
+    """yaml.SafeLoader that refuses a key given twice in one mapping (merge keys aside),
+    and aliases past the budget: more than MAX_ALIASES, or a document they expand past
+    MAX_EXPANDED values (each counted as often as it is named). Both are refused once the
+    document is composed (its nodes, which name each aliased value once), before one
+    value is made."""
+
+    def compose_node(self, parent, index):
+        if self.check_event(yaml.AliasEvent):
+            self._aliases = getattr(self, "_aliases", 0) + 1
+            if self._aliases > MAX_ALIASES:
+                mark = self.peek_event().start_mark
+                raise _AliasBudget(f"holds more than {MAX_ALIASES} YAML aliases (*name) at line {mark.line + 1}")
+        return super().compose_node(parent, index)
+
+    def get_single_node(self):
+        node = super().get_single_node()
+        if node is not None and getattr(self, "_aliases", 0):
+            _expanded(node, {}, set())
+        return node
 
     def construct_mapping(self, node, deep=False):
         if isinstance(node, yaml.MappingNode):
@@ -384,10 +472,64 @@ class _UniqueKeyLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep)
 
 
+def _expanded(node, sizes: dict[int, int], open_: set[int]) -> int:
+    """The values `node` names once its aliases are expanded (memoised by node: the walk
+    sees each node once); _AliasBudget past MAX_EXPANDED or for a value that holds itself."""
+    key = id(node)
+    if key in sizes:
+        return sizes[key]
+    if key in open_:
+        raise _AliasBudget("holds a YAML alias inside the value it names (a value that holds itself)")
+    open_.add(key)
+    if isinstance(node, yaml.SequenceNode):
+        size = 1 + sum(_expanded(item, sizes, open_) for item in node.value)
+    elif isinstance(node, yaml.MappingNode):
+        size = 1 + sum(_expanded(k, sizes, open_) + _expanded(v, sizes, open_) for k, v in node.value)
+    else:
+        size = 1
+    open_.discard(key)
+    if size > MAX_EXPANDED:
+        raise _AliasBudget(f"holds YAML aliases that expand it past {MAX_EXPANDED:,} values (an alias bomb)")
+    sizes[key] = size
+    return size
+
+
+def check_expanded(data: Any, what: str) -> None:
+    """Refuse (ConfigError naming `what`) a loaded config that names more than MAX_EXPANDED
+    values, each counted as often as it is named: what another YAML loader made of an
+    alias bomb (Snakemake's, of --config and --configfile), whose lists share one another.
+    The walk sees each list and mapping once, so a bomb is refused in microseconds."""
+    sizes: dict[int, int] = {}
+
+    def walk(value, open_: set[int]) -> int:
+        if not isinstance(value, (dict, list, tuple)):
+            return 1
+        key = id(value)
+        if key in sizes:
+            return sizes[key]
+        if key in open_:
+            raise ConfigError(f"{what} holds a value inside itself")
+        open_.add(key)
+        items = [*value.keys(), *value.values()] if isinstance(value, dict) else value
+        size = 1 + sum(walk(item, open_) for item in items)
+        open_.discard(key)
+        if size > MAX_EXPANDED:
+            raise ConfigError(f"{what} names more than {MAX_EXPANDED:,} values (YAML aliases expanded: an alias bomb)")
+        sizes[key] = size
+        return size
+
+    try:
+        walk(data, set())
+    except RecursionError:
+        raise ConfigError(f"{what} is nested too deeply (past Python's recursion limit) to be a config") from None
+
+
 def parse_yaml(text: str | bytes, what: str) -> Any:
     """YAML text as tdcbim reads it (see the module docstring); ConfigError naming `what`."""
     try:
         return yaml.load(text, Loader=_UniqueKeyLoader)  # a SafeLoader
+    except _AliasBudget as exc:
+        raise ConfigError(f"{what} {exc}") from None
     except yaml.YAMLError as exc:
         raise ConfigError(f"{what} is not valid YAML: {_yaml_reason(exc)}") from None
     except RecursionError:
@@ -430,13 +572,14 @@ def _range(meta) -> str:
 
 def _build(cls, data: dict, prefix: str):
     if not isinstance(data, dict):
-        raise ConfigError(f"{prefix.rstrip('.') or 'config'}: expected a mapping, got {data!r}")
+        raise ConfigError(f"{prefix.rstrip('.') or 'config'}: expected a mapping, got {excerpt(data)}")
     hints = get_type_hints(cls)
     known = {f.name: f for f in fields(cls)}
     for key in data:
         if key not in known:
             allowed = ", ".join(known)
-            raise ConfigError(f"{prefix}{key}: unknown key (allowed: {allowed})")
+            name = key if isinstance(key, str) and len(key) <= EXCERPT else excerpt(key)
+            raise ConfigError(f"{prefix}{name}: unknown key (allowed: {allowed})")
     kwargs = {}
     for name, f in known.items():
         if name not in data:

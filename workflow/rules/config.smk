@@ -12,7 +12,14 @@ from jsonschema import ValidationError
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-from tdcbim.config import Config, ConfigError, number_from_text, read_yaml_file, schema
+from tdcbim.config import (
+    Config,
+    ConfigError,
+    check_expanded,
+    number_from_text,
+    read_yaml_file,
+    schema,
+)
 from tdcbim.model.oracle import reward_rates
 from tdcbim.experiments.sweep import points as sweep_points
 
@@ -69,13 +76,20 @@ def checked_config(raw):
 
 
 # Snakemake reads the config files its own way (a key given twice: the last one wins;
-# `__use_yte__: true`: run as a YTE template first); read again as tdcbim reads YAML, both
-# are refused (YTE only after Snakemake ran it: see docs/provenance-checks.md)
+# `__use_yte__: true`: run as a YTE template first; aliases without a budget); read again
+# as tdcbim reads YAML, each is refused (YTE only after Snakemake ran it: see
+# docs/provenance-checks.md). An alias bomb in --config itself (Snakemake reads its values
+# as YAML too) is refused by the size of what Snakemake made of it, before the schema's
+# messages would print its 10^9 values.
 for _file in workflow.configfiles:
     try:
         read_yaml_file(_file)
     except ConfigError as exc:
         refuse(f"config: {exc}")
+try:
+    check_expanded(config, "the config")
+except ConfigError as exc:
+    refuse(f"config: {exc}")
 CFG = checked_config(config)
 # from here on the config is typed and complete (--config gives nested values as text)
 config.update(CFG.to_dict())

@@ -46,9 +46,9 @@ properties:
         maximum: 0.2
       layout:
         type: string
-        description: 'the six adult sub-tasks on the flower: rings (the first layout; one colour follower
-          solves 1-4) or junctions (each needs a switch of follower at a junction) (RECON)'
-        default: rings
+        description: 'the six adult sub-tasks on the flower: junctions (each needs a switch of follower
+          at a junction) or rings (the first layout; one colour follower solves 1-4) (RECON)'
+        default: junctions
         enum:
         - rings
         - junctions
@@ -168,9 +168,9 @@ properties:
         maximum: 1.0
       selector_rule:
         type: string
-        description: 'selector actor update: picked (only the picked unit learns) or onehot (every unit
-          moves towards the one-hot pick), in childhood and adulthood (RECON)'
-        default: picked
+        description: 'selector actor update: onehot (every unit moves towards the one-hot pick: the paper''s
+          delta rule) or picked (only the picked unit learns), in childhood and adulthood (RECON)'
+        default: onehot
         enum:
         - picked
         - onehot

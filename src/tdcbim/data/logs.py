@@ -27,13 +27,24 @@ The foxglove.* schemas are Foxglove's official ones, verbatim from @foxglove/sch
 (foxglove_schemas.json), so Foxglove reads the messages made here (pose_in_frame,
 log_entry, arena_scene, robot_scene) as its own, and `tdcbim audit` checks them against
 the official schemas stored in the file.
+
+What a log may bring is bounded (LIMITS), each limit far above what the project writes
+(the largest in docs/results/: a message of 42.6 kB, a schema of 23.1 kB, 31.6 kB of
+schemas in a log, an attachment of 1.1 kB, a chunk of 1.06 MB decompressed, 15.3 MB in
+a log, 8.5 times its size on disk). `check_sizes` reads the lengths that the records
+outside chunks and the chunks' headers carry (a seek past each record), before any
+record is read whole or a chunk decompressed; `read_verified` checks the records inside
+each chunk as it breaks it up. Past a limit, LogError names it, e.g. `a message of
+60,000,062 bytes, over the limit of 16 MiB on a message`.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import os
 import platform
+import struct
 import subprocess
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -271,6 +282,157 @@ class LogError(ValueError):
     """A log that cannot be read or is not what it should be; the message names the file."""
 
 
+MiB = 1 << 20
+# What one log may bring (bytes), checked before it is decoded (module docstring).
+LIMITS = {
+    "message": 16 * MiB,  # a message's data
+    "schema": 1 * MiB,  # a schema's data
+    "schemas": 4 * MiB,  # every schema of the log together (one per id)
+    "attachment": 1 * MiB,  # an attachment's data
+    "metadata": 1 * MiB,  # a metadata record
+    "chunk": 64 * MiB,  # a chunk, decompressed
+    "record": 64 * MiB,  # any other record
+    "decompressed": 64 * MiB,  # every chunk together, decompressed, beyond EXPANSION times the file's size
+}
+EXPANSION = 64  # the chunks of a log may decompress to this many times its size on disk (or LIMITS["decompressed"])
+
+_MAGIC = b"\x89MCAP0\r\n"
+_OPCODES = {3: "schema", 5: "message", 6: "chunk", 9: "attachment", 12: "metadata"}  # mcap.opcode.Opcode
+
+
+def _too_big(path, what: str, size: int, limit: str) -> LogError:
+    """`<path>: <what> <size> bytes, over the <LIMITS[limit]> limit on <the limit's name>`."""
+    bound = LIMITS[limit]
+    said = f"{bound // MiB} MiB" if bound % MiB == 0 else f"{bound:,}-byte"
+    return LogError(f"{path}: {what} {size:,} bytes, over the {said} limit on {_LIMIT_NAMES[limit]}")
+
+
+_LIMIT_NAMES = {
+    "message": "a message",
+    "schema": "a schema",
+    "schemas": "a log's schemas",
+    "attachment": "an attachment",
+    "metadata": "a metadata record",
+    "chunk": "a chunk (decompressed)",
+    "record": "a record",
+}
+_HOLDS = {
+    "message": "a message holds",
+    "schema": "a schema holds",
+    "attachment": "an attachment holds",
+    "metadata": "a metadata record holds",
+    "record": "a record holds",
+}
+
+
+def check_sizes(path: str | Path) -> None:
+    """Refuse (LogError naming the limit) a log that brings more than LIMITS allows, from
+    the lengths its records carry: each record outside chunks (a schema's, a message's,
+    an attachment's data, a metadata record, any other), each chunk's decompressed size
+    (its header's, and its zstd frame's) and all of them together, and the schemas
+    outside chunks. Reads a few bytes per record; a file that is not MCAP, or whose record
+    runs past its end, is left to the reader to name (damage, not size)."""
+    size = os.path.getsize(path)
+    unpacked, schemas = 0, {}
+    with open(path, "rb") as fh:
+        if fh.read(8) != _MAGIC:
+            return
+        pos = 8
+        while pos + 9 <= size:
+            fh.seek(pos)
+            opcode, length = struct.unpack("<BQ", fh.read(9))
+            if opcode == 2 or pos + 9 + length > size:  # the footer; or a cut or damaged file
+                break
+            kind = _OPCODES.get(opcode, "record")
+            if kind == "chunk":
+                unpacked += _check_chunk(path, fh, length)
+            elif kind in ("message", "schema", "attachment"):
+                data = _data_length(fh, kind, length)
+                if data is not None and data > LIMITS[kind]:
+                    raise _too_big(path, _HOLDS[kind], data, kind)
+                if kind == "schema" and data is not None:
+                    fh.seek(pos + 9)
+                    schemas[struct.unpack("<H", fh.read(2))[0]] = data
+                    if sum(schemas.values()) > LIMITS["schemas"]:
+                        raise _too_big(path, f"its first {len(schemas)} schemas hold", sum(schemas.values()), "schemas")
+            elif length > LIMITS[kind]:
+                raise _too_big(path, _HOLDS[kind], length, kind)
+            pos += 9 + length
+    if unpacked > max(LIMITS["decompressed"], EXPANSION * size):
+        raise LogError(
+            f"{path}: its chunks decompress to {unpacked:,} bytes, over the limit on a log's chunks decompressed "
+            f"({LIMITS['decompressed'] // MiB} MiB, or {EXPANSION} times its {size:,} bytes on disk)"
+        )
+
+
+def _check_chunk(path, fh, length: int) -> int:
+    """A chunk's decompressed size (its header's), once it and its zstd frame's are within LIMITS."""
+    if length < 8 + 8 + 8 + 4 + 4:
+        return 0
+    _, _, unpacked, _, n = struct.unpack("<QQQII", fh.read(32))
+    if unpacked > LIMITS["chunk"]:
+        raise _too_big(path, "a chunk decompresses to", unpacked, "chunk")
+    compression = fh.read(min(n, 16))
+    if compression == b"zstd" and 32 + n + 8 <= length:
+        fh.seek(n - len(compression), 1)
+        fh.read(8)  # the length of the compressed records
+        declared = _zstd_size(fh.read(18))
+        if declared is not None and declared > LIMITS["chunk"]:
+            raise _too_big(path, "a chunk's zstd frame decompresses to", declared, "chunk")
+    return unpacked
+
+
+def _zstd_size(head: bytes) -> int | None:
+    """The content size a zstd frame's header declares, or None (none, or not a frame)."""
+    from mcap.stream_reader import zstandard  # mcap's own, which decompresses the chunks
+
+    if zstandard is None:
+        return None
+    try:
+        declared = zstandard.frame_content_size(head)
+    except Exception:  # not a zstd frame: the reader names it
+        return None
+    return declared if declared >= 0 else None
+
+
+def _data_length(fh, kind: str, length: int) -> int | None:
+    """The length of the data of a message, schema or attachment record (its content at
+    the file's position, `length` bytes), read from its fields; None where they do not fit."""
+    if kind == "message":  # channel id u16, sequence u32, log time u64, publish time u64, data
+        return length - 22
+    fixed = 2 if kind == "schema" else 16  # schema: id u16; attachment: log time, create time u64
+    used = fixed
+    fh.seek(fixed, 1)
+    for _ in range(2):  # name, then encoding or media type: u32 length + bytes
+        if used + 4 > length:
+            return None
+        (n,) = struct.unpack("<I", fh.read(4))
+        used += 4 + n
+        fh.seek(n, 1)
+    width = 4 if kind == "schema" else 8
+    if used + width > length:
+        return None
+    return struct.unpack("<I" if width == 4 else "<Q", fh.read(width))[0]
+
+
+def _check_inner(path, records, schemas: dict[int, int]) -> None:
+    """A chunk's records (or one outside chunks) against LIMITS: each message's and schema's
+    data, and the schemas so far together (`schemas`: id -> size, updated)."""
+    from mcap.records import Message as Record
+    from mcap.records import Schema
+
+    for r in records:
+        if isinstance(r, Record) and len(r.data) > LIMITS["message"]:
+            raise _too_big(path, _HOLDS["message"], len(r.data), "message")
+        if isinstance(r, Schema):
+            if len(r.data) > LIMITS["schema"]:
+                raise _too_big(path, _HOLDS["schema"], len(r.data), "schema")
+            schemas[r.id] = len(r.data)
+            total = sum(schemas.values())
+            if total > LIMITS["schemas"]:
+                raise _too_big(path, f"its first {len(schemas)} schemas hold", total, "schemas")
+
+
 def encode(payload: dict[str, Any]) -> bytes:
     """Compact JSON; floats keep their exact value (repr), NaN and inf are refused."""
     return json.dumps(payload, separators=(",", ":"), allow_nan=False).encode()
@@ -370,6 +532,7 @@ def verify(path: str | Path) -> int:
         raise LogError(f"{path}: no such log file")
     key = (str(path), file_version(path))
     if key not in _VERIFIED:
+        check_sizes(path)
         _remember(key, _count_records(key[0]))
     return _VERIFIED[key]
 
@@ -377,19 +540,24 @@ def verify(path: str | Path) -> int:
 def read_verified(path: str | Path) -> list[tuple[Any, list[Any]]]:
     """Every record of a log in file order, read once: (chunk, its records) for a chunk,
     (None, [record]) for a record outside chunks. The pass checks the CRCs as `verify`
-    does, and the file's version then counts as verified. A damaged log raises what
-    `verify` raises, or else what mcap raised."""
+    does, and the file's version then counts as verified; first, what the log brings
+    against LIMITS (check_sizes, then each chunk's records as it is broken up). A damaged
+    log raises what `verify` raises, or else what mcap raised."""
     from mcap.records import Chunk
     from mcap.stream_reader import StreamReader, breakup_chunk
 
     path = Path(path)
     if not path.is_file():
         raise LogError(f"{path}: no such log file")
-    key, out = (str(path), file_version(path)), []
+    check_sizes(path)
+    key, out, schemas = (str(path), file_version(path)), [], {}
     try:
         with open(path, "rb") as fh:
             for rec in StreamReader(fh, skip_magic=False, emit_chunks=True, validate_crcs=True).records:
                 out.append((rec, breakup_chunk(rec, validate_crc=True)) if isinstance(rec, Chunk) else (None, [rec]))
+                _check_inner(path, out[-1][1], schemas)
+    except LogError:
+        raise
     except Exception:
         verify(path)  # the damage named as verify names it
         raise
@@ -462,6 +630,8 @@ def read_messages(path: str | Path, topics: list[str] | None = None) -> Iterator
 
 
 def read_metadata(path: str | Path) -> dict[str, dict[str, str]]:
+    """The metadata records of a log (name -> record), once its sizes are within LIMITS."""
+    check_sizes(path)
     with open(path, "rb") as fh:
         try:
             return {m.name: dict(m.metadata) for m in _reader(fh, path).iter_metadata()}
@@ -473,6 +643,7 @@ def read_metadata(path: str | Path) -> dict[str, dict[str, str]]:
 
 __all__ = [
     "INTEGERS",
+    "LIMITS",
     "LogError",
     "Message",
     "NUMBER",
@@ -482,6 +653,7 @@ __all__ = [
     "SECOND",
     "TOPICS",
     "arena_scene",
+    "check_sizes",
     "file_version",
     "keep_decoded",
     "log_entry",

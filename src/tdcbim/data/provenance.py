@@ -111,7 +111,7 @@ def _held_config(path: str | Path) -> Config:
 @functools.lru_cache(maxsize=1024)
 def _held_config_of(path: str, stamp: tuple) -> Config:
     try:
-        return Config.from_dict(log_config(path))
+        return Config.from_record(log_config(path))
     except ConfigError as exc:
         raise LogError(f"{path}: its config.yaml attachment is not a valid config ({exc})") from None
 
@@ -374,7 +374,7 @@ def check_record(csv, record: dict[str, Any], cfg: Config, config_name: str) -> 
 def record_config(csv, record: dict[str, Any]) -> Config:
     """The config of the logs a table comes from, as its provenance record holds it."""
     try:
-        return Config.from_dict(record.get("config") or {})
+        return Config.from_record(record.get("config") or {})
     except (ConfigError, TypeError, AttributeError, RecursionError) as exc:
         raise LogError(f"{csv}: its provenance record holds no valid config ({exc})") from None
 
