@@ -188,12 +188,40 @@ def test_childhood_values_by_hand():
 
 
 # ---------------------------------------------------------------- C5: adult sub-tasks
+def _along(n):
+    """A trace's pose and reward columns for n steps straight ahead at 0.01 m a step, no reward."""
+    return {"x": 0.1 + 0.01 * np.arange(n), "y": np.full(n, 0.5), "reward": np.zeros(n)}
+
+
+def test_c5_leaves_out_the_steps_where_a_trial_restarts():
+    """60 traced steps, 0.01 m apart: trial 1 is rows 0-28; row 29, the step that reaches
+    the target, shows the start pose again (reward 1) and trial 2 goes on from there. In
+    each trial the view is 1 for 15 steps, then 2, and the expert is view - 1. So the view
+    changes at transitions 14 and 43 (junctions) and 28 (the restart: 2 -> 1), each with a
+    switch. Then expert 1 at row 5 adds two switches far from any change (transitions 4, 5).
+    Left out, the restart is no colour change: near = transitions 12-16 and 41-45 (10),
+    2 switches; far 48, 2 switches: ratio (2/10) / (2/48) = 4.8. Counted, it would add 26-30
+    to near with its switch: (3/15) / (2/44) = 4.4. A timed-out trial (the same jump, no
+    reward) is a restart too."""
+    k = np.r_[np.arange(29), np.arange(31)]  # each row's step within its trial
+    view = np.where(k < 15, 1, 2)
+    reward = np.zeros(60)
+    reward[29] = 1.0
+    tr = pd.DataFrame({"segment": "task_1", "t": np.arange(60), "view": view, "expert": view - 1})
+    tr = tr.assign(x=0.1 + 0.01 * k, y=0.5, reward=reward)
+    assert list(np.flatnonzero(c5.restarts(tr))) == [28]
+    assert list(np.flatnonzero(c5.restarts(tr.assign(reward=0.0)))) == [28]
+    assert c5.junction_switching(tr)["task_1"] == float("inf")
+    tr.loc[5, "expert"] = 1
+    assert c5.junction_switching(tr)["task_1"] == pytest.approx(4.8)
+
+
 def test_c5_junction_switching_by_hand_and_verdicts():
     """Switches exactly at colour changes give an infinite ratio, random ones about 1; all
     sub-tasks solved with switches at junctions is a yes, nothing solved nor switched a no."""
     view = np.repeat([1, 2, 3, 1, 2, 3], 50)
     expert = view - 1  # switches exactly where the colour changes
-    tr = pd.DataFrame({"segment": "task_1", "t": np.arange(300), "view": view, "expert": expert})
+    tr = pd.DataFrame({"segment": "task_1", "t": np.arange(300), "view": view, "expert": expert, **_along(300)})
     assert c5.junction_switching(tr)["task_1"] == float("inf")
     rng = np.random.default_rng(0)
     tr["expert"] = rng.integers(0, 3, 300)  # switches everywhere
@@ -216,7 +244,7 @@ def test_c5_preferred_expert_switches_only_at_colour_changes_while_the_picks_fli
     view = np.repeat([1, 2], 20)
     prob = np.where(view[:, None] == 1, [0.6, 0.3, 0.1], [0.3, 0.6, 0.1])
     expert = np.where(np.arange(40) % 2 == 0, np.where(view == 1, 0, 1), 2)
-    tr = pd.DataFrame({"segment": "task_1", "t": np.arange(40), "view": view, "expert": expert})
+    tr = pd.DataFrame({"segment": "task_1", "t": np.arange(40), "view": view, "expert": expert, **_along(40)})
     for e in range(3):
         tr[f"prob_{e + 1}"] = prob[:, e]
     assert c5.preferred_experts(tr).tolist() == [0] * 20 + [1] * 20
@@ -268,12 +296,36 @@ def test_c1_metrics_are_the_numbers_of_its_row_and_details():
     assert row["reproduced"] == "yes"
     for c in ("reinforcers", "experts", "experts_selector"):
         short = SHORT[c]
-        assert f"{short} {_estimate(ms[f'g90_{c}']).text(0)}" in row["ours"]
+        assert f"{short} {_estimate(ms[f'g90_median_{c}']).text(0)}" in row["ours"]
+        assert f"{short} {_estimate(ms[f'gcommon_median_{c}']).text(0)}" in row["ours"]
         assert f"{short} {_estimate(ms[f'elite_{c}']).text(2)}" in row["ours"]
         assert f"{_estimate(ms[f'gcommon_{c}']).text(0)} | {_estimate(ms[f'elite_{c}']).text(3)} |" in details
+        assert f"{_estimate(ms[f'gcommon_median_{c}']).text(0)} | {_estimate(ms[f'elite_{c}']).text(3)} |" in details
         assert f"| {_estimate(ms[f'final_{c}']).text(3)} |" in details
+        assert f"| {_estimate(ms[f'final_median_{c}']).text(3)} |" in details
         assert ms[f"g90_{c}"]["n"] == 6 and ms[f"g90_{c}"]["lo"] <= ms[f"g90_{c}"]["value"] <= ms[f"g90_{c}"]["hi"]
-    assert set(ms) == {f"{k}_{c}" for k in ("g90", "gcommon", "final", "elite") for c in res["conditions"]}
+    kinds = ("g90", "gcommon", "final", "elite", "g90_median", "gcommon_median", "final_median")
+    assert set(ms) == {f"{k}_{c}" for k in kinds for c in res["conditions"]}
+
+
+def test_c1_reads_the_median_and_asks_for_comparable_levels():
+    """The best curve in the paper's order is not enough: with the reinforcers' median
+    curve as slow as the others' the verdict is not yes; with their re-evaluated elite
+    below 90% of the experts', neither (the winner's curse: a best of noisy lives)."""
+    tables = _tables({"reinforcers": 4, "experts": 15, "experts_selector": 30})
+    assert c1.verdict(c1.compute(tables)) == "yes"
+    evo = tables["evolution"]
+    slow = evo.copy()
+    late = (slow.condition == "reinforcers") & (slow.individual > 0)
+    slow.loc[late, "fitness"] = 0.1 + 0.7 * (slow.loc[late, "generation"] / 39)  # the population lags
+    res = c1.compute({**tables, "evolution": slow})
+    assert res["per"]["reinforcers"]["g90_own"].value < res["per"]["experts"]["g90_own"].value
+    assert res["per"]["reinforcers"]["g90_median"].value > res["per"]["experts"]["g90_median"].value
+    assert c1.verdict(res) != "yes"
+    low = tables["elites"].copy()
+    low.loc[low.condition == "reinforcers", "fitness"] = 0.5
+    res = c1.compute({**tables, "elites": low})
+    assert not c1.comparable(res) and c1.verdict(res) == "partly"
 
 
 @pytest.mark.parametrize("condition", ["reinforcers", "handmade"])

@@ -11,7 +11,9 @@ Per run of a condition (its final elite), over its lives (re-evaluation seeds):
     best_map       mean fitness of the best colour map per sub-task (a fixed colour ->
                    expert rule; experiments/composition.py): what these skills could earn
                    composed without learning time
-    map_gain       best_map / best_single, the ceiling of the composition gain
+    map_gain       best_map / best_single, a reference for the composition gain (not a
+                   ceiling: a learned selector, whose pick follows more than the colour
+                   in view, can beat every colour map)
 Per condition: the mean of each over runs, with a 95% bootstrap CI (stats.estimate); the
 last two only where the table has colour_map rows.
 Per sub-task (task_means): the same means over lives and runs, for the figure.
@@ -101,7 +103,8 @@ def details(est: dict[str, dict[str, Estimate]], conditions=ORDER) -> list[str]:
     if maps:
         lines[-1] += (
             " Best colour map: per sub-task the best fixed rule giving each colour in view to one expert, with no "
-            "learning time; its gain is the ceiling of the composition gain."
+            "learning time; its gain is a reference for the composition gain, not a ceiling (a learned selector "
+            "can beat it)."
         )
     head = "| condition | hierarchy | best single expert | best expert per sub-task | composition gain |"
     lines += ["", head + (" best colour map | its gain |" if maps else ""), "|---|---|---|---|---|" + "---|---|" * maps]

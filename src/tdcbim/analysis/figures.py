@@ -260,7 +260,7 @@ def fig4(
 def composition(df: pd.DataFrame, stem: str | Path, scale: str = "", seed: int = 0) -> list[Path]:
     """One panel per condition: mean performance per sub-task of the hierarchy, of each
     expert alone, of the best expert alone on that sub-task and, where the table has it,
-    of the sub-task's best colour map (no learning time: the ceiling); the composition gain
+    of the sub-task's best colour map (no learning time: a reference); the composition gain
     (hierarchy / best single expert, mean over runs) in the panel's title, its CI drawn
     from `seed` as the claims table draws it (experiment.seed), so the two agree."""
     plt = _pyplot()

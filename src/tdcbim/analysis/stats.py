@@ -27,10 +27,11 @@ ORDER = ("reinforcers", "experts", "experts_selector")  # the evolved conditions
 BOOTSTRAP = 2000
 
 
-def best_curves(evo: pd.DataFrame, condition: str, column: str = "fitness") -> np.ndarray:
-    """(runs, generations): the best fitness (or `column`) of each generation of each run."""
+def best_curves(evo: pd.DataFrame, condition: str, column: str = "fitness", how: str = "max") -> np.ndarray:
+    """(runs, generations): the best fitness (or `column`) of each generation of each run;
+    with how="median", the population's median instead."""
     sub = evo[evo.condition == condition]
-    table = sub.groupby(["run", "generation"])[column].max().unstack("generation")
+    table = sub.groupby(["run", "generation"])[column].agg(how).unstack("generation")
     if table.isna().any().any():
         raise ValueError(f"{condition}: runs differ in their number of generations")
     return table.to_numpy()

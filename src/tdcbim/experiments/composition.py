@@ -10,7 +10,7 @@ then, on every sub-task, each colour map: a fixed selector that gives each colou
 (red, green, blue, and black: no track in view) to one expert, E^4 maps in all, each for
 map_steps(cfg) steps on the sub-task's own stream. The best map per sub-task is what a
 selector could earn from these skills by a fixed colour rule alone, with no learning
-time: the composition read-outs' ceiling (RECON: the family of maps, its weights below).
+time: the composition read-outs' reference (RECON: the family of maps, its weights below).
 The oracle's single-follower table of the layout (followers_table) says which sub-tasks
 need composing at all: those no single follower (one colour, one hand) reaches.
 """

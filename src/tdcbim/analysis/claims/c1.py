@@ -19,14 +19,28 @@ Pairwise two-sided Mann-Whitney U tests compare the conditions on per-run values
 generation at which each run's own best curve reaches 90% of that run's final value,
 and each run's re-evaluated elite).
 
-Verdict (fixed before any result was seen; documented in docs/model.md, "Claims and how
-each verdict is decided"): the paper orders the conditions reinforcers < experts <
-experts_selector in generations to high fitness.
-    yes     the g90_own and the g_common point estimates are both in that order, and
-            both adjacent pairs differ with p < 0.05 (Mann-Whitney U on per-run g90)
-    partly  at least one of g90_own and g_common is in that order, but not all of the
-            above holds
-    no      neither g90_own nor g_common is in that order
+A generation's best is the best of `population` noisy evaluations, so it sits above what
+that genome really scores (the winner's curse: at the paper scale the reinforcers' last
+bests were 0.747, the same elites re-evaluated 0.641). The verdict therefore reads the
+population's median fitness of each generation (the curve of medians, averaged over
+runs), which no single lucky evaluation lifts, and judges the level on the re-evaluated
+elites, which are measured on fresh seeds:
+    g90_median, g_common_median   as g90_own and g_common, on the median curve (its
+                common level: 90% of the lowest final value of the three median curves)
+    comparable  the reinforcers' re-evaluated elite is at least 90% of each other
+                condition's: "a performance comparable to" theirs (the paper's words)
+The best-curve numbers above stay in the details, as the read-out of Figure 3a.
+
+Verdict (the rule of issue 34, written before the runs under it were read; docs/model.md,
+"Claims and how each verdict is decided"): the paper orders the conditions reinforcers <
+experts < experts_selector in generations to high fitness, at comparable levels.
+    yes     g90_median and g_common_median are both in that order, both adjacent pairs
+            differ with p < 0.05 (Mann-Whitney U on each run's own median-curve g90), and
+            the levels are comparable
+    partly  at least one of g90_median and g_common_median is in that order, but not
+            all of the above holds
+    no      neither is in that order
+(Until 2026-12-25 the verdict read the same rule on the best curve, with no level.)
 """
 
 from __future__ import annotations
@@ -90,8 +104,29 @@ def compute(tables: Mapping[str, pd.DataFrame], seed: int = 0) -> dict:
             el = elites[elites.condition == c].groupby("run").fitness_upper.mean().to_numpy()
             per[c]["final_upper"] = Estimate(_final(runs), *bootstrap_ci(runs, _final, rng), len(runs))
             per[c]["elite_upper"] = Estimate(float(el.mean()), *bootstrap_ci(el, np.mean, rng), len(el))
+    # the median curve: after every draw above, so those numbers stay as they were
+    medians = {c: best_curves(evo, c, how="median") for c in conds}
+    common_median = 0.9 * min(final_value(m.mean(axis=0)) for m in medians.values())
+    for c in conds:
+        runs = medians[c]
+        g90 = lambda r: first_reaching(r.mean(axis=0), 0.9 * final_value(r.mean(axis=0)))  # noqa: E731
+        gcom = lambda r: first_reaching(r.mean(axis=0), common_median)  # noqa: E731
+        per[c]["g90_median"] = Estimate(g90(runs), *bootstrap_ci(runs, g90, rng), len(runs))
+        per[c]["g_common_median"] = Estimate(gcom(runs), *bootstrap_ci(runs, gcom, rng), len(runs))
+        per[c]["final_median"] = Estimate(_final(runs), *bootstrap_ci(runs, _final, rng), len(runs))
+        per[c]["run_g90_median"] = [first_reaching(r, 0.9 * final_value(r)) for r in runs]
+    for i, a in enumerate(conds):
+        for b in conds[i + 1 :]:
+            tests[(a, b)]["g90_median"] = mann_whitney(per[a]["run_g90_median"], per[b]["run_g90_median"])
     comp = composition.estimates(tables["composition"], seed) if "composition" in tables else {}  # a view only
-    return {"conditions": conds, "common_level": common, "per": per, "tests": tests, "composition": comp}
+    return {
+        "conditions": conds,
+        "common_level": common,
+        "common_median": common_median,
+        "per": per,
+        "tests": tests,
+        "composition": comp,
+    }
 
 
 def _final(runs: np.ndarray) -> float:
@@ -102,15 +137,25 @@ def _in_order(values: list[float]) -> bool:
     return all(np.isfinite(values)) and all(a < b for a, b in zip(values, values[1:]))
 
 
+COMPARABLE = 0.9  # the reinforcers' re-evaluated elite, at least this share of each other's
+
+
+def comparable(result: dict) -> bool:
+    """Whether the reinforcers' re-evaluated elite is at least COMPARABLE x each other's."""
+    per = result["per"]
+    r = per["reinforcers"]["elite"].value
+    return all(r >= COMPARABLE * per[c]["elite"].value for c in result["conditions"] if c != "reinforcers")
+
+
 def verdict(result: dict) -> str:
-    """yes / partly / no by the rule in the module docstring."""
+    """yes / partly / no by the rule in the module docstring (the median curve)."""
     conds, per, tests = result["conditions"], result["per"], result["tests"]
     if tuple(conds) != ORDER:
         return "no (not all three conditions were run)"
-    own = _in_order([per[c]["g90_own"].value for c in conds])
-    com = _in_order([per[c]["g_common"].value for c in conds])
-    significant = all(tests[(a, b)]["g90"] < ALPHA for a, b in zip(conds, conds[1:]))
-    if own and com and significant:
+    own = _in_order([per[c]["g90_median"].value for c in conds])
+    com = _in_order([per[c]["g_common_median"].value for c in conds])
+    significant = all(tests[(a, b)]["g90_median"] < ALPHA for a, b in zip(conds, conds[1:]))
+    if own and com and significant and comparable(result):
         return "yes"
     if own or com:
         return "partly"
@@ -120,16 +165,19 @@ def verdict(result: dict) -> str:
 def rows(result: dict) -> list[dict]:
     per = result["per"]
     conds = result["conditions"]
-    own = "; ".join(f"{SHORT[c]} {per[c]['g90_own'].text(0)}" for c in conds)
+    own = "; ".join(f"{SHORT[c]} {per[c]['g90_median'].text(0)}" for c in conds)
+    com = "; ".join(f"{SHORT[c]} {per[c]['g_common_median'].text(0)}" for c in conds)
     elite = "; ".join(f"{SHORT[c]} {per[c]['elite'].text(2)}" for c in conds)
     n = ", ".join(f"{SHORT[c]} {per[c]['g90_own'].n}" for c in conds)
+    level = "comparable" if comparable(result) else "not comparable"
     return [
         {
             "id": "C1",
             "claim": "evolved reinforcers reach high fitness in fewer generations than evolved experts, "
             "which need fewer than experts + selector",
             "paper": paper_text(),
-            "ours": f"generation of 90% of own final: {own}. Re-evaluated elites: {elite}",
+            "ours": f"population median, generation of 90% of own final: {own}; of a common level "
+            f"({result['common_median']:.2f}): {com}. Re-evaluated elites ({level}): {elite}",
             "N": n,
             "reproduced": verdict(result),
             "command": command("tdcbim evolve (one job per condition and run)", "tdcbim aggregate", "tdcbim summarize"),
@@ -145,13 +193,20 @@ def metrics(result: dict) -> list[dict]:
     elite_upper_<condition>, the same two against the upper bound of any policy; then, where
     the composition table is in, gain_<condition> (the composition gain: hierarchy over its
     best single expert, a view that the verdict does not read), then map_gain_<condition>
-    (the best colour map over the best single expert: the gain's ceiling, a view too)."""
+    (the best colour map over the best single expert: a reference for the gain, not a
+    ceiling, since a learned selector can beat a fixed map; a view too)."""
     per, v = result["per"], verdict(result)
     out = []
     for name, key in (("g90", "g90_own"), ("gcommon", "g_common"), ("final", "final"), ("elite", "elite")):
         out += [estimate_metric("C1", f"{name}_{c}", per[c][key], v) for c in result["conditions"]]
     for key in ("final_upper", "elite_upper"):
         out += [estimate_metric("C1", f"{key}_{c}", per[c][key], v) for c in result["conditions"] if key in per[c]]
+    for name, key in (
+        ("g90_median", "g90_median"),
+        ("gcommon_median", "g_common_median"),
+        ("final_median", "final_median"),
+    ):
+        out += [estimate_metric("C1", f"{name}_{c}", per[c][key], v) for c in result["conditions"]]
     comp = result.get("composition", {})
     out += [estimate_metric("C1", f"gain_{c}", comp[c]["gain"], v) for c in result["conditions"] if c in comp]
     out += [
@@ -167,7 +222,25 @@ def details(result: dict) -> str:
     lines = [
         "### C1: evolution speed",
         "",
-        f"Common absolute level: {result['common_level']:.3f} (90% of the lowest final value).",
+        "The verdict reads the population's median fitness of each generation (mean over runs), "
+        f"and its common level {result['common_median']:.3f} (90% of the lowest final median):",
+        "",
+        "| condition | final median | g90 (own) | g to common level | re-evaluated elite |",
+        "|---|---|---|---|---|",
+    ]
+    for c in conds:
+        p = per[c]
+        lines.append(
+            f"| {c} | {p['final_median'].text(3)} | {p['g90_median'].text(0)} | "
+            f"{p['g_common_median'].text(0)} | {p['elite'].text(3)} |"
+        )
+    lines += [
+        "",
+        f"Levels {'' if comparable(result) else 'not '}comparable: the reinforcers' re-evaluated elite is "
+        f"{'at least' if comparable(result) else 'below'} {COMPARABLE:.0%} of each other condition's.",
+        "",
+        "The best fitness of each generation (Figure 3a; a best of noisy evaluations, above what the genome "
+        f"scores again). Common absolute level: {result['common_level']:.3f} (90% of the lowest final value).",
         "",
         "| condition | generations | final value | g90 (own) | g to common level | re-evaluated elite |",
         "|---|---|---|---|---|---|",
@@ -182,11 +255,11 @@ def details(result: dict) -> str:
         "",
         "Pairwise two-sided Mann-Whitney U p-values (per-run values):",
         "",
-        "| pair | g90 of each run's own curve | re-evaluated elite |",
-        "|---|---|---|",
+        "| pair | g90 of each run's own median curve | g90 of each run's own best curve | re-evaluated elite |",
+        "|---|---|---|---|",
     ]
     for (a, b), t in result["tests"].items():
-        lines.append(f"| {a} vs {b} | {_p(t['g90'])} | {_p(t['elite'])} |")
+        lines.append(f"| {a} vs {b} | {_p(t['g90_median'])} | {_p(t['g90'])} | {_p(t['elite'])} |")
     if all("elite_upper" in per[c] for c in conds):
         lines += [
             "",

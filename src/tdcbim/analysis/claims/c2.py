@@ -7,7 +7,8 @@ reach the same level (> 1: the hierarchy is faster). Bootstrap over learning tes
 condition resampled on its own. Undefined (NaN) where the hierarchy never gets there; a
 lower bound (listed in "first_window") where it is there in its first window. Each
 learner's final performance is also given against the upper bound of any policy
-(finals_upper, from the table's performance_upper, where it holds it; drawn last).
+(finals_upper, from the table's performance_upper, where it holds it), and its steps to
+90% of its own final level (own90, drawn last; a view that the verdict does not read).
 
 Verdict (fixed before any result was seen; documented in docs/model.md, "Claims and how
 each verdict is decided"):
@@ -101,14 +102,28 @@ def compute(tables: Mapping[str, pd.DataFrame], seed: int = 0) -> dict:
         at_once |= there
         finals[b] = _final(learning_units(learning, b)[0], brng)
         baselines_upper |= _finals_upper(learning, [b], brng)
-    finals_upper = _finals_upper(learning, sorted(units), rng)  # rng's last draws: the others stay as they were
+    finals_upper = _finals_upper(learning, sorted(units), rng)  # rng's draws after those: the others stay
+    own90 = {c: _own90(*u, rng) for c, u in sorted(units.items())}  # and these last
     return {
+        "own90": own90,
         "ratios": out,
         "first_window": at_once,
         "finals": dict(sorted(finals.items())),
         "finals_upper": finals_upper,
         "baselines_upper": baselines_upper,  # a baseline's, from its own stream: C2's own numbers leave it out
     }
+
+
+def _own90(u: np.ndarray, steps: np.ndarray, rng) -> Estimate:
+    """Steps for a learner's mean curve to reach 90% of its own final level (NaN: never),
+    with its bootstrap CI over learning tests: how fast each learner gets to where it ends,
+    whatever that level (beside the speed-ups, which measure against the flat learner's)."""
+
+    def own(r):
+        curve = r.mean(axis=0)
+        return steps_to(curve, steps, 0.9 * final_value(curve))
+
+    return Estimate(own(u), *bootstrap_ci(u, own, rng), len(u))
 
 
 def _finals_upper(learning: pd.DataFrame, learners: list[str], rng: np.random.Generator) -> dict:
@@ -198,7 +213,8 @@ def metrics(result: dict) -> list[dict]:
     speedup<level>_<hierarchy>_<flat> for each pair and level (50, 90), with bound ">="
     where the ratio is a lower bound (the hierarchy there in its first window), and
     final_<learner>, each learner's final performance, then final_upper_<learner>, the
-    same against the upper bound of any policy."""
+    same against the upper bound of any policy, then own90_<learner>, its steps to 90% of
+    its own final level."""
     r, v = result["ratios"], verdict(result)
     out = [
         estimate_metric(
@@ -217,6 +233,7 @@ def metrics(result: dict) -> list[dict]:
         estimate_metric("C2", f"final_{c}", e, v) for c, e in sorted(result["finals"].items()) if c not in BASELINES
     ]
     finals += [estimate_metric("C2", f"final_upper_{c}", e, v) for c, e in sorted(result["finals_upper"].items())]
+    finals += [estimate_metric("C2", f"own90_{c}", e, v) for c, e in result.get("own90", {}).items()]
     return out + finals + [m for b in BASELINES if _has(result, b) for m in _baseline_metrics(result, b)]
 
 
@@ -265,4 +282,15 @@ def details(result: dict) -> str:
     else:
         lines += ["| learner | final |", "|---|---|"]
         lines += [f"| {c} | {e.text(3)} |" for c, e in sorted(result["finals"].items())]
+    own = result.get("own90", {})
+    if own:
+        lines += [
+            "",
+            "Steps to 90% of the learner's own final level (how fast each gets to where it ends; the speed-ups "
+            "above measure against the flat learner's level):",
+            "",
+            "| learner | steps |",
+            "|---|---|",
+        ]
+        lines += [f"| {c} | {e.text(0)} |" for c, e in own.items()]
     return "\n".join(lines)

@@ -4,7 +4,9 @@ junctions.
 Success rate: the share of the trials ending in the last window of a learning test that
 reached the target, per sub-task, for the reinforcers. Switch ratio: P(the picked expert
 changes | the dominant colour in view changed within 2 steps) / P(it changes | it did
-not), in the traced last steps of each sub-task.
+not), in the traced last steps of each sub-task. The steps where a trial restarts are left
+out of both (`restarts`): the robot jumps back to the start, so the view changes, and the
+new trial's first pick may differ, with no junction met.
 
 Verdict (fixed before any result was seen; documented in docs/model.md, "Claims and how
 each verdict is decided"):
@@ -61,6 +63,18 @@ def preferred_experts(traces: pd.DataFrame) -> np.ndarray:
     return np.argmax(traces[cols].to_numpy(), axis=1)
 
 
+def restarts(d: pd.DataFrame) -> np.ndarray:
+    """For each transition from one traced step to the next of one segment (len(d) - 1):
+    whether a trial restarts there. The row of the step that reaches the target shows the
+    start pose (reward > 0); a timed-out trial shows as a jump of the pose longer than any
+    step (more than 2.5 x the segment's median step, which is at least the speed floor's
+    share of top speed, 0.5, so above any step)."""
+    step = np.diff(d[["x", "y"]].to_numpy(), axis=0)
+    jump = np.sqrt((step * step).sum(axis=1))
+    median = np.median(jump) if len(jump) else 0.0
+    return (d.reward.to_numpy()[1:] > 0) | (jump > 2.5 * median)
+
+
 def junction_switching(
     traces: pd.DataFrame, window: int = JUNCTION_WINDOW, preferred: bool = False
 ) -> dict[str, float]:
@@ -72,9 +86,10 @@ def junction_switching(
     out = {}
     for seg, d in traces[traces.segment.str.startswith("task_")].groupby("segment"):
         experts = preferred_experts(d) if preferred else d.expert.to_numpy()
-        switch = np.diff(experts) != 0
-        change = np.diff(d.view.to_numpy()) != 0
-        near = np.convolve(change.astype(float), np.ones(2 * window + 1), mode="same") > 0
+        kept = ~restarts(d)  # the transitions within a trial
+        switch = (np.diff(experts) != 0)[kept]
+        change = (np.diff(d.view.to_numpy()) != 0) & kept
+        near = (np.convolve(change.astype(float), np.ones(2 * window + 1), mode="same") > 0)[kept]
         if not switch.any() or not near.any() or near.all():
             out[seg] = float("nan")
             continue
