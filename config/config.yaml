@@ -16,10 +16,13 @@ life:
   childhood_steps: 100000
   adult_steps: 5000
 # The model itself is the paper's closest reading (issue 34; docs/model.md): each expert's
-# childhood reward is its reinforcer's output for the view (life.reinforcer_credit: view),
-# the selector learns by the one-hot delta rule (learning.selector_rule: onehot), on the
-# layout whose sub-tasks each need a switch of expert (arena.layout: junctions): all the
-# built-in defaults. Each lever that moves away from it is a file of config/levers/.
+# childhood reward is its reinforcer's output for the view (life.reinforcer_credit: view)
+# and the selector learns by the one-hot delta rule (learning.selector_rule: onehot), both
+# built-in defaults, on the layout whose sub-tasks each need a switch of expert, set here
+# (the built-in arena.layout stays rings, which the logs made before it existed leave
+# out). Each lever that moves away from this model is a file of config/levers/.
+arena:
+  layout: junctions
 learning_test:
   repeats: 4
   steps: 200000

@@ -100,28 +100,25 @@ def test_stages_list_the_sections_they_read_in_the_config_order():
     assert list(cfg.stage_dict("evolve")) == list(STAGES["evolve"])
 
 
-def test_added_options_leave_the_logs_of_the_runs_before_them_as_they_were():
+def test_added_options_leave_the_default_config_and_its_fingerprints_as_they_were():
     """arena.layout, evolution.mutated_genes and life.reinforcer_credit, added after the
-    first published runs, are left out of the mapping while at their legacy value (what
-    those runs did: rings, no count, view), so those runs' logs and fingerprints stay
-    valid; at any other value, layout's new default junctions included, they are written
-    and change the fingerprint."""
-    legacy = Config().replace(arena__layout="rings")
-    before = dataclasses.asdict(legacy)  # every field: the mapping before the options were added
+    published runs, are left out of the mapping while at their default, so those runs' logs
+    and fingerprints stay valid; set, they are written and change the fingerprint."""
+    cfg = Config()
+    before = dataclasses.asdict(cfg)  # every field: the mapping before the options were added
     del before["arena"]["layout"], before["evolution"]["mutated_genes"], before["life"]["reinforcer_credit"]
-    assert legacy.to_dict() == before
-    assert Config.from_record(legacy.to_dict()) == legacy != Config.from_dict(legacy.to_dict())  # a log's, a file's
-    assert Config().to_dict()["arena"]["layout"] == "junctions"  # the default, no longer the legacy value
+    assert cfg.to_dict() == before
+    assert Config.from_dict(cfg.to_dict()) == cfg
     for key, value in (
         ("arena__layout", "junctions"),
         ("evolution__mutated_genes", 11.0),
         ("life__reinforcer_credit", "distance"),
     ):
-        other = legacy.replace(**{key: value})
+        other = cfg.replace(**{key: value})
         section, name = key.split("__")
         assert other.to_dict()[section][name] == value
-        assert Config.from_record(other.to_dict()) == other
-        assert other.fingerprint("evolve") != legacy.fingerprint("evolve")
-    assert legacy.fingerprint("evolve") == fingerprint_of({k: before[k] for k in STAGES["evolve"]})
+        assert Config.from_dict(other.to_dict()) == other
+        assert other.fingerprint("evolve") != cfg.fingerprint("evolve")
+    assert cfg.fingerprint("evolve") == fingerprint_of({k: before[k] for k in STAGES["evolve"]})
     with pytest.raises(ConfigError, match="arena.layout: expected one of rings, junctions"):
         Config.from_dict({"arena": {"layout": "spiral"}})

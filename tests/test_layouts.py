@@ -177,13 +177,13 @@ def test_starts_and_targets_lie_on_coloured_track_and_start_on_the_first_colour(
 
 def test_everything_downstream_takes_the_layout_in_use():
     """The world (normaliser, kernel loops), the env and the oracle's command all read arena.layout."""
-    cfg = _cfg("rings")  # the default is junctions
+    cfg = _cfg("junctions")
     tasks = Floor(cfg.arena).subtasks()
     assert tasks != Floor(Config().arena).subtasks()
     assert World.build(cfg).tasks == tasks
     assert World.build(cfg).rates == oracle.reward_rates(cfg) != oracle.reward_rates(Config())
     for k, task in enumerate(tasks):
-        env = HexArenaEnv(task=TASK_IDS[k], config={"arena": {"layout": "rings"}})
+        env = HexArenaEnv(task=TASK_IDS[k], config={"arena": {"layout": "junctions"}})
         _, info = env.reset()
         assert tuple(info["pose"]) == task.start
 
@@ -241,7 +241,7 @@ def test_rings_a_single_follower_or_one_priority_rule_solves_sub_tasks_1_to_4():
     assert [plain[k]["B follower L"][0] for k in (0, 3)] == [out[0]["oracle"], out[3]["oracle"]]
     for hand in "LR":
         assert all(plain[k][f"rule BRG {hand}"][0] for k in range(4))
-    assert len(set(t.colours for t in Floor(_cfg("rings").arena).subtasks())) == 6
+    assert len(set(t.colours for t in Floor(Config().arena).subtasks())) == 6
 
 
 # ---------------------------------------------------------------- (d) no shortcut

@@ -19,7 +19,7 @@ from tdcbim.config import Config
 from tdcbim.data.audit import stale_report
 from tdcbim.data.files import sha256_file, write_text
 from tdcbim.data.logs import read_metadata
-from tdcbim.data.provenance import sidecar
+from tdcbim.data.provenance import BEFORE_FINGERPRINTS, sidecar
 from tdcbim.experiments.jobs import checkpoint_path, learn, trace
 
 SEED1 = dict(TINY, experiment=dict(TINY["experiment"], seed=1))
@@ -194,20 +194,19 @@ def test_audit_with_the_config_calls_a_log_of_another_config_bad(made):
 
 
 def test_a_log_made_before_fingerprints_is_checked_by_the_config_it_holds(made, tmp_path):
-    """A log written before fingerprints (as the paper-scale logs first published were)
-    gets its fingerprint from the config attached to it, so its own config reads it and any
-    other is refused by key."""
-    d, logs = made
-    unchanged = lambda topic, payload: json.dumps(payload)  # noqa: E731
-    no_fingerprint = lambda name, meta: {k: v for k, v in meta.items() if k != "fingerprint"}  # noqa: E731
-    old = _rewrite(logs["e0"], tmp_path / "old.mcap", unchanged, no_fingerprint)
-    assert "fingerprint" not in read_metadata(old)["run"]
-    out = run_cli("aggregate", old, "--config", d / "tiny.yaml", "--out", f"evolution={tmp_path / 'e.csv'}")
-    assert out.returncode == 0, out.stderr
-    cfg = d / "seed1.yaml"
-    said = f"{old}: made with another config than {cfg} (experiment.seed: 11 in the log, 1 in {cfg})"
-    one_line(run_cli("aggregate", old, "--config", cfg, "--out", f"evolution={tmp_path / 'f.csv'}"), 1, said)
-    assert not (tmp_path / "f.csv").exists()
+    """A published log written before fingerprints (docs/results/beyond_view/, known by its
+    sha256: provenance.BEFORE_FINGERPRINTS) gets its fingerprint from the config attached
+    to it, so any other config is refused by key; a log whose fingerprint is deleted is
+    BAD (test_integrity)."""
+    d, _ = made
+    old = ROOT / "docs/results/beyond_view/evolution/run0.mcap"
+    assert "fingerprint" not in read_metadata(old)["run"] and sha256_file(old) in BEFORE_FINGERPRINTS
+    out = run_cli("audit", old)
+    assert out.returncode == 0 and out.stdout.startswith(f"OK  {old}  ("), out.stdout
+    cfg = d / "tiny.yaml"
+    out = run_cli("aggregate", old, "--config", cfg, "--out", f"evolution={tmp_path / 'e.csv'}")
+    assert out.returncode == 1 and out.stderr.startswith(f"tdcbim: error: {old}: made with another config than {cfg} (")
+    assert not (tmp_path / "e.csv").exists()
 
 
 # ---- 2. outputs never overwrite inputs, devices or each other
@@ -534,8 +533,8 @@ def test_an_unsolvable_arena_is_refused_before_any_job(tmp_path):
     cfg = tmp_path / "c.yaml"
     cfg.write_text("arena: {side: 0.2}\n")
     said = (
-        "--config: arena: the oracle cannot solve sub-task '1 spoke, ring, spoke (right)' in this arena "
-        "(side 0.2, hex_side 0.14, wall_margin 0.02, target_radius 0.04); change the arena"
+        "--config: arena: the oracle cannot solve sub-task '1 outer loop' in this arena (side 0.2, hex_side 0.14, "
+        "wall_margin 0.02, target_radius 0.04); change the arena"
     )
     one_line(run_cli("oracle", "--config", cfg), 2, said)
     out = run_cli("evolve", "--config", cfg, "--condition", "experts", "--run", 0, "--out", tmp_path / "e.mcap")

@@ -68,21 +68,15 @@ def _small(value, most: int = 256) -> bool:
 LAYOUTS = ("rings", "junctions")  # the sub-task layouts of arena.layout (arena.py draws each)
 
 
-_DEFAULT = object()
-
-
-def _f(default, doc: str, tag: str, lo=None, hi=None, choices=None, added=False, legacy=_DEFAULT):
+def _f(default, doc: str, tag: str, lo=None, hi=None, choices=None, added=False):
     """A dataclass field with its documentation and allowed range in the metadata.
 
-    added: an option added after the published runs. While it holds its legacy value
-    (the behaviour of the runs made before it existed; by default its default) it is
+    added: an option added after the published runs. While it holds its default it is
     left out of the config as a mapping (to_dict: the logs' config, their fingerprints),
-    so that the logs of a run that does not use it stay what they were. An option whose
-    default moved away from its legacy value is written out at every other value, the
-    new default included.
+    so that the logs of a run that does not use it stay what they were. So its default
+    never changes: a config file sets another value (config/config.yaml sets arena.layout).
     """
     meta = {"doc": doc, "tag": tag, "min": lo, "max": hi, "choices": choices, "added": added}
-    meta["legacy"] = default if legacy is _DEFAULT else legacy
     return field(default=default, metadata=meta)
 
 
@@ -97,13 +91,12 @@ class ArenaConfig:
     raster: int = _f(1024, "floor raster resolution (pixels per side)", "RECON", 64, 4096)
     target_radius: float = _f(0.04, "radius of an adult target disk (m)", "RECON", 0.005, 0.2)
     layout: str = _f(
-        "junctions",
-        "the six adult sub-tasks on the flower: junctions (each needs a switch of follower at a junction) "
-        "or rings (the first layout; one colour follower solves 1-4)",
+        "rings",
+        "the six adult sub-tasks on the flower: junctions (each needs a switch of follower at a junction; "
+        "config/config.yaml's) or rings (the first layout; one colour follower solves 1-4)",
         "RECON",
         choices=LAYOUTS,
         added=True,
-        legacy="rings",  # the runs published before 2026-12-25 lived on rings
     )
 
 
@@ -261,21 +254,6 @@ class Config:
         return _build(cls, data or {}, "")
 
     @classmethod
-    def from_record(cls, data: dict[str, Any] | None) -> Config:
-        """The config as a log or a table's record holds it (to_dict's mapping): an added
-        option that a section leaves out held its legacy value when the log was made, not
-        today's default (from_dict, for a config file, gives the default)."""
-        if not isinstance(data, dict):
-            return cls.from_dict(data)
-        hints = get_type_hints(cls)
-        filled = dict(data)
-        for s in fields(cls):
-            if isinstance(data.get(s.name), dict):
-                legacy = {f.name: f.metadata["legacy"] for f in fields(hints[s.name]) if f.metadata["added"]}
-                filled[s.name] = legacy | data[s.name]
-        return cls.from_dict(filled)
-
-    @classmethod
     def from_file(cls, path: str | Path) -> Config:
         data = read_yaml_file(path)
         if data is not None and not isinstance(data, dict):
@@ -309,14 +287,14 @@ class Config:
         return Config.from_dict(out)
 
     def to_dict(self) -> dict[str, Any]:
-        """Every section as a mapping of its keys, less the added options at their legacy value."""
+        """Every section as a mapping of its keys, less the added options at their default."""
         out = {}
         for s in fields(self):
             sec = getattr(self, s.name)
             out[s.name] = {
                 f.name: getattr(sec, f.name)
                 for f in fields(sec)
-                if not (f.metadata["added"] and getattr(sec, f.name) == f.metadata["legacy"])
+                if not (f.metadata["added"] and getattr(sec, f.name) == f.default)
             }
         return out
 

@@ -47,8 +47,9 @@ properties:
       layout:
         type: string
         description: 'the six adult sub-tasks on the flower: junctions (each needs a switch of follower
-          at a junction) or rings (the first layout; one colour follower solves 1-4) (RECON)'
-        default: junctions
+          at a junction; config/config.yaml''s) or rings (the first layout; one colour follower solves
+          1-4) (RECON)'
+        default: rings
         enum:
         - rings
         - junctions

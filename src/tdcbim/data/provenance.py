@@ -4,11 +4,13 @@ logs a table comes from.
 A log's `run` metadata holds its job (`kind`: evolve, learn, trace or compose; `condition`;
 `run`) and `fingerprint`, the sha256 of the canonical JSON of the config sections its
 stage reads (Config.fingerprint; experiment.runs left out, as it changes no run's
-numbers). A log written before fingerprints (as the paper-scale logs first published were) has the job
-in its metadata and the stage's config as its attachment, and nothing else: its
-fingerprint is that of the config it holds, so it is checked like any other; a log with
-no job in its metadata is refused. `read_log` is how every command reads a log: the log must pass the whole audit
-(audit.audit_log: CRCs, index, statistics, schemas, no NaN), carry a fingerprint, be of
+numbers). A log without a fingerprint is refused, and so is a log with no job in its
+metadata; but for the published logs written before fingerprints (BEFORE_FINGERPRINTS,
+by sha256: the studies' first logs, docs/results/beyond_view/), which have the job in
+their metadata and the stage's config as their attachment: their fingerprint is that of
+the config they hold, so they are checked like any other. `read_log` is how every
+command reads a log: the log must pass the whole audit (audit.audit_log: CRCs, index,
+statistics, schemas, no NaN), carry a fingerprint, be of
 the job asked for (kind, condition, run), agree with the config given (a mismatch names
 the first key that differs, from the config the log holds as its attachment), and its
 messages must say the condition and run its metadata says. Whatever the config given,
@@ -24,9 +26,10 @@ A learning-test log of an evolved learner, a trace of the evolved reinforcers an
 composition log also name the evolution log they come from in their metadata: `evolution_log` (its file name)
 and `evolution_sha256`. Given the evolution logs at hand (`evolution_index`; `tdcbim
 audit` takes every log it audits), `read_log` refuses such a log when an evolution log of
-its condition and run is among them and is another file, naming both. Any learn or trace
-log, with or without `evolution_sha256` (made before it was recorded: some published
-ones), is refused when such an evolution log was made with another config than the
+its condition and run is among them and is another file, naming both; without the keys it
+is refused (data/contents.py), but for the published ones made before they were recorded
+(contents.BEFORE_EVOLUTION_SHA256). Any learn or trace log, with or without
+`evolution_sha256`, is refused when such an evolution log was made with another config than the
 sections of its own that the evolution reads, naming the first key that differs.
 
 A table is written with a provenance record beside it, `<table>.csv.provenance.json`:
@@ -59,6 +62,40 @@ KINDS = {"evolve": "an evolution", "learn": "a learning-test", "trace": "a trace
 ALL_RUNS = "all"  # the `run` of a log that holds every run (an arm of a study beyond the paper)
 CODE = ("tdcbim", "git_revision", "python", "numpy", "numba", "mcap")  # the metadata that names the code
 
+# The published logs written before fingerprints, by sha256 (docs/results/ is never
+# rewritten): the only logs without a `fingerprint` that are read. Deleting the key from
+# any other log makes it BAD.
+BEFORE_FINGERPRINTS = frozenset(
+    {
+        "b26752ecdaa33ae4af42ace9f9fe796ae26b4e267dc245ebac253dfffb33925e",  # beyond_view/evolution/run0.mcap
+        "29f1b132d2438972887a455dc79da72d4524970c3135ad2fdfcbfccf808d144c",  # beyond_view/evolution/run1.mcap
+        "250905315cea44eb4ca79628731e5bffba7ad673b3fd8765fe32ef60feb7ed35",  # beyond_view/evolution/run2.mcap
+        "8635752ba42bcb12b1c0afb66e5d1551cedf70f767291babd17ace19939b005a",  # beyond_view/evolution/run3.mcap
+        "eced2687a17b647271e0ede5bcad487943d0483dd9a2298fdddc4eac8bc003e9",  # beyond_view/evolution/run4.mcap
+        "189ef4e505168173b8f1c2802c74c5940ee47058a8c112fadbdd978bfade61f0",  # beyond_view/logs/evolved_abs_td.mcap
+        "72ac09725582be24992ab40de258d2249bef73a927ee027e898c11a7856905e2",  # beyond_view/logs/evolved_random.mcap
+        "68be57eee0493530121e573b206c692a8403a68287c90d1e199d27bcb149668a",  # beyond_view/logs/evolved_reward.mcap
+        "51655477e7ba27c4aedd057d4b79443d386afe03d891b65d8252d6a11051a552",  # beyond_view/logs/evolved_td.mcap
+        "c2c38bcf35534a5a664cd4ad28126b69a42711c270119ce9b304ee75514a129d",  # beyond_view/logs/handmade_abs_td.mcap
+        "85a7233d650fa10aefed661403c86b3fe5e5f006e3b6fec8cacbdfe098a1fe43",  # beyond_view/logs/handmade_random.mcap
+        "f0b8b693b4e666e9f516220a8e1deb8d2c87cc83af702eae17c82afe7a25b21f",  # beyond_view/logs/handmade_reward.mcap
+        "a7c0fefaad819dac2352be408260b604f6dca79cd2085431b465cb92670050ce",  # beyond_view/logs/handmade_td.mcap
+        "c96f5b125da5d8e9d85897f8f478deb60e73316f8bab622cf7a3ca812c45e490",  # beyond_view/logs/handmade_td_12.mcap
+        "4b9c2d1eff02bef0c59ca01949682bb81b611de1927636fd0ef05b50bcfbe5af",  # beyond_view/logs/handmade_td_6.mcap
+        "eb1cbdcf77e3bb9614e038c52fc162e20f6885dc0d7f0828196e5002668eb8b1",  # beyond_view/logs/noise_abs_td.mcap
+        "7ceead62e13526bed06c36fcbb17cd80367af87d19e7411bde279071e9e63a7d",  # beyond_view/logs/noise_random.mcap
+        "71e156da5262d29619b68fd9f2d9d153d57648cd825eb67085c346dc067a2dba",  # beyond_view/logs/noise_reward.mcap
+        "8fd9174d0c834ebfd5d54a36ad8d72b99534adb9f1430f51d0619bdb51f98f2c",  # beyond_view/logs/noise_td.mcap
+        "bc7a00ffe2ba2c0dcefd0434fca185fb081ec134f6bc5f4468e23fe08bab47c7",  # beyond_view/logs/random_td.mcap
+        "88bdb13d1eb20c40f8a2b090598db0c35a4f7013592b60ce226717ba5581104a",  # beyond_view/logs/random_td_12.mcap
+        "f4f6e454635dbc44bd234a9afcee9fa7f1fefea848e1e3ae69d2d97a7d7db614",  # beyond_view/logs/random_td_6.mcap
+        "38fd8f9ea034c4ce67cbef30c764063686a8a7297652ec9e64ba63cd17b068fb",  # beyond_view/logs/zero_abs_td.mcap
+        "03e9dddadd9ae341083f452fd81e4d4c4efda114e88544e31db944cb3c4fe776",  # beyond_view/logs/zero_random.mcap
+        "180b214d509efe320c6229e0d830f3d153e2478843c0a1109c5e48ccfc56d25f",  # beyond_view/logs/zero_reward.mcap
+        "03c67615e71359e5d4b262d64dbff39bb790e235e6c6f9c26dd46ce8150125e7",  # beyond_view/logs/zero_td.mcap
+    }
+)
+
 
 @functools.lru_cache(maxsize=256)
 def _audited(path: str, stamp: tuple) -> Findings:
@@ -90,6 +127,11 @@ def log_meta(path: str | Path) -> dict[str, str]:
     meta = read_metadata(path).get("run")
     if meta is None or meta.get("kind") not in KINDS or not {"condition", "run"} <= set(meta):
         raise LogError(f"{path}: made before provenance fingerprints (no fingerprint in its metadata); re-run it")
+    if "fingerprint" not in meta and sha256_file(path) not in BEFORE_FINGERPRINTS:
+        raise LogError(
+            f"{path}: no fingerprint in its metadata (only the published logs written before fingerprints "
+            "have none); re-run it"
+        )
     held = _held_config(path)
     if "fingerprint" not in meta:  # written before fingerprints: the config it holds gives it
         meta = meta | {"fingerprint": held.fingerprint(meta["kind"])}
@@ -111,7 +153,7 @@ def _held_config(path: str | Path) -> Config:
 @functools.lru_cache(maxsize=1024)
 def _held_config_of(path: str, stamp: tuple) -> Config:
     try:
-        return Config.from_record(log_config(path))
+        return Config.from_dict(log_config(path))
     except ConfigError as exc:
         raise LogError(f"{path}: its config.yaml attachment is not a valid config ({exc})") from None
 
@@ -374,7 +416,7 @@ def check_record(csv, record: dict[str, Any], cfg: Config, config_name: str) -> 
 def record_config(csv, record: dict[str, Any]) -> Config:
     """The config of the logs a table comes from, as its provenance record holds it."""
     try:
-        return Config.from_record(record.get("config") or {})
+        return Config.from_dict(record.get("config") or {})
     except (ConfigError, TypeError, AttributeError, RecursionError) as exc:
         raise LogError(f"{csv}: its provenance record holds no valid config ({exc})") from None
 

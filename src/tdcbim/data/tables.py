@@ -50,7 +50,7 @@ def frame(name: str, logs, upper=None) -> pd.DataFrame:
         return df
     if upper is None:
         raise ValueError(f"the {name} table needs `upper` (model.bounds.to_upper) for its columns against the bound")
-    return table.upper(df, upper(Config.from_record(log_config(logs[0][0])) if logs else Config()))
+    return table.upper(df, upper(Config.from_dict(log_config(logs[0][0])) if logs else Config()))
 
 
 def _unique(df: pd.DataFrame, key: list[str]) -> pd.DataFrame:

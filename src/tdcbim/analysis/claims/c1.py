@@ -143,6 +143,8 @@ COMPARABLE = 0.9  # the reinforcers' re-evaluated elite, at least this share of 
 def comparable(result: dict) -> bool:
     """Whether the reinforcers' re-evaluated elite is at least COMPARABLE x each other's."""
     per = result["per"]
+    if "reinforcers" not in per:
+        return False
     r = per["reinforcers"]["elite"].value
     return all(r >= COMPARABLE * per[c]["elite"].value for c in result["conditions"] if c != "reinforcers")
 
