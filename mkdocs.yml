@@ -2,6 +2,9 @@
 # The pages are docs/*.md; tools/mkdocs_hooks.py adds README.md as the home page,
 # config/README.md and CHANGELOG.md, and rewrites repository links to site links.
 site_name: tdcbim
+# where the site is served (GitHub Pages of CITATION.cff's repository): the 404 page's links
+# start from it, not from the server's root
+site_url: https://tdcbim.github.io/tdcbim/
 site_description: A runnable reproduction of TD-CB-IM (Schembri, Mirolli & Baldassarre 2007)
 docs_dir: docs
 strict: true

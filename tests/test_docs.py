@@ -67,6 +67,8 @@ def test_the_site_builds_strictly_with_the_figures_and_without_the_logs(tmp_path
         assert (site / figure).is_file(), figure
     assert (site / "cli/index.html").is_file() and (site / "config/index.html").is_file()
     assert not list(site.rglob("*.mcap")), "MCAP logs in the site"
+    missing = re.findall(r'(?:href|src)="/(?!tdcbim/)[^"]*"', (site / "404.html").read_text())
+    assert not missing, f"the 404 page links from the server's root: {missing[:3]}"  # site_url's path
 
 
 def test_citation_file_is_valid_citation_file_format():

@@ -137,6 +137,44 @@ def test_bad_config_is_refused_before_any_job_and_results_stay(workdir, bad, key
 
 
 @pytest.mark.slow
+def test_a_yaml_alias_bomb_is_refused_in_one_line_before_any_job(workdir):
+    """In --configfile the Snakefile refuses it when it reads the file again as tdcbim
+    reads YAML; in --config (which Snakemake reads as YAML too) by the size of what
+    Snakemake made of it, before the schema's message would print its 10^9 values (that
+    ran past a minute and 3.7 GB). Snakemake's own loaders expand nothing: its shared
+    lists cost it nothing, so each refusal is Snakemake's start-up and a few ms."""
+    import time
+
+    from test_integrity import alias_bomb
+
+    (workdir / "bomb.yaml").write_text(alias_bomb())
+    population = alias_bomb().splitlines()[1].split(": ", 1)[1]
+    said = {
+        ("--configfile", "bomb.yaml"): f"config: config file {workdir / 'bomb.yaml'} holds YAML aliases that expand "
+        "it past 100,000 values (an alias bomb)",
+        ("--config", f"evolution={{population: {population}}}"): "config: the config names more than 100,000 values "
+        "(YAML aliases expanded: an alias bomb)",
+    }
+    for args, line in said.items():
+        start = time.perf_counter()
+        out = snakemake(workdir, "-n", "--cores", "1", *args)
+        assert time.perf_counter() - start < 30
+        assert out.returncode == 1 and [x for x in out.stderr.splitlines() if x.startswith("config: ")] == [line]
+        assert "Traceback" not in out.stderr and not (workdir / "results").exists()
+
+
+@pytest.mark.slow
+def test_a_run_has_one_name(workdir):
+    """run00.mcap is no second name of run 0: no rule makes it (wildcard_constraints)."""
+    out = snakemake(workdir, "-n", "results/evolution/experts/run00.mcap", *TINY_RUN)
+    said = out.stdout + out.stderr
+    assert out.returncode == 1 and "No rule to produce results/evolution/experts/run00.mcap" in said, said[-2000:]
+    out = snakemake(workdir, "-n", "results/evolution/experts/run0.mcap", *TINY_RUN)
+    assert out.returncode == 0 and "evolve" in out.stdout
+    assert not (workdir / "results").exists()
+
+
+@pytest.mark.slow
 def test_no_writable_numba_cache_is_one_warning_line_and_the_snakefile_loads_no_kernel(tmp_path):
     """numba finds no cache folder (a file where the source's __pycache__ and the user's
     numba cache folder would go; NUMBA_CACHE_DIR unset): a command of the model falls back
@@ -577,4 +615,4 @@ def test_the_tiny_config_through_a_cluster_executor_is_the_local_run_byte_for_by
     assert {"evolve", "trace", "compose", "aggregate_learning", "audit", "summary", "fig3b"} <= ran, ran
     assert all(log.is_file() for log in remade)
     differences, logs, files = compare_runs.compare(tiny_run[0], folder)
-    assert differences == [] and (logs, files) == (18, 11), differences  # 11: the summary, metrics and 8 figures
+    assert differences == [] and (logs, files) == (24, 11), differences  # 6 composition logs; 8 figures
