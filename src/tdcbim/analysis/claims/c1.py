@@ -239,7 +239,11 @@ def details(result: dict) -> str:
     lines += [
         "",
         f"Levels {'' if comparable(result) else 'not '}comparable: the reinforcers' re-evaluated elite is "
-        f"{'at least' if comparable(result) else 'below'} {COMPARABLE:.0%} of each other condition's.",
+        + (
+            f"at least {COMPARABLE:.0%} of each other condition's."
+            if comparable(result)
+            else f"below {COMPARABLE:.0%} of another condition's."
+        ),
         "",
         "The best fitness of each generation (Figure 3a; a best of noisy evaluations, above what the genome "
         f"scores again). Common absolute level: {result['common_level']:.3f} (90% of the lowest final value).",
