@@ -12,6 +12,7 @@ from tdcbim.config import Config, LearningConfig
 from tdcbim.constants import CREDITS, N_INPUTS, N_TASKS, SIGNALS
 from tdcbim.model import kernel, reference
 from tdcbim.model.life import World, adult_params, child_params
+from tdcbim.model.normal import standard_normal
 from tdcbim.model.selector import SELECTOR_RULES
 from tdcbim.model.state import HAS_PREV, PREV_EXPERT, AdultRecord, Brain, Carry, ChildRecord
 
@@ -44,17 +45,16 @@ def _both(step, *state):
 
 
 def _assert_same(a, b, name=""):
-    """Every array of a and b (Brain, Carry, ChildRecord, AdultRecord or an array) agrees:
-    integer arrays and counts exactly, the rest to 1e-9."""
+    """Every array of a and b (Brain, Carry, ChildRecord, AdultRecord or an array) is the
+    same, bit for bit: the two implementations do the same IEEE operations in the same
+    order (until 2026-12-25 the weights agreed only to 1e-9: the reference multiplied
+    lr TD by the outer product, the kernel lr TD delta by x)."""
     if isinstance(a, tuple):  # a state object: a NamedTuple of arrays
         for f in a._fields:
             _assert_same(getattr(a, f), getattr(b, f), f"{name}{type(a).__name__}.{f}")
         return
     assert a.shape == b.shape and a.dtype == b.dtype, name
-    if a.dtype.kind in "iu" or name.rsplit(".", 1)[-1] in COUNTS:
-        np.testing.assert_array_equal(a, b, err_msg=name)
-    else:
-        np.testing.assert_allclose(a, b, rtol=0, atol=1e-9, err_msg=name)
+    assert a.tobytes() == b.tobytes(), f"{name}: {np.flatnonzero(a.ravel() != b.ravel())[:5]} differ"
 
 
 def _assert_all_same(runs):
@@ -250,3 +250,31 @@ def test_sparse_inputs_and_dots_are_exact(world):
         assert _sparse_dot(w, x, nz, n) == dense
         counts.append(n)
     assert 1 < np.mean(counts) < N_INPUTS  # some colour is seen, and the inputs are sparse
+
+
+def test_an_evolved_speed_factor_of_0_or_1_is_the_reward_per_view_or_per_distance():
+    """life.reinforcer_credit evolved: r x ((1 - f) + f x the speed share). With f = 0 for
+    every reinforcer a childhood gives the very bits of the reward per view, with f = 1
+    those of the reward per distance; with f mixed, the kernel and the reference agree."""
+    cfg = Config().replace(life__childhood_steps=3_000)
+    out = {}
+    for credit, f in (("view", None), ("distance", None), ("evolved", 0.0), ("evolved", 1.0), ("evolved", "mixed")):
+        world = World.build(cfg.replace(life__reinforcer_credit=credit))
+        speed = None if f is None else (np.array([0.2, 0.9, 0.5]) if f == "mixed" else np.full(3, f))
+        for impl in (kernel, reference):
+            rng = np.random.default_rng(5)
+            brain = Brain.random(3, 0.1, rng)
+            brain.G[:] = rng.uniform(-1, 1, brain.G.shape)
+            carry = Carry.start((0.5, 0.3, 0.0), 3)
+            rec = ChildRecord.empty(3, 3)  # 3,000 steps in windows of 1,000
+            p = child_params(world.cfg, "td")
+            u, z = rng.random(3_000), standard_normal(rng, (3_000, 2))
+            impl.childhood(world, brain, carry, rec, p, u, z, 0, speed=speed)
+            out[credit, f, impl.__name__] = np.concatenate([rec.r_sum.ravel(), brain.Wa.ravel(), carry.pose])
+    for f, same in ((0.0, "view"), (1.0, "distance")):
+        for impl in ("tdcbim.model.kernel", "tdcbim.model.reference"):
+            assert np.array_equal(out["evolved", f, impl], out[same, None, impl])
+    assert np.array_equal(
+        out["evolved", "mixed", "tdcbim.model.kernel"], out["evolved", "mixed", "tdcbim.model.reference"]
+    )
+    assert not np.array_equal(out["evolved", "mixed", "tdcbim.model.kernel"], out["view", None, "tdcbim.model.kernel"])

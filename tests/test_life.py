@@ -6,8 +6,9 @@ import sys
 import numpy as np
 import pytest
 
+from helpers import TINY
 from tdcbim.config import Config
-from tdcbim.model.life import CONDITIONS, genome_size, live, random_genome
+from tdcbim.model.life import CONDITIONS, genes, genome_size, live, random_genome, speed_factors
 
 SMALL = Config().replace(life__childhood_steps=20_000, life__adult_steps=5_000)
 
@@ -84,3 +85,17 @@ def test_one_life_stays_under_200_mb(tmp_path):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     peak_mb = int(out.stdout.split()[-1]) / 1024
     assert peak_mb < 200, f"peak RSS {peak_mb:.0f} MB"
+
+
+def test_the_evolved_speed_credit_adds_one_gene_per_reinforcer():
+    """life.reinforcer_credit evolved: a reinforcers genome of 3 x 37 + 3 genes, the last
+    three the speed genes (f = clip(0.5 + 0.5 gene, 0, 1)); a life takes it, and the other
+    conditions' genomes do not change."""
+    cfg = Config.from_dict(TINY).replace(life__reinforcer_credit="evolved")
+    assert genome_size("reinforcers", 3, "evolved") == 114 == genes("reinforcers", cfg)
+    assert genes("experts", cfg) == genome_size("experts", 3) == 222
+    np.testing.assert_array_equal(speed_factors([-3.0, -1.0, 0.0, 1.0, 3.0]), [0.0, 0.0, 0.5, 1.0, 1.0])
+    genome = random_genome("reinforcers", cfg, np.random.default_rng(0))
+    assert genome.shape == (114,) and 0.0 <= live("reinforcers", genome, 1, cfg).fitness
+    with pytest.raises(ValueError, match="has 114 genes"):
+        live("reinforcers", genome[:111], 1, cfg)

@@ -162,8 +162,9 @@ class LifeConfig:
     )
     reinforcer_credit: str = _f(
         "view",
-        "an expert's childhood reward: view (its reinforcer's output for the camera image) or distance (that "
-        "output times the step's translation command as a share of top speed, so faster pays more)",
+        "an expert's childhood reward: view (its reinforcer's output for the camera image), distance (that "
+        "output times the step's translation command as a share of top speed, so faster pays more) or evolved "
+        "(1 - f + f x that share, f in [0, 1] one more gene of each reinforcer: evolution decides)",
         "RECON",
         choices=CREDITS,
         added=True,

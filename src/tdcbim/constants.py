@@ -35,4 +35,4 @@ SIGNALS = ("td", "abs_td", "reward", "random")
 # what an expert's childhood reward is credited for (life.reinforcer_credit): its
 # reinforcer's output for the view, or that output times the step's speed share; the
 # index is the code the kernel reads
-CREDITS = ("view", "distance")
+CREDITS = ("view", "distance", "evolved")

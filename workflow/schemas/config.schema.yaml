@@ -246,13 +246,15 @@ properties:
         - random
       reinforcer_credit:
         type: string
-        description: 'an expert''s childhood reward: view (its reinforcer''s output for the camera image)
-          or distance (that output times the step''s translation command as a share of top speed, so faster
-          pays more) (RECON)'
+        description: 'an expert''s childhood reward: view (its reinforcer''s output for the camera image),
+          distance (that output times the step''s translation command as a share of top speed, so faster
+          pays more) or evolved (1 - f + f x that share, f in [0, 1] one more gene of each reinforcer:
+          evolution decides) (RECON)'
         default: view
         enum:
         - view
         - distance
+        - evolved
     description: 'One life: childhood, adult sub-tasks, records.'
     default: {}
   evolution:

@@ -138,10 +138,10 @@ def parallel(cfg: Config, threads: int = 2, lives: int = 8, rounds: int = 3) -> 
 def time_lives(cfg: Config, condition: str, lives: int, seed: int = 0) -> float:
     """Steps per second of `lives` whole lives of `condition` (random genes), one core."""
     from tdcbim.experiments.plan import life_steps
-    from tdcbim.model.life import genome_size
+    from tdcbim.model.life import genes
 
     rng = np.random.default_rng(seed)
-    genomes = rng.uniform(-1, 1, (lives, genome_size(condition, cfg.life.n_experts)))
+    genomes = rng.uniform(-1, 1, (lives, genes(condition, cfg)))
     live(condition, genomes[0], seed, cfg.replace(life__childhood_steps=1000, life__adult_steps=100))  # warm
     t = time.perf_counter()
     for i, g in enumerate(genomes):

@@ -28,7 +28,7 @@ from tdcbim.config import Config
 from tdcbim.experiments.plan import lives_per_individual
 from tdcbim.experiments.seeds import LIFE, REEVALUATION, genes_rng, life_seed
 from tdcbim.experiments.workers import in_order
-from tdcbim.model.life import genome_size, live
+from tdcbim.model.life import genes, live
 from tdcbim.model.normal import standard_normal
 
 
@@ -65,7 +65,7 @@ def _life(cfg: Config, condition: str, life: tuple[np.ndarray, int]) -> tuple[fl
 def first_generation(cfg: Config, condition: str, run: int) -> np.ndarray:
     ev = cfg.evolution
     rng = genes_rng(cfg, condition, run, 0)
-    n = genome_size(condition, cfg.life.n_experts)
+    n = genes(condition, cfg)
     return rng.uniform(-ev.gene_range, ev.gene_range, (ev.population, n))
 
 

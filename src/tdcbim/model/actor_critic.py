@@ -55,4 +55,5 @@ def critic_update(w: np.ndarray, x_prev: np.ndarray, td: float, lr: float) -> No
 
 def actor_update(W, x_prev, y_prev, a_prev, td: float, lr: float) -> None:
     """Delta rule towards (td > 0) or away from (td < 0) the executed command (in place)."""
-    W += lr * td * np.outer((a_prev - y_prev) * y_prev * (1.0 - y_prev), x_prev)
+    # (lr TD delta_o) x_j, in that order: the kernel's, so the two give the same bits
+    W += np.outer(lr * td * ((a_prev - y_prev) * y_prev * (1.0 - y_prev)), x_prev)

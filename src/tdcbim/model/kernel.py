@@ -60,6 +60,7 @@ SIG_REWARD = SIGNALS.index("reward")
 SIG_RANDOM = SIGNALS.index("random")
 # ChildParams.credit, what an expert's reward is credited for: an index into constants.CREDITS
 CREDIT_DISTANCE = CREDITS.index("distance")
+CREDIT_EVOLVED = CREDITS.index("evolved")
 
 # ChildParams.rule and AdultParams.rule, the selector's actor update: an index into
 # selector.SELECTOR_RULES
@@ -329,6 +330,7 @@ def _end_trial(geo, carry, rec, w, r, start, x, nz, idx):
 
 
 NO_NOISE = np.empty(0)  # q where no reinforcer is noise (p.noise = -1): never read
+NO_SPEED = np.empty(0)  # speed where the credit is not `evolved`: never read
 
 
 def childhood(
@@ -341,17 +343,19 @@ def childhood(
     z: np.ndarray,
     t0: int,
     q: np.ndarray | None = None,
+    speed: np.ndarray | None = None,
 ) -> None:
     """len(u) childhood steps from global step t0, in place on brain, carry and rec (reference.childhood;
-    q: the noise reinforcer's rewards, as there)."""
-    _childhood(world.geo, world.motion, brain, carry, rec, p, u, z, NO_NOISE if q is None else q, t0)
+    q: the noise reinforcer's rewards, speed: the reinforcers' speed factors, as there)."""
+    q = NO_NOISE if q is None else q
+    _childhood(world.geo, world.motion, brain, carry, rec, p, u, z, q, NO_SPEED if speed is None else speed, t0)
 
 
 # The loops read carry and rec by attribute, as the reference does, but bind the brain's
 # arrays to locals before the step loop: with brain.Wc[e] and the like inside it, numba's
 # childhood ran ~8% slower (measured; not a matter of reference counts).
 @_loop
-def _childhood(geo, mo, brain, carry, rec, p, u, z, q, t0):
+def _childhood(geo, mo, brain, carry, rec, p, u, z, q, speed, t0):
     """The childhood loop (childhood), on the world's geometry and motion."""
     gamma, lr_ec, lr_ea, sd, lr_sc, lr_sa, mix, signal, window, rule, noise, credit = p
     floor_ = mo[1]  # the speed floor: a step's translation is max * (floor + (1 - floor) a0)
@@ -368,6 +372,8 @@ def _childhood(geo, mo, brain, carry, rec, p, u, z, q, t0):
             r = q[i] if e == noise else el.tanh(_dot(G[e], x, nz, n))
             if credit == CREDIT_DISTANCE and e != noise:
                 r *= floor_ + (1.0 - floor_) * carry.a_prev[0]  # the speed share of the step that led here
+            elif credit == CREDIT_EVOLVED and e != noise:  # 1 - f + f x that share, f evolved
+                r *= (1.0 - speed[e]) + speed[e] * (floor_ + (1.0 - floor_) * carry.a_prev[0])
             td_e = (r + gamma * _dot(Wc[e], x, nz, n)) - _dot(Wc[e], carry.x_prev, nz_prev, n_prev)  # eq. 1
             _critic_update(Wc[e], carry.x_prev, nz_prev, n_prev, td_e, lr_ec)
             _actor_update(Wa[e], carry.x_prev, nz_prev, n_prev, carry.y_prev, carry.a_prev, td_e, lr_ea)

@@ -43,11 +43,28 @@ BLOCK = 1 << 16  # steps of random numbers drawn at a time
 NOISE_STREAM = 2 + N_TASKS  # spawn key of a noise reinforcer's rewards: the child after the life's own streams
 
 
-def genome_size(condition: str, n_experts: int) -> int:
+def genome_size(condition: str, n_experts: int, credit: str = "view") -> int:
+    """Genes of a `condition` genome; with life.reinforcer_credit `evolved`, a reinforcers
+    genome has one more gene per reinforcer, its speed factor (speed_factors)."""
     E, n = n_experts, N_INPUTS
-    return {"reinforcers": E * n, "experts": E * 2 * n, "experts_selector": E * 2 * n + N_TASKS * E * n, "flat": 0}[
-        condition
-    ]
+    speed = E if condition == "reinforcers" and credit == "evolved" else 0
+    return {
+        "reinforcers": E * n + speed,
+        "experts": E * 2 * n,
+        "experts_selector": E * 2 * n + N_TASKS * E * n,
+        "flat": 0,
+    }[condition]
+
+
+def genes(condition: str, cfg: Config) -> int:
+    """genome_size for cfg's experts and reinforcer credit."""
+    return genome_size(condition, cfg.life.n_experts, cfg.life.reinforcer_credit)
+
+
+def speed_factors(genes: np.ndarray) -> np.ndarray:
+    """Each reinforcer's speed factor f = clip(0.5 + 0.5 gene, 0, 1) from its speed gene
+    (RECON): genes U[-1, 1] give f U[0, 1]; f = 0 is the reward per view, 1 per distance."""
+    return np.clip(0.5 + 0.5 * np.asarray(genes, dtype=np.float64), 0.0, 1.0)
 
 
 @dataclass
@@ -132,7 +149,7 @@ def adult_params(world: World, k: int, lr_c: float, lr_a: float, sd: float) -> A
 
 
 def run_childhood(
-    world: World, brain: Brain, rng: np.random.Generator, steps: int, pose=None, trace=None, noise=None
+    world: World, brain: Brain, rng: np.random.Generator, steps: int, pose=None, trace=None, noise=None, speed=None
 ) -> tuple[ChildRecord, Carry]:
     """A childhood of `steps` steps from a random pose (in place on brain).
 
@@ -140,7 +157,8 @@ def run_childhood(
     reference implementation, which calls callback every step (see reference.py); the
     rest run in the kernel. The random numbers are the same either way.
     `noise` = (expert, generator): that expert's reinforcer is noise, its reward at each
-    step a fresh U[-1, 1] number from the generator (drawn block by block, after u and z)."""
+    step a fresh U[-1, 1] number from the generator (drawn block by block, after u and z).
+    `speed`: with life.reinforcer_credit `evolved`, each reinforcer's speed factor (E,)."""
     cfg = world.cfg
     if pose is None:
         lo, hi = world.motion.lo, world.motion.hi
@@ -155,7 +173,9 @@ def run_childhood(
         q = None if noise is None else noise[1].uniform(-1.0, 1.0, len(u))
         for a, b, traced in _pieces(t0, len(u), spans):
             impl, kw = _impl(traced, callback)
-            impl.childhood(world, brain, carry, rec, p, u[a:b], z[a:b], t0 + a, q=None if q is None else q[a:b], **kw)
+            impl.childhood(
+                world, brain, carry, rec, p, u[a:b], z[a:b], t0 + a, q=None if q is None else q[a:b], speed=speed, **kw
+            )
     return rec, carry
 
 
@@ -224,7 +244,7 @@ def run_flat(world: World, k: int, rng: np.random.Generator, steps: int) -> Adul
 
 def random_genome(condition: str, cfg: Config, rng: np.random.Generator) -> np.ndarray:
     """Genes drawn from U[-1, 1] (RECON), as a first GA generation does."""
-    return rng.uniform(-1.0, 1.0, genome_size(condition, cfg.life.n_experts))
+    return rng.uniform(-1.0, 1.0, genes(condition, cfg))
 
 
 def live(
@@ -312,21 +332,28 @@ def _grow(condition, genome, seed, cfg, trace_child=None, noise_expert=None) -> 
     world = World.build(cfg)
     E = cfg.life.n_experts
     genome = np.zeros(0) if genome is None else np.asarray(genome, dtype=np.float64)
-    if genome.shape != (genome_size(condition, E),):
-        raise ValueError(f"a {condition} genome has {genome_size(condition, E)} genes, got shape {genome.shape}")
+    if genome.shape != (genes(condition, cfg),):
+        raise ValueError(f"a {condition} genome has {genes(condition, cfg)} genes, got shape {genome.shape}")
     s_init, s_child, *s_tasks = np.random.SeedSequence(seed).spawn(2 + N_TASKS)
     brain = Brain.random(E, cfg.learning.init_weight, np.random.default_rng(s_init))
     n_actor = E * 2 * N_INPUTS
     child = None
     selectors = [None] * N_TASKS
     if condition == "reinforcers":
-        brain.G[:] = genome.reshape(E, N_INPUTS)
+        brain.G[:] = genome[: E * N_INPUTS].reshape(E, N_INPUTS)
+        speed = speed_factors(genome[E * N_INPUTS :]) if cfg.life.reinforcer_credit == "evolved" else None
         noise = None
         if noise_expert is not None:
             stream = np.random.SeedSequence(seed, spawn_key=(NOISE_STREAM,))
             noise = (noise_expert, np.random.default_rng(stream))
         child, _ = run_childhood(
-            world, brain, np.random.default_rng(s_child), cfg.life.childhood_steps, trace=trace_child, noise=noise
+            world,
+            brain,
+            np.random.default_rng(s_child),
+            cfg.life.childhood_steps,
+            trace=trace_child,
+            noise=noise,
+            speed=speed,
         )
     elif condition in ("experts", "experts_selector"):
         brain.Wa[:] = genome[:n_actor].reshape(E, 2, N_INPUTS)

@@ -53,6 +53,7 @@ def childhood(
     t0: int,
     trace=None,
     q: np.ndarray | None = None,
+    speed: np.ndarray | None = None,
 ) -> None:
     """len(u) childhood steps from global step t0; updates brain, carry and rec in place.
 
@@ -60,6 +61,8 @@ def childhood(
     before the body moves (td_e, td, rho: NaN at the very first step, which has no t - 1).
     `q`: with p.noise >= 0, the noise reinforcer's reward at each step (len(u) numbers);
     that expert's reward is q[i] instead of tanh(g . x).
+    `speed`: with the credit `evolved`, each reinforcer's speed factor f (E,): its reward is
+    multiplied by (1 - f) + f x the speed share of the step that led here.
     """
     body, floor = world.body, world.geo.floor
     per_cell = body.camera.samples**2
@@ -75,6 +78,9 @@ def childhood(
             if CREDITS[p.credit] == "distance" and e != p.noise:  # times the speed share of the last step
                 floor_ = body.robot.speed_floor
                 r *= floor_ + (1.0 - floor_) * float(carry.a_prev[0])
+            elif CREDITS[p.credit] == "evolved" and e != p.noise:  # 1 - f + f x that share, f evolved
+                floor_, f = body.robot.speed_floor, float(speed[e])
+                r *= (1.0 - f) + f * (floor_ + (1.0 - floor_) * float(carry.a_prev[0]))
             td_e = ac.td_error(r, dot(brain.Wc[e], x), dot(brain.Wc[e], carry.x_prev), p.gamma)  # eq. 1
             ac.critic_update(brain.Wc[e], carry.x_prev, td_e, p.lr_ec)
             ac.actor_update(brain.Wa[e], carry.x_prev, carry.y_prev, carry.a_prev, td_e, p.lr_ea)

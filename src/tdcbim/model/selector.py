@@ -74,4 +74,5 @@ def actor_update(W, x_prev, s_prev, k_prev: int, td: float, lr: float, rule: str
         raise ValueError(f"unknown selector rule {rule!r} (allowed: {', '.join(SELECTOR_RULES)})")
     target = np.zeros_like(s_prev)
     target[k_prev] = 1.0
-    W += lr * td * np.outer((target - s_prev) * s_prev * (1.0 - s_prev), x_prev)
+    # (lr TD delta_k) x_j, in that order: the kernel's, so the two give the same bits
+    W += np.outer(lr * td * ((target - s_prev) * s_prev * (1.0 - s_prev)), x_prev)
