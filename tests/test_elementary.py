@@ -1,10 +1,13 @@
-"""The portable elementary functions (model/elementary.py): accurate against mpmath, the
-special values of C99 Annex F, the same bits compiled and as plain Python, and the same
-bits as recorded here (the golden bits, which pin them across machines)."""
+"""The portable elementary functions (model/elementary.py, plain Python, and
+model/elementary_jit.py, the same compiled): accurate against mpmath, the special values
+of C99 Annex F, the same bits compiled and as plain Python, and the same bits as recorded
+here (the golden bits, which pin them across machines)."""
 
 import ast
 import math
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -13,6 +16,7 @@ from numba import njit
 from numba.core.errors import TypingError
 
 from tdcbim.model import elementary as el
+from tdcbim.model import elementary_jit as jit
 
 UNARY = ("exp", "expm1", "log", "tanh", "sin", "cos", "atan", "sigmoid")
 BINARY = ("atan2", "hypot")
@@ -82,7 +86,7 @@ def _bits(values):
 def test_each_function_is_within_its_ulp_bound_of_mpmath(name):
     mpmath = pytest.importorskip("mpmath")
     mpmath.mp.prec = 200
-    f, exact = getattr(el, name), _exact(name)
+    f, exact = getattr(jit, name), _exact(name)
     args = _points(name, 2000, seed=1)
     worst = max(_ulps(f(*x), exact(*map(mpmath.mpf, x))) for x in zip(*(a.tolist() for a in args)))
     assert worst < BOUND.get(name, 1.0), worst
@@ -90,65 +94,75 @@ def test_each_function_is_within_its_ulp_bound_of_mpmath(name):
 
 # ---------------------------------------------------------------- special values
 
-
-def test_exp_special_values():
-    assert el.exp(0.0) == 1.0 and el.exp(-0.0) == 1.0
-    assert el.exp(-math.inf) == 0.0
-    assert el.exp(math.inf) == math.inf
-    assert math.isnan(el.exp(math.nan))
-    assert el.exp(709.8) == math.inf
-    assert el.exp(-746.0) == 0.0
-    assert el.exp(1.0) == float.fromhex("0x1.5bf0a8b145769p+1")  # e, correctly rounded
-    assert 0.0 < el.exp(-745.0) <= 5e-324  # the least subnormal
+# each test runs on the plain functions (elementary) and the compiled ones (elementary_jit)
+BOTH = pytest.mark.parametrize("m", [el, jit], ids=["plain", "compiled"])
 
 
-def test_exp_is_monotone_through_the_subnormals():
+@BOTH
+def test_exp_special_values(m):
+    assert m.exp(0.0) == 1.0 and m.exp(-0.0) == 1.0
+    assert m.exp(-math.inf) == 0.0
+    assert m.exp(math.inf) == math.inf
+    assert math.isnan(m.exp(math.nan))
+    assert m.exp(709.8) == math.inf
+    assert m.exp(-746.0) == 0.0
+    assert m.exp(1.0) == float.fromhex("0x1.5bf0a8b145769p+1")  # e, correctly rounded
+    assert 0.0 < m.exp(-745.0) <= 5e-324  # the least subnormal
+
+
+@BOTH
+def test_exp_is_monotone_through_the_subnormals(m):
     x = np.linspace(-745.2, -707.0, 20001)
-    y = np.array([el.exp(v) for v in x.tolist()])
+    y = np.array([m.exp(v) for v in x.tolist()])
     assert (np.diff(y) >= 0).all()
     assert y[0] == 0.0 and y[-1] > 2.0**-1022
 
 
-def test_expm1_special_values():
-    assert el.expm1(0.0) == 0.0 and math.copysign(1.0, el.expm1(-0.0)) == -1.0
-    assert el.expm1(-math.inf) == -1.0 and el.expm1(-50.0) == -1.0
-    assert el.expm1(math.inf) == math.inf and el.expm1(709.8) == math.inf
-    assert math.isnan(el.expm1(math.nan))
-    assert el.expm1(1e-300) == 1e-300
+@BOTH
+def test_expm1_special_values(m):
+    assert m.expm1(0.0) == 0.0 and math.copysign(1.0, m.expm1(-0.0)) == -1.0
+    assert m.expm1(-math.inf) == -1.0 and m.expm1(-50.0) == -1.0
+    assert m.expm1(math.inf) == math.inf and m.expm1(709.8) == math.inf
+    assert math.isnan(m.expm1(math.nan))
+    assert m.expm1(1e-300) == 1e-300
 
 
-def test_log_special_values():
-    assert el.log(1.0) == 0.0 and math.copysign(1.0, el.log(1.0)) == 1.0
-    assert el.log(0.0) == -math.inf and el.log(-0.0) == -math.inf
-    assert math.isnan(el.log(-1.0)) and math.isnan(el.log(-math.inf)) and math.isnan(el.log(math.nan))
-    assert el.log(math.inf) == math.inf
-    assert el.log(2.0) == float.fromhex("0x1.62e42fefa39efp-1")  # ln 2, correctly rounded
-    assert el.log(5e-324) == float.fromhex("-0x1.74385446d71c3p+9")  # the least subnormal
+@BOTH
+def test_log_special_values(m):
+    assert m.log(1.0) == 0.0 and math.copysign(1.0, m.log(1.0)) == 1.0
+    assert m.log(0.0) == -math.inf and m.log(-0.0) == -math.inf
+    assert math.isnan(m.log(-1.0)) and math.isnan(m.log(-math.inf)) and math.isnan(m.log(math.nan))
+    assert m.log(math.inf) == math.inf
+    assert m.log(2.0) == float.fromhex("0x1.62e42fefa39efp-1")  # ln 2, correctly rounded
+    assert m.log(5e-324) == float.fromhex("-0x1.74385446d71c3p+9")  # the least subnormal
 
 
-def test_tanh_special_values_and_odd_symmetry():
-    assert el.tanh(math.inf) == 1.0 and el.tanh(-math.inf) == -1.0
-    assert math.copysign(1.0, el.tanh(-0.0)) == -1.0 and el.tanh(0.0) == 0.0
-    assert math.isnan(el.tanh(math.nan))
-    assert el.tanh(22.0) == 1.0 and el.tanh(1e-30) == 1e-30
+@BOTH
+def test_tanh_special_values_and_odd_symmetry(m):
+    assert m.tanh(math.inf) == 1.0 and m.tanh(-math.inf) == -1.0
+    assert math.copysign(1.0, m.tanh(-0.0)) == -1.0 and m.tanh(0.0) == 0.0
+    assert math.isnan(m.tanh(math.nan))
+    assert m.tanh(22.0) == 1.0 and m.tanh(1e-30) == 1e-30
     (x,) = _points("tanh", 2000)
-    assert (_bits([el.tanh(-v) for v in x.tolist()]) == _bits([-el.tanh(v) for v in x.tolist()])).all()
+    assert (_bits([m.tanh(-v) for v in x.tolist()]) == _bits([-m.tanh(v) for v in x.tolist()])).all()
 
 
-def test_sin_cos_symmetry_and_special_values():
+@BOTH
+def test_sin_cos_symmetry_and_special_values(m):
     (x,) = _points("sin", 2000)
     xs = x.tolist()
-    assert (_bits([el.sin(-v) for v in xs]) == _bits([-el.sin(v) for v in xs])).all()
-    assert (_bits([el.cos(-v) for v in xs]) == _bits([el.cos(v) for v in xs])).all()
-    assert el.sin(0.0) == 0.0 and math.copysign(1.0, el.sin(-0.0)) == -1.0 and el.cos(-0.0) == 1.0
+    assert (_bits([m.sin(-v) for v in xs]) == _bits([-m.sin(v) for v in xs])).all()
+    assert (_bits([m.cos(-v) for v in xs]) == _bits([m.cos(v) for v in xs])).all()
+    assert m.sin(0.0) == 0.0 and math.copysign(1.0, m.sin(-0.0)) == -1.0 and m.cos(-0.0) == 1.0
     edge = float.fromhex("0x1.921fbp+20")  # 1647099.0, fdlibm's medium bound, just under 2^20 pi/2
     for v in (math.inf, -math.inf, math.nan, edge, -edge, -1e300):  # NaN from the bound on
-        assert math.isnan(el.sin(v)) and math.isnan(el.cos(v))
+        assert math.isnan(m.sin(v)) and math.isnan(m.cos(v))
     near = math.nextafter(edge, 0.0)  # just inside: accurate
-    assert abs(el.sin(near) - math.sin(near)) <= 2e-16 and abs(el.cos(near) - math.cos(near)) <= 2e-16
+    assert abs(m.sin(near) - math.sin(near)) <= 2e-16 and abs(m.cos(near) - math.cos(near)) <= 2e-16
 
 
-def test_atan2_quadrants_and_signed_zeros_as_c99_annex_f():
+@BOTH
+def test_atan2_quadrants_and_signed_zeros_as_c99_annex_f(m):
     pi, inf = math.pi, math.inf
     cases = [
         (0.0, 0.0, 0.0),
@@ -178,21 +192,22 @@ def test_atan2_quadrants_and_signed_zeros_as_c99_annex_f():
         (-1.0, -1.0, -3 * pi / 4),
         (-1.0, 1.0, -pi / 4),
     ]
-    got = [el.atan2(y, x) for y, x, _ in cases]
+    got = [m.atan2(y, x) for y, x, _ in cases]
     assert (_bits(got) == _bits([z for _, _, z in cases])).all(), got
-    assert math.isnan(el.atan2(math.nan, 1.0)) and math.isnan(el.atan2(1.0, math.nan))
+    assert math.isnan(m.atan2(math.nan, 1.0)) and math.isnan(m.atan2(1.0, math.nan))
     y, x = _points("atan2", 2000)
     for a, b in zip(y.tolist(), x.tolist()):  # the quadrant of (x, y)
-        z = el.atan2(a, b)
+        z = m.atan2(a, b)
         assert (z > 0) == (a > 0) and (abs(z) >= pi / 2 if b < 0 else abs(z) <= pi / 2) and abs(z) <= pi
 
 
-def test_sigmoid_and_hypot_are_their_formulas():
+@BOTH
+def test_sigmoid_and_hypot_are_their_formulas(m):
     (v,) = _points("sigmoid", 200)
     for a in v.tolist():
-        assert el.sigmoid(a) == 1.0 / (1.0 + el.exp(-a))
-    assert el.sigmoid(-800.0) == 0.0 and el.sigmoid(800.0) == 1.0 and el.sigmoid(0.0) == 0.5
-    assert el.hypot(3.0, 4.0) == 5.0 and el.hypot(-0.0, 0.0) == 0.0
+        assert m.sigmoid(a) == 1.0 / (1.0 + m.exp(-a))
+    assert m.sigmoid(-800.0) == 0.0 and m.sigmoid(800.0) == 1.0 and m.sigmoid(0.0) == 0.5
+    assert m.hypot(3.0, 4.0) == 5.0 and m.hypot(-0.0, 0.0) == 0.0
 
 
 # ---------------------------------------------------------------- the same bits, compiled and not
@@ -200,18 +215,19 @@ def test_sigmoid_and_hypot_are_their_formulas():
 
 @pytest.mark.parametrize("name", UNARY + BINARY)
 def test_compiled_and_plain_python_give_the_same_bits(name):
-    f = getattr(el, name)
+    f = getattr(jit, name)
+    assert f.py_func is getattr(el, name)  # one source
     args = [a.tolist() for a in _points(name, 20000, seed=2)]
     compiled = [f(*x) for x in zip(*args)]
-    plain = [f.py_func(*x) for x in zip(*args)]
+    plain = [getattr(el, name)(*x) for x in zip(*args)]
     assert (_bits(compiled) == _bits(plain)).all()
 
 
 @njit(error_model="numpy")
 def _inlined(x, out):
     for i in range(x.size):
-        out[i, 0] = el.tanh(x[i])  # which calls expm1
-        out[i, 1] = el.sin(x[i])  # which reduces by pi/2 (a tuple)
+        out[i, 0] = jit.tanh(x[i])  # which calls expm1
+        out[i, 1] = jit.sin(x[i])  # which reduces by pi/2 (a tuple)
 
 
 def test_inlined_in_a_loop_gives_the_same_bits_as_a_call():
@@ -220,24 +236,32 @@ def test_inlined_in_a_loop_gives_the_same_bits_as_a_call():
     x = np.random.default_rng(3).uniform(-30, 30, 5000)
     out = np.empty((x.size, 2))
     _inlined(x, out)
-    called = np.array([[el.tanh(a), el.sin(a)] for a in x.tolist()])
+    called = np.array([[jit.tanh(a), jit.sin(a)] for a in x.tolist()])
     assert (_bits(called) == out.view(np.int64)).all()
 
 
 def test_a_numba_caller_passing_an_integer_is_refused():
     with pytest.raises(TypingError, match="float64"):
-        njit(lambda n: el.exp(n))(1)
+        njit(lambda n: jit.exp(n))(1)
 
 
 def test_the_module_calls_no_c_library_math_but_sqrt():
-    """Its code (not its docstrings) uses math.sqrt only, and no numpy."""
+    """Its code (not its docstrings) uses math.sqrt only, and no numpy, numba or llvmlite."""
     tree = ast.parse(Path(el.__file__).read_text())
     used = {n.attr for n in ast.walk(tree) if isinstance(n, ast.Attribute) and getattr(n.value, "id", "") == "math"}
-    imported = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import | ast.ImportFrom) for a in n.names}
+    imported = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+    imported |= {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
     assert used == {"sqrt"}
-    assert "numpy" not in imported and not any(
-        isinstance(n, ast.ImportFrom) and n.module == "numpy" for n in ast.walk(tree)
-    )
+    assert imported == {"__future__", "math", "struct"}, imported
+
+
+def test_the_plain_modules_load_no_numba():
+    """elementary.py, and the plain modules built on it (the oracle, which the Snakefile
+    imports), import no numba; elementary_jit.py registers every function it lists."""
+    code = "import sys, tdcbim.model.oracle, tdcbim.model.arena; print(sorted({'numba', 'llvmlite'} & {*sys.modules}))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout == "[]\n", out.stdout + out.stderr
+    assert len(el.PORTABLE) == len({*el.PORTABLE}) and {getattr(el, n) for n in el.__all__} <= {*el.PORTABLE}
 
 
 def test_each_constant_is_the_decimal_fdlibm_prints_beside_its_hex_words():
@@ -446,7 +470,7 @@ def test_golden_bits(name):
     for *args, want in GOLDEN[name]:
         x = [float.fromhex(a) for a in args]
         assert f(*x).hex() == want, (name, args)
-        assert f.py_func(*x).hex() == want, (name, args)
+        assert getattr(jit, name)(*x).hex() == want, (name, args)
 
 
 @pytest.mark.parametrize("name", sorted(GOLDEN))

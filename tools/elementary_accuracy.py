@@ -4,17 +4,18 @@
     python tools/elementary_accuracy.py --speed
     python tools/elementary_accuracy.py --openlibm path/to/libopenlibm.so [--points N]
 
-Each function is evaluated (compiled) on N seeded random points (default 1,000,000),
-split evenly over its ranges, and each result is compared with mpmath at 200 bits: the
-error in ulps is abs(result - exact) / ulp(exact), where ulp(exact) is the spacing of
-the doubles at the exact value (2**-1074 among the subnormals). Prints a markdown table
-(function, points, range, max ulp, mean ulp, and the argument of the max). mpmath runs in
---workers processes. --speed instead times numba loops over 10**7 points: each function
-against math's (the C library's) in the same loop. --openlibm compares the bits with
-openlibm's (https://github.com/JuliaMath/openlibm, built from source: `make`, no -mfma)
-on the same points and on every pair of special values: elementary.py is a port, so they
-are the same wherever both give a number (sin and cos beyond 0x1.921fbp+20 excepted, NaN
-here, and hypot and sigmoid, which openlibm computes otherwise or lacks).
+Each function is evaluated compiled (elementary_jit.py: the bits of elementary.py's
+plain Python) on N seeded random points (default 1,000,000), split evenly over its
+ranges, and each result is compared with mpmath at 200 bits: the error in ulps is
+abs(result - exact) / ulp(exact), where ulp(exact) is the spacing of the doubles at the
+exact value (2**-1074 among the subnormals). Prints a markdown table (function, points,
+range, max ulp, mean ulp, and the argument of the max). mpmath runs in --workers
+processes. --speed instead times numba loops over 10**7 points: each function against
+math's (the C library's) in the same loop. --openlibm compares the bits with openlibm's
+(https://github.com/JuliaMath/openlibm, built from source: `make`, no -mfma) on the same
+points and on every pair of special values: elementary.py is a port, so they are the
+same wherever both give a number (sin and cos beyond 0x1.921fbp+20 excepted, NaN here,
+and hypot and sigmoid, which openlibm computes otherwise or lacks).
 """
 
 from __future__ import annotations
@@ -188,7 +189,7 @@ def compiled_loop(f, nargs):
 
 
 def accuracy(points, workers, seed):
-    from tdcbim.model import elementary as el
+    from tdcbim.model import elementary_jit as el
 
     rng = np.random.default_rng(seed)
     table = ranges(rng, points)
@@ -229,7 +230,7 @@ def speed(n=10**7, seed=0, rounds=7):
     """ns per call of each function and of math's, in the same numba loop (a sum)."""
     from numba import njit
 
-    from tdcbim.model import elementary as el
+    from tdcbim.model import elementary_jit as el
 
     rng = np.random.default_rng(seed)
     c_sigmoid = njit(_c_sigmoid)
@@ -281,7 +282,7 @@ def versus_openlibm(path, points, seed):
     import ctypes
     import os
 
-    from tdcbim.model import elementary as el
+    from tdcbim.model import elementary_jit as el
 
     # RTLD_DEEPBIND: openlibm's tanh and atan2 call its own expm1 and atan, not the C library's
     lib = ctypes.CDLL(path, mode=os.RTLD_DEEPBIND | os.RTLD_LOCAL | os.RTLD_NOW)

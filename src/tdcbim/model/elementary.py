@@ -46,32 +46,27 @@ What differs from the C sources:
   exception flag is raised on purpose (fdlibm's `huge*huge` and `tiny` tricks).
 
 Calling them. Each public name (exp, expm1, log, tanh, sin, cos, atan, atan2, hypot,
-sigmoid) is a numba dispatcher made with `njit(cache=True, inline="always",
-error_model="numpy")`: inside an njit function it is inlined in the caller's IR; from
-Python it is an ordinary compiled call. Its `.py_func` is the same function as plain
-Python, with the same bits. The arguments must be float64 (a numba caller passing an
-integer gets a typing error). Because these are inlined, a numba cache of a caller (for
-instance kernel.py's) is keyed on the caller's file only: after changing this file,
-delete that cache or touch the caller.
+sigmoid) here is the plain Python function: this module imports no numba, so that the
+oracle, the arena and the Snakefile load none. elementary_jit.py compiles the same
+functions, `njit(cache=True, inline="always", error_model="numpy")`, under the same
+names, with the same bits: numba code calls those (inlined in the caller's IR). A
+numba caller passing an integer gets a typing error. numba's caches key an inlined
+function on its caller's file and these on this file only: after changing this file,
+delete the caches (the .nbi and .nbc files under src/) or touch the callers.
 """
 
 from __future__ import annotations
 
-import functools
 import math
 import struct
 
-from llvmlite import ir
-from numba import njit, types
-from numba.core.errors import TypingError
-from numba.extending import intrinsic, overload
-
 # ---------------------------------------------------------------- exact bit moves
 
-# fdlibm reads and writes the words of a double. As plain Python, _bits and _from_bits
-# go through struct; compiled, the overloads below make each one LLVM bitcast (a register
-# move: nothing allocated). _portable lets numba compile the plain functions built on
-# them, so that each function below is the one source for both.
+# fdlibm reads and writes the words of a double. Here _bits and _from_bits go through
+# struct; elementary_jit.py makes each one LLVM bitcast when compiled (a register move:
+# nothing allocated). _portable lists the plain functions built on them, which
+# elementary_jit.py lets numba compile, so that each function below is the one source
+# for both.
 
 _F64 = struct.Struct("<d")
 _I64 = struct.Struct("<q")
@@ -88,65 +83,32 @@ def _from_bits(i):
     return _F64.unpack(_U64.pack(i & 0xFFFFFFFFFFFFFFFF))[0]
 
 
-@intrinsic
-def _bitcast_f2i(typingctx, x):
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.IntType(64))
-
-    return types.int64(types.float64), codegen
+PORTABLE = []  # the functions numba may compile, in order (elementary_jit.py registers them)
 
 
-@intrinsic
-def _bitcast_i2f(typingctx, i):
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.DoubleType())
-
-    return types.float64(types.int64), codegen
+def _portable(fn):
+    """List the plain Python function fn for elementary_jit.py to register with numba."""
+    PORTABLE.append(fn)
+    return fn
 
 
-@overload(_bits, inline="always")
-def _bits_numba(x):
-    if x != types.float64:
-        raise TypingError(f"tdcbim.model.elementary takes float64 arguments, not {x}")
-    return lambda x: _bitcast_f2i(x)
-
-
-@overload(_from_bits, inline="always")
-def _from_bits_numba(i):
-    if not isinstance(i, types.Integer) or i.bitwidth != 64:
-        raise TypingError(f"_from_bits takes a 64-bit integer, not {i}")
-    return lambda i: _bitcast_i2f(i)
-
-
+@_portable
 def _words(hi, lo):
     """The double with high word hi and low word lo (fdlibm's INSERT_WORDS)."""
     return _from_bits((hi << 32) | lo)
 
 
+@_portable
 def _high(x):
     """The high word of x, signed (fdlibm's GET_HIGH_WORD into an int32_t)."""
     return _bits(x) >> 32
 
 
+@_portable
 def _low(x):
     """The low word of x (fdlibm's GET_LOW_WORD)."""
     return _bits(x) & 0xFFFFFFFF
 
-
-def _portable(fn):
-    """Let numba compile calls to the plain Python function fn (the same bytecode)."""
-
-    @functools.wraps(fn)  # numba checks the typing signature: wraps gives it fn's
-    def typer(*args):
-        return fn
-
-    overload(fn, jit_options={"error_model": "numpy"})(typer)
-    return fn
-
-
-_portable(_words)
-_portable(_high)
-_portable(_low)
 
 # ---------------------------------------------------------------- constants (fdlibm's hex words)
 
@@ -709,19 +671,17 @@ def _hypot(x, y):
     return math.sqrt(x * x + y * y)
 
 
-# ---------------------------------------------------------------- the public, compiled names
+# ---------------------------------------------------------------- the public names
 
-_jit = njit(cache=True, inline="always", error_model="numpy")
-
-exp = _jit(_exp)
-expm1 = _jit(_expm1)
-log = _jit(_log)
-tanh = _jit(_tanh)
-sigmoid = _jit(_sigmoid)
-sin = _jit(_sin)
-cos = _jit(_cos)
-atan = _jit(_atan)
-atan2 = _jit(_atan2)
-hypot = _jit(_hypot)
+exp = _exp
+expm1 = _expm1
+log = _log
+tanh = _tanh
+sigmoid = _sigmoid
+sin = _sin
+cos = _cos
+atan = _atan
+atan2 = _atan2
+hypot = _hypot
 
 __all__ = ["exp", "expm1", "log", "tanh", "sigmoid", "sin", "cos", "atan", "atan2", "hypot"]

@@ -15,15 +15,16 @@ its own work arrays, and the world's arrays are read-only. So lives run on sever
 threads at once, each on its own state objects.
 
 The elementary functions are the project's own (elementary.py: exp, tanh, sin, cos,
-hypot), inlined, and every sum runs in one order over the inputs, as the reference's do:
-the same bits on any CPU (docs/checks.md, Same numbers everywhere).
+hypot, compiled by elementary_jit.py), inlined, and every sum runs in one order over the
+inputs, as the reference's do: the same bits on any CPU (docs/checks.md, Same numbers
+everywhere).
 
 The module-level integers the loops read (sizes, Carry.ints slots, signal and rule codes)
 are frozen into the compiled code, and numba's cache is keyed on this file and the
 argument types only. A new state field changes the types, so it recompiles. But after
 changing one of those integers where it is defined (constants.py, state.py, selector.py),
-changing elementary.py (its functions are inlined here), or renaming or reordering state
-fields, delete the cache (__pycache__/kernel.*.nbi and
+changing elementary.py or elementary_jit.py (their functions are inlined here), or
+renaming or reordering state fields, delete the cache (__pycache__/kernel.*.nbi and
 .nbc) or touch this file.
 """
 
@@ -35,7 +36,7 @@ import numpy as np
 from numba import njit
 
 from tdcbim.constants import CREDITS, N_INPUTS, N_PIXELS, SIGNALS
-from tdcbim.model import elementary as el
+from tdcbim.model import elementary_jit as el
 from tdcbim.model.selector import SELECTOR_RULES
 from tdcbim.model.state import (
     HAS_PREV,

@@ -4,7 +4,7 @@ NumPy's `Generator.standard_normal` (a ziggurat) calls the C library's `exp` and
 `log1p` in its rare branches, and those give other last bits on another CPU or C
 library. So the model draws its normals here instead, by Box-Muller on the generator's
 uniform doubles (whose bits NumPy fixes: an integer and one exact multiply), with the
-project's own log, sqrt, sin and cos (elementary.py):
+project's own log, sqrt, sin and cos (elementary.py, compiled by elementary_jit.py):
 
     u1 = 1 - U,  u2 = U'           two uniforms per pair; u1 in (0, 1] keeps log finite
     r  = sqrt(-2 log u1)
@@ -21,7 +21,7 @@ import math
 import numpy as np
 from numba import njit
 
-from tdcbim.model import elementary as el
+from tdcbim.model import elementary_jit as el
 
 TWO_PI = 2.0 * math.pi
 
