@@ -180,15 +180,17 @@ def undocumented(table: str, columns) -> list[str]:
     return out + [f"{c}: written but not in docs/tables.md" for c in columns]
 
 
-def rewrite_log(src, dst, edit=None, metadata=None, config=None):
+def rewrite_log(src, dst, edit=None, metadata=None, config=None, schema=None):
     """`src` written again message by message (valid CRCs, index, statistics): each
     payload through edit(topic, payload) -> a payload, JSON text written as it is (which
     may hold NaN), or None (left out); each metadata record through metadata(name,
-    record); the config.yaml attachment through config(mapping) -> a mapping or bytes."""
+    record); the config.yaml attachment through config(mapping) -> a mapping or bytes;
+    each channel's schema through schema(name, schema) -> the schema the log brings."""
     import yaml
     from mcap.reader import make_reader
     from mcap.writer import Writer
 
+    from tdcbim.data.composition import SCHEMAS as COMPOSITION_SCHEMAS
     from tdcbim.data.logs import SCHEMAS, TOPICS
     from tdcbim.data.studies import SCHEMAS as STUDY_SCHEMAS
 
@@ -197,8 +199,10 @@ def rewrite_log(src, dst, edit=None, metadata=None, config=None):
         messages = [(c.topic, m.log_time, json.loads(m.data)) for _, c, m in reader.iter_messages()]
         records = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
         attachments = [(a.name, a.media_type, a.data) for a in reader.iter_attachments()]
-    schemas = SCHEMAS | {s["title"]: s for s in STUDY_SCHEMAS.values()}
-    topics = TOPICS | {t: s["title"] for t, s in STUDY_SCHEMAS.items()}
+    extra = STUDY_SCHEMAS | COMPOSITION_SCHEMAS
+    schemas = SCHEMAS | {s["title"]: s for s in extra.values()}
+    schemas = {n: schema(n, s) if schema else s for n, s in schemas.items()}
+    topics = TOPICS | {t: s["title"] for t, s in extra.items()}
     with open(dst, "wb") as fh:
         w = Writer(fh, enable_data_crcs=True)
         w.start(profile="tdcbim")

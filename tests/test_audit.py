@@ -342,3 +342,344 @@ def test_the_messages_the_audit_keeps_are_those_read_from_the_file(log, tmp_path
     assert not audit.audit_log(path)
     os.utime(path, ns=(1, 1))  # another version: read from the file, the kept ones left
     assert list(logs.read_messages(path)) == fresh and logs._kept[0] is not None
+
+
+# ---- what a log may bring (logs.LIMITS), refused before it is decoded (issue 37)
+
+
+def test_a_huge_message_in_a_small_log_is_bad_before_it_is_decompressed(tmp_path):
+    """75 MB of one message in an 8 kB log: refused by its chunk's decompressed size, read
+    from the chunk's header (it took 845 MB and 7.5 s to decode and refuse)."""
+    import time
+
+    data = b'{"generation": 0, "individual": 1, "fitness": 0.5, "genome": [' + b"0.0," * 18_750_000 + b"0.0]}"
+    path = raw_log(tmp_path / "huge.mcap", [data])
+    assert path.stat().st_size < 20_000
+    start = time.perf_counter()
+    found = audit.audit_log(path)
+    assert time.perf_counter() - start < 0.5
+    out = run_cli("audit", path)
+    from mcap.reader import make_reader
+
+    with open(path, "rb") as fh:
+        unpacked = make_reader(fh).get_summary().chunk_indexes[0].uncompressed_size  # the message and its channel's
+    assert unpacked > len(data) > 64 * logs.MiB
+    said = f"BAD {path}: a chunk decompresses to {unpacked:,} bytes, over the 64 MiB limit on a chunk (decompressed)"
+    assert (out.returncode, out.stdout, out.stderr) == (1, said + "\n", "")
+    assert found == [said[len(f"BAD {path}: ") :]]
+    out = run_cli("aggregate", path, "--out", f"evolution={tmp_path / 'e.csv'}")
+    assert (out.returncode, out.stderr) == (1, f"tdcbim: error: {said[4:]}\n")
+    assert [p.name for p in tmp_path.iterdir()] == ["huge.mcap"]
+
+
+@pytest.mark.parametrize(
+    "limit, bound, make, says",
+    [
+        ("message", 1000, lambda p: raw_log(p, [b'{"a": "' + b"x" * 2000 + b'"}']), "a message holds 2,009 bytes"),
+        ("schema", 100, lambda p: raw_log(p, [b"{}"]), "a schema holds "),
+        ("schemas", 300, lambda p: raw_log(p, [b"{}"]), "its first 1 schemas hold "),
+        (
+            "attachment",
+            1000,
+            lambda p: write_log(p, [Message("/evolution/best", 0, BEST)], {}, {"a": ("text/plain", b"x" * 2000)}),
+            "an attachment holds 2,000 bytes",
+        ),
+        (
+            "metadata",
+            1000,
+            lambda p: write_log(p, [Message("/evolution/best", 0, BEST)], {"run": {"x": "y" * 2000}}, {}),
+            "a metadata record holds 2,0",
+        ),
+        (
+            "decompressed",
+            1000,
+            lambda p: raw_log(p, [b'{"a": "' + b"x" * 100_000 + b'"}']),
+            "its chunks decompress to ",
+        ),
+    ],
+)
+def test_each_size_limit_is_named_by_the_audit(tmp_path, monkeypatch, limit, bound, make, says):
+    """Each limit, lowered for the test, gives one BAD line naming it; the log is not read past it."""
+    path = tmp_path / "big.mcap"
+    make(path)
+    monkeypatch.setitem(logs.LIMITS, limit, bound)
+    out = run_cli("audit", path)
+    assert out.returncode == 1 and len(out.stdout.splitlines()) == 1 and out.stderr == ""
+    assert out.stdout.startswith(f"BAD {path}: {says}"), out.stdout
+    names = {"decompressed": "a log's chunks decompressed (the 1,000-byte limit", "schemas": "a log's schemas"}
+    assert f"limit on {names.get(limit, 'a ' + limit)}" in out.stdout.replace("an attachment", "a attachment")
+
+
+def test_the_published_logs_are_well_within_the_limits():
+    """The largest of what docs/results/ holds is a small share of each limit (the module
+    docstring of logs.py names them); every published log passes check_sizes."""
+    published = sorted(ROOT.glob("docs/results/**/*.mcap"))
+    assert len(published) > 500
+    for path in published:
+        logs.check_sizes(path)
+    assert logs.LIMITS["message"] > 100 * 42_633 and logs.LIMITS["schema"] > 40 * 23_085
+    assert logs.LIMITS["chunk"] > 60 * 1_063_964 and logs.LIMITS["attachment"] > 900 * 1_147
+
+
+# ---- what a log's numbers say of each other (data/substance.py, experiments/derived.py)
+
+
+def forged(src, dst, topic, change, **kw):
+    """`src` written again with change(payload, k) applied to its k-th `topic` message
+    (CRCs, index and statistics consistent: helpers.rewrite_log)."""
+    from helpers import rewrite_log
+
+    seen = {}
+
+    def edit(t, payload):
+        if t == topic:
+            k = seen[t] = seen.get(t, -1) + 1
+            change(payload, k)
+        return payload
+
+    return rewrite_log(src, dst, edit=edit, **kw)
+
+
+def numbers(path):
+    """The problems substance.check_numbers finds in a log (those provenance.read_log refuses it for)."""
+    from tdcbim.data.substance import check_numbers
+
+    return check_numbers(list(logs.read_messages(path)))
+
+
+def bad_line(path, out):
+    """The problem of a log's one BAD line in `tdcbim audit`'s output, after `BAD <path>: `."""
+    assert out.returncode == 1 and "Traceback" not in out.stderr, out.stdout + out.stderr
+    line = out.stdout.splitlines()[0]
+    assert line.startswith(f"BAD {path}: "), line
+    return line[len(f"BAD {path}: ") :]
+
+
+def test_a_sound_log_passes_the_checks_of_its_numbers(log):
+    from tdcbim.data.logs import read_messages
+    from tdcbim.data.substance import project_schemas
+
+    assert audit.audit_log(log) == [] and numbers(log) == []
+    topics = {m.topic for m in read_messages(log)}
+    assert topics == {"/evolution/generation", "/evolution/best", "/evolution/reevaluation"} <= set(project_schemas())
+
+
+def test_a_reevaluation_fitness_that_is_not_the_mean_of_its_performances_is_bad(log, tmp_path):
+    """The forgery of the issue: a re-evaluation fitness of 0.9 whose six performances average 0.14."""
+    import numpy as np
+
+    perf = [0.1, 0.2, 0.1, 0.2, 0.1, 0.14]
+
+    def change(p, k):
+        p["fitness"][0], p["performance"][0] = 0.9, perf
+
+    path = forged(log, tmp_path / "f.mcap", "/evolution/reevaluation", change)
+    mean = float(np.mean(perf))
+    said = "/evolution/reevaluation message 0 (log time 3000000000): fitness[0] is 0.9, the mean of its performance[0] "
+    said += repr(mean)
+    assert audit.audit_log(path) == [] and numbers(path) == [said]
+    assert bad_line(path, run_cli("audit", path)) == said
+
+
+@pytest.mark.parametrize(
+    "change, says",
+    [
+        (
+            lambda p: p.update(individual=(p["individual"] + 1) % 4),
+            "individual is {other}, generation 1's best is individual {best}",
+        ),
+        (
+            lambda p: p.update(fitness=p["fitness"] + 0.125),
+            "fitness is {held!r}, individual {best}'s in generation 1 {fitness!r}",
+        ),
+    ],
+)
+def test_a_best_that_is_not_its_generations_best_is_bad(log, tmp_path, change, says):
+    from tdcbim.data.logs import read_messages
+
+    best = [m.payload for m in read_messages(log, ["/evolution/best"])][1]
+    path = forged(log, tmp_path / "b.mcap", "/evolution/best", lambda p, k: change(p) if k == 1 else None)
+    held = [m.payload for m in read_messages(path, ["/evolution/best"])][1]
+    text = says.format(other=held["individual"], best=best["individual"], held=held["fitness"], fitness=best["fitness"])
+    found = numbers(path)
+    assert len(found) == 1 and found[0].startswith(f"/evolution/best message 1 (log time 1000000000): {text}"), found
+    assert bad_line(path, run_cli("audit", path)) == found[0]
+
+
+def test_an_edited_best_genome_is_bad(log, tmp_path):
+    """The last generation's: it is the re-evaluated genome (substance); an earlier one's
+    differs from its individual's genome rebuilt from the seeds (derived, in `tdcbim audit`)."""
+    from tdcbim.data.logs import read_messages
+
+    bests = [m.payload for m in read_messages(log, ["/evolution/best"])]
+
+    def last(p, k):
+        if k == 2:
+            p["genome"][3] = 0.5
+
+    path = forged(log, tmp_path / "last.mcap", "/evolution/best", last)
+    found = numbers(path)
+    i = bests[2]["individual"]
+    assert found == [
+        f"/evolution/reevaluation message 0 (log time 3000000000): genome[3] is {bests[2]['genome'][3]!r}, "
+        f"/evolution/best's 0.5 (generation 2, individual {i})"
+    ]
+
+    def first(p, k):
+        if k == 0:
+            p["genome"][3] = 0.5
+
+    path = forged(log, tmp_path / "first.mcap", "/evolution/best", first)
+    assert numbers(path) == []  # no number of the log says it: the rebuild does
+    said = bad_line(path, run_cli("audit", path))
+    assert said == (
+        f"/evolution/best message 0 (log time 0): genome[3] is 0.5, the genome of generation 0's individual "
+        f"{bests[0]['individual']} rebuilt from the config's seeds and the logged fitnesses is "
+        f"{bests[0]['genome'][3]!r}"
+    )
+
+
+def test_a_generation_fitness_or_parent_that_its_numbers_contradict_is_bad(log, tmp_path):
+    def fitness(p, k):
+        if k == 1:
+            p["fitness"][2] += 2.0**-40
+
+    path = forged(log, tmp_path / "f.mcap", "/evolution/generation", fitness)
+    found = numbers(path)
+    assert found[0].startswith("/evolution/generation message 1 (log time 1000000000): fitness[2] is ")
+    assert ", the mean of its performance[2] " in found[0]
+
+    def parent(p, k):
+        if k == 2:
+            p["parent"][3] = 3 - p["parent"][3]  # another parent's index, of the generation's 4
+
+    path = forged(log, tmp_path / "p.mcap", "/evolution/generation", parent)
+    said = bad_line(path, run_cli("audit", path))
+    assert said.startswith("/evolution/generation message 2 (log time 2000000000): parent[3] is "), said
+    assert "rebuilt from the config's seeds and the logged fitnesses give" in said
+
+
+def test_a_fitness_of_several_lives_may_differ_from_its_mean_performance_by_a_few_ulps(tmp_path):
+    """With childhood_seeds 2 the fitness (mean of the lives' means) and the mean of the
+    performance (the lives' mean per sub-task) are two roundings apart: within 20 ulps."""
+    from helpers import TINY
+    from tdcbim.config import Config
+    from tdcbim.data.logs import read_messages
+    from tdcbim.experiments.jobs import evolve
+
+    cfg = Config.from_dict(TINY | {"evolution": TINY["evolution"] | {"childhood_seeds": 2, "generations": 1}})
+    log = evolve(cfg, "reinforcers", 0, tmp_path / "two.mcap", progress=None)
+    assert audit.audit_log(log) == [] and numbers(log) == []
+    gen = next(read_messages(log, ["/evolution/generation"])).payload
+    assert all(len(s) == 2 for s in gen["seeds"])
+
+    def far(p, k):
+        p["fitness"][1] += 1e-9
+
+    path = forged(log, tmp_path / "far.mcap", "/evolution/generation", far)
+    found = numbers(path)
+    assert found[0].endswith(", more than 20 ulps apart (2 lives)"), found  # and its best's fitness is not its
+
+
+def test_schemas_that_switch_the_checks_off_do_not(log, tmp_path):
+    """A log that brings `{}` as every schema is still checked against the project's own."""
+    from helpers import rewrite_log
+
+    def empty(name, schema):
+        return {}
+
+    sound = rewrite_log(log, tmp_path / "empty.mcap", schema=empty)
+    assert audit.audit_log(sound) == []
+
+    def string(p, k):
+        if k == 1:
+            p["fitness"] = "0.5"
+
+    path = forged(log, tmp_path / "s.mcap", "/evolution/best", string, schema=empty)
+    found = audit.audit_log(path)
+    assert found == [
+        "/evolution/best message 1 (log time 1000000000): violates the project's schema tdcbim.BestGenome at "
+        "fitness: '0.5' is not of type 'number' (the schema the log brings lets it through)"
+    ]
+    assert bad_line(path, run_cli("audit", path)) == found[0]
+
+
+def test_a_channel_the_project_does_not_write_is_bad(tmp_path):
+    path = tmp_path / "x.mcap"
+    with open(path, "wb") as fh:
+        w = Writer(fh, enable_data_crcs=True)
+        w.start(profile="tdcbim")
+        sid = w.register_schema("x", "jsonschema", b"{}")
+        w.add_message(w.register_channel("/evolution/secret", "json", sid), log_time=0, publish_time=0, data=b"{}")
+        w.finish()
+    assert audit.audit_log(path) == [
+        "/evolution/secret message 0 (log time 0): not a channel tdcbim writes (the project has no schema for it)"
+    ]
+
+
+@pytest.fixture(scope="module")
+def flat_log(tmp_path_factory):
+    from helpers import TINY
+    from tdcbim.config import Config
+    from tdcbim.experiments.jobs import learn
+
+    return learn(Config.from_dict(TINY), "flat", 0, tmp_path_factory.mktemp("learn") / "flat.mcap", progress=None)
+
+
+def test_a_learning_curve_whose_performance_contradicts_its_rewards_is_bad(flat_log, tmp_path):
+    from tdcbim.data.logs import read_messages
+
+    assert numbers(flat_log) == [] and run_cli("audit", flat_log).returncode == 0
+    curves = [m.payload for m in read_messages(flat_log, ["/learning/curve"])]
+    k, w = next((k, w) for k, c in enumerate(curves) for w, r in enumerate(c["rewards"]) if r == 0)
+
+    def zero(p, j):
+        if j == k:
+            p["performance"][w] = 0.5
+
+    path = forged(flat_log, tmp_path / "z.mcap", "/learning/curve", zero)
+    said = f"/learning/curve message {k} (log time {k * 10**9}): performance[{w}] is 0.5 for rewards[{w}] 0.0"
+    assert numbers(path) == [said]
+    # windows of one sub-task with rewards: one rate between them (substance)
+    task = next(t for t in range(1, 7) if sum(r > 0 for c in curves if c["task"] == t for r in c["rewards"]) > 1)
+    k, w = next((k, w) for k, c in enumerate(curves) if c["task"] == task for w, r in enumerate(c["rewards"]) if r)
+
+    def more(p, j):
+        if j == k:
+            p["performance"][w] *= 1.5
+
+    path = forged(flat_log, tmp_path / "m.mcap", "/learning/curve", more)
+    found = numbers(path)
+    assert len(found) == 1 and found[0].startswith(f"/learning/curve message {k} (log time ")
+    assert f"performance[{w}] is {curves[k]['performance'][w] * 1.5!r}: with its rewards[{w}]" in found[0]
+    # every window of every curve at once: the oracle's rate itself (derived, in `tdcbim audit`)
+
+    def all_of_them(p, j):
+        p["performance"] = [x * 1.5 for x in p["performance"]]
+
+    path = forged(flat_log, tmp_path / "a.mcap", "/learning/curve", all_of_them)
+    assert numbers(path) == []
+    said = bad_line(path, run_cli("audit", path))
+    k, w = next((k, w) for k, c in enumerate(curves) for w, r in enumerate(c["rewards"]) if r)
+    assert said.startswith(f"/learning/curve message {k} (log time {k * 10**9}): performance[{w}] is ")
+    assert "over the oracle's " in said and said.endswith(" more curves)")
+
+
+@pytest.mark.slow
+def test_the_published_logs_pass_the_checks_of_their_numbers():
+    """Every log under docs/results/ (made by older code, before the simulation was
+    portable): its numbers agree with each other (substance), and each evolution log's
+    genomes are rebuilt from its seeds with the mutations of its code (derived: NumPy's
+    normals), its curves from the oracle's rates, for the paper scale's logs."""
+    from tdcbim.config import Config
+    from tdcbim.data.provenance import log_config, log_meta, read_log
+    from tdcbim.experiments import derived
+    from tdcbim.experiments.expected import expected
+
+    published = sorted(ROOT.glob("docs/results/**/*.mcap"))
+    assert all(audit.audit_log(p) == [] and numbers(p) == [] for p in published)
+    for path in sorted(ROOT.glob("docs/results/paper/*/*/run0.mcap")):
+        meta = log_meta(path)
+        meta, messages = read_log(path, meta["kind"], expect=expected)
+        assert not derived.portable(meta)
+        assert derived.check_log(Config.from_dict(log_config(path)), meta, messages) == [], path

@@ -149,7 +149,7 @@ def test_main_returns_each_status_and_runs_twice_in_one_process(capsys):
         assert len(capsys.readouterr().out.splitlines()) == 6
         assert main(["life", "--seed", "1"]) == 2
         assert capsys.readouterr().err == "tdcbim: error: the following arguments are required: --condition\n"
-        assert main(["aggregate", "x.mcap", "--out", "y"]) == 2
+        assert main(["aggregate", __file__, "--out", "y"]) == 2  # a log that is there (it is not read)
         assert capsys.readouterr().err == "tdcbim: error: --out: expected NAME=CSV, got 'y'\n"
         assert main(["--help"]) == 0
         assert capsys.readouterr().out.startswith("usage: tdcbim [-h] [--version] command ...")
@@ -195,3 +195,75 @@ def test_an_old_command_name_runs_its_new_command_and_says_so(old, new, capsys):
     assert cli.main([old, "--help"]) == 0
     assert f"The old name `tdcbim {old}` still works." in " ".join(capsys.readouterr().out.split())
     assert f"{new} ({old})" in parser.format_help()
+
+
+def _no_map(name: str) -> OSError:
+    """What llvmlite raises when dlopen cannot map its library for want of memory: its own
+    OSError, raised while handling dlopen's."""
+    try:
+        raise OSError(f"/site-packages/{name}: failed to map segment from shared object")
+    except OSError:
+        try:
+            raise OSError(f"Could not find/load shared object file '{name}' from resource location")
+        except OSError as exc:
+            return exc
+
+
+@pytest.mark.parametrize(
+    "failure, why",
+    [
+        (_no_map("libllvmlite.so"), "libllvmlite.so: failed to map segment from shared object"),
+        (MemoryError(), "MemoryError"),
+        (ImportError("libscipy_openblas64_.so: failed to map segment from shared object"), "libscipy_openblas64_.so: "),
+    ],
+)
+def test_out_of_memory_while_starting_is_one_line_and_exit_3(monkeypatch, capsys, failure, why):
+    """The CLI's layers load in `main` (importing tdcbim.cli loads none), so a start that
+    runs out of memory (`ulimit -v`: llvmlite or numpy cannot be mapped, a MemoryError
+    while importing) ends in one line and exit status 3, nothing written."""
+
+    def fail(modules):
+        raise failure
+
+    monkeypatch.setattr(cli, "build_parser", fail)
+    assert cli.main(["evolve", "--help"]) == cli.OUT_OF_MEMORY == 3
+    out, err = capsys.readouterr()
+    assert out == "" and len(err.splitlines()) == 1
+    assert err.startswith(f"tdcbim: out of memory while starting ({why}") and err.endswith(")\n")
+
+
+def test_a_start_that_fails_otherwise_is_not_called_out_of_memory(monkeypatch):
+    def fail(modules):
+        raise ImportError("No module named 'numba'")
+
+    monkeypatch.setattr(cli, "build_parser", fail)
+    with pytest.raises(ImportError, match="numba"):
+        cli.main(["evolve", "--help"])
+
+
+def test_out_of_memory_while_running_is_one_line_and_exit_3(monkeypatch, capsys, tmp_path):
+    from tdcbim.cli import config as commands
+
+    def fail(args):
+        raise MemoryError
+
+    monkeypatch.setattr(commands, "cmd_config", fail)
+    assert cli.main(["config", "--out", str(tmp_path / "c.yaml")]) == 3
+    assert capsys.readouterr().err == "tdcbim: error: out of memory\n"
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.slow
+def test_python_m_tdcbim_under_ulimit_v_is_one_line():
+    """The issue's machine: `ulimit -v 250000` (kB) leaves no room for llvmlite (or numpy);
+    `python -m tdcbim --version` and `aggregate` say so in one line, exit 3, no traceback."""
+    import resource
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, (250_000 * 1024, resource.getrlimit(resource.RLIMIT_AS)[1]))
+
+    for args in (["--version"], ["aggregate"]):
+        out = tdcbim(*args, preexec_fn=limit)
+        assert out.returncode == 3, out.stderr[-2000:]
+        assert out.stdout == "" and len(out.stderr.splitlines()) == 1
+        assert out.stderr.startswith("tdcbim: out of memory while starting (") and "ulimit -v 250000)" in out.stderr

@@ -270,6 +270,53 @@ def test_bad_arguments_and_calls_are_refused_clearly():
         env.step([0.5, 0.5])
 
 
+@pytest.mark.parametrize(
+    "action, dtype",
+    [
+        (np.array([0.5 + 1j, 0.5]), "complex128"),
+        ([0.5 + 0j, 0.5], "complex128"),
+        ([True, False], "bool"),
+        (np.array(["0.5", "0.5"]), "<U3"),
+        ([None, 0.5], "object"),
+        ([np.datetime64("2020"), 1], "object"),
+    ],
+)
+def test_an_action_of_anything_but_real_numbers_is_refused(action, dtype):
+    """NumPy would cast a complex action with only a warning, dropping its imaginary part
+    (and text, booleans and objects too): the env refuses them, and the pose stays."""
+    env = HexArenaEnv(task=1)
+    env.reset(seed=0)
+    pose = env.unwrapped._pose.copy()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        said = rf"^action: expected real numbers \(a0 translation, a1 rotation\), got .* \(dtype {re.escape(dtype)}\)$"
+        with pytest.raises(ValueError, match=said):
+            env.step(action)
+    assert np.array_equal(env.unwrapped._pose, pose) and env.unwrapped._steps == 0
+    for real in ([0.5, 0.5], np.float32([0.5, 0.5]), [1, 0], np.array([1, 0], dtype=np.uint8)):
+        env.reset(seed=0)
+        env.step(real)
+
+
+def test_a_config_every_command_refuses_is_refused_by_the_env_too(tmp_path):
+    """An arena whose sub-tasks the oracle cannot solve is refused by every command (its
+    oracle check, --config); the env refuses it with the same line. A trial timeout too
+    short for the oracle stays the env's to set (the oracle gets the default 500 steps)."""
+    from helpers import run_cli
+
+    small = {"arena": {"side": 0.2, "hex_side": 0.3}}
+    path = tmp_path / "small.yaml"
+    path.write_text("arena: {side: 0.2, hex_side: 0.3}\n")
+    out = run_cli("oracle", "--config", path)
+    assert out.returncode == 2 and out.stderr.startswith("tdcbim: error: --config: arena: the oracle cannot solve ")
+    said = out.stderr[len("tdcbim: error: --config: ") :].strip()
+    for config in (small, Config.from_dict(small), path):
+        with pytest.raises(ValueError) as caught:
+            HexArenaEnv(config=config)
+        assert str(caught.value) == said
+    assert HexArenaEnv(config={"life": {"trial_timeout": 3}}).cfg.life.trial_timeout == 3
+
+
 def test_the_documented_learner_runs_and_reaches_the_target():
     text = (ROOT / "docs/gymnasium.md").read_text()
     code = re.search(r"```python\n(.*?)```", text, re.S).group(1)

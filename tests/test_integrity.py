@@ -18,7 +18,7 @@ from tdcbim.cli import main
 from tdcbim.config import Config, ConfigError
 from tdcbim.data.audit import stale_report
 from tdcbim.data.logs import read_messages, read_metadata
-from tdcbim.data.provenance import sidecar
+from tdcbim.data.provenance import log_config, sidecar
 from tdcbim.experiments.evolution import generation_seeds, reevaluation_seeds
 from tdcbim.experiments.jobs import checkpoint_path, learn, trace
 from tdcbim.experiments.studies import run_arm
@@ -123,12 +123,33 @@ def test_a_bad_output_is_refused_before_the_job_runs(made, tmp_path, capsys):
 # ---- 2. what a log holds must be what its config gives its job
 
 
-def test_a_log_whose_fingerprint_is_deleted_and_config_edited_back_is_refused(made, tmp_path, capsys):
-    """A seed-1 log passed off as one of the tiny config (seed 11): its metadata's seed
-    contradicts the attachment; with that edited too, the seeds of its lives do."""
+def test_a_log_whose_fingerprint_is_deleted_is_bad(made, tmp_path, capsys):
+    """Only the published logs written before fingerprints lack one (BEFORE_FINGERPRINTS):
+    a log whose fingerprint is deleted is refused by every reader, by name, and nothing
+    is written (docs/checks.md)."""
     d, logs = made
-    a = rewrite(logs["s1"], tmp_path / "a.mcap", meta=no_fingerprint, config=seed(11))
-    b = rewrite(logs["s1"], tmp_path / "b.mcap", meta=lambda m: no_fingerprint(m) | {"seed": "11"}, config=seed(11))
+    a = rewrite(logs["s1"], tmp_path / "a.mcap", meta=no_fingerprint)
+    before = snapshot(d, tmp_path)
+    said = f"{a}: no fingerprint in its metadata (only the published logs written before fingerprints have none)"
+    said += "; re-run it"
+    refused(capsys, ["aggregate", a, "--out", f"evolution={tmp_path / 'e.csv'}"], 1, said)
+    assert main(["audit", str(a), str(logs["e0"])]) == 1
+    assert capsys.readouterr().out.splitlines()[0] == f"BAD {said}"
+    argv = ["learn", "--config", d / "tiny.yaml", "--condition", "experts", "--run", 1, "--evolution", a]
+    refused(capsys, [*argv, "--out", tmp_path / "l.mcap"], 1, said)
+    assert snapshot(d, tmp_path) == before
+
+
+def test_a_log_whose_fingerprint_and_config_are_edited_back_is_refused(made, tmp_path, capsys):
+    """A seed-1 log passed off as one of the tiny config (seed 11), its fingerprint made
+    again for the edited attachment: its metadata's seed contradicts the attachment; with
+    that edited too, the seeds of its lives do."""
+    d, logs = made
+    tiny = Config.from_dict(seed(11)(log_config(logs["s1"]))).fingerprint("evolve")
+    a = rewrite(logs["s1"], tmp_path / "a.mcap", meta=lambda m: m | {"fingerprint": tiny}, config=seed(11))
+    b = rewrite(
+        logs["s1"], tmp_path / "b.mcap", meta=lambda m: m | {"fingerprint": tiny, "seed": "11"}, config=seed(11)
+    )
     before = snapshot(d, tmp_path)
     out = ["--out", f"evolution={tmp_path / 'e.csv'}"]
     said = f"{a}: its metadata says seed 1, its config.yaml attachment experiment.seed 11"
@@ -155,19 +176,25 @@ def test_an_attachment_that_does_not_give_the_fingerprint_is_refused_without_a_c
     assert sorted(p.name for p in tmp_path.iterdir()) == ["e0.mcap"]
 
 
-def test_a_learning_log_without_its_evolution_keys_is_checked_by_config(made, tmp_path, capsys):
-    """Made from the seed-1 evolution log, audited beside the tiny one of its condition
-    and run: its own config says which evolution it comes from."""
+@pytest.mark.parametrize("dropped", [("evolution_sha256",), ("evolution_log", "evolution_sha256")])
+def test_a_learning_log_without_its_evolution_keys_is_bad(made, tmp_path, capsys, dropped):
+    """Every learning-test log of an evolved learner names the evolution log it was made
+    from (jobs._source writes both keys); only the published ones made before it was
+    recorded lack them (contents.BEFORE_EVOLUTION_SHA256, checked by config:
+    test_provenance). One dropped is BAD, by name, beside its own evolution log too."""
     d, logs = made
-    dropped = rewrite(
-        logs["ls1"], tmp_path / "l.mcap", meta=lambda m: {k: v for k, v in m.items() if "evolution" not in k}
-    )
-    assert "evolution_sha256" not in read_metadata(dropped)["run"]
-    assert main(["audit", str(logs["e1"]), "--logs", str(dropped)]) == 1
+    edited = rewrite(logs["ls1"], tmp_path / "l.mcap", meta=lambda m: {k: v for k, v in m.items() if k not in dropped})
+    assert not set(dropped) & set(read_metadata(edited)["run"])
+    before = snapshot(d, tmp_path)
+    assert main(["audit", str(logs["s1"]), "--logs", str(edited)]) == 1
     lines = capsys.readouterr().out.splitlines()
-    said = f"made with another config than {logs['e1']}, the experts run 1 evolution log given"
-    assert lines[1] == f"BAD {dropped}: {said} (experiment.seed: 1 here, 11 there)"
-    assert main(["audit", str(logs["s1"]), "--logs", str(dropped)]) == 0
+    said = (
+        f"its metadata names no {dropped[0]} (of the evolution log it was made from, which every learn log of "
+        "experts names); re-run it"
+    )
+    assert lines[0].startswith(f"OK  {logs['s1']}  (") and lines[1] == f"BAD {edited}: {said}"
+    refused(capsys, ["aggregate", edited, "--out", f"learning={tmp_path / 'l.csv'}"], 1, f"{edited}: {said}")
+    assert snapshot(d, tmp_path) == before
 
 
 def _drop_last_best(topic, p):
@@ -390,3 +417,140 @@ def test_study_summary_and_figure_refuse_the_wrong_tables(made, tmp_path, capsys
     said = "argument --out: an empty path; expected a file name"
     refused(capsys, ["beyond-figure", "ablation", *right, "--out", ""], 2, said)
     assert snapshot(tmp_path) == before
+
+
+# ---- 7. reliability (issue 37): aliases, sizes, outputs and names, each one line
+
+
+def alias_bomb(levels: int = 9) -> str:
+    """The 429-byte alias bomb of the issue: 9 anchors, each a list of ten aliases of the
+    one before, under evolution.population: 10^9 values once expanded."""
+    text = "evolution:\n  population: [&a0 [1,1,1,1,1,1,1,1,1,1]"
+    for i in range(1, levels):
+        text += f", &a{i} [" + ",".join([f"*a{i - 1}"] * 10) + "]"
+    return text + "]\n"
+
+
+def test_a_yaml_alias_bomb_is_refused_in_one_line_by_every_reader(made, tmp_path, capsys):
+    """--config of every command, config/sweep.yaml and a log's config.yaml attachment: each
+    refused in well under a second (it parses in milliseconds; an error message that
+    printed its value walked 10^9 leaves), one line, nothing written."""
+    import time
+
+    d, logs = made
+    bomb = tmp_path / "bomb.yaml"
+    bomb.write_text(alias_bomb())
+    assert len(bomb.read_bytes()) == 429
+    said = f"--config: config file {bomb} holds YAML aliases that expand it past 100,000 values (an alias bomb)"
+    start = time.perf_counter()
+    refused(capsys, ["config", "--config", bomb, "--out", tmp_path / "c.yaml"], 2, said)
+    refused(capsys, ["life", "--condition", "experts", "--seed", 1, "--config", bomb], 2, said)
+    argv = ["evolve", "--config", bomb, "--condition", "experts", "--run", 0, "--out", tmp_path / "e.mcap"]
+    refused(capsys, argv, 2, said)
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text("base: {}\npoints:\n  a:\n" + "".join(f"    {line}\n" for line in alias_bomb().splitlines()))
+    with pytest.raises(ConfigError, match="holds YAML aliases that expand it past 100,000 values"):
+        points(sweep)
+    bombed = rewrite(logs["e0"], tmp_path / "e0.mcap", config=lambda c: alias_bomb().encode())
+    said = f"{bombed}: its config.yaml attachment holds YAML aliases that expand it past 100,000 values (an alias bomb)"
+    refused(capsys, ["aggregate", bombed, "--out", f"evolution={tmp_path / 'e.csv'}"], 1, said)
+    assert main(["audit", str(bombed)]) == 1
+    assert capsys.readouterr().out == f"BAD {said}\n"
+    assert time.perf_counter() - start < 5  # six refusals, each in milliseconds but the audit's
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bomb.yaml", "e0.mcap", "sweep.yaml"]
+
+
+def test_aliases_past_the_budget_are_refused_and_a_few_are_read(tmp_path, capsys):
+    many = tmp_path / "many.yaml"
+    anchors = ", ".join(f"&a{i} 1" for i in range(101))
+    many.write_text(f"a: [{anchors}]\nb: [{', '.join(f'*a{i}' for i in range(101))}]\n")
+    said = f"--config: config file {many} holds more than 100 YAML aliases (*name) at line 2"
+    refused(capsys, ["config", "--config", many, "--out", tmp_path / "c.yaml"], 2, said)
+    itself = tmp_path / "itself.yaml"
+    itself.write_text("evolution: &e {population: *e}\n")
+    said = f"--config: config file {itself} holds a YAML alias inside the value it names (a value that holds itself)"
+    refused(capsys, ["config", "--config", itself, "--out", tmp_path / "c.yaml"], 2, said)
+    few = tmp_path / "few.yaml"  # an alias within the budget is read, as Snakemake reads it
+    few.write_text("life: {childhood_steps: &n 30000, adult_steps: *n}\n")
+    assert main(["config", "--config", str(few), "--out", str(tmp_path / "c.yaml")]) == 0
+    assert yaml.safe_load((tmp_path / "c.yaml").read_text())["life"]["adult_steps"] == 30000
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.yaml", "few.yaml", "itself.yaml", "many.yaml"]
+
+
+def test_an_error_message_shows_a_short_excerpt_of_a_huge_value():
+    """A value of 10^9 shared leaves (what another loader makes of a bomb, or a Python
+    caller's) is shown in at most 80 characters, in microseconds; so is a huge text."""
+    import time
+
+    from tdcbim.config import check_expanded, excerpt
+
+    bomb = [1] * 10
+    for _ in range(8):
+        bomb = [bomb] * 10
+    start = time.perf_counter()
+    with pytest.raises(ConfigError) as caught:
+        Config.from_dict({"evolution": {"population": bomb}})
+    said = str(caught.value)
+    assert said.startswith("evolution.population: expected an integer in [2, 10000], got [[[[") and said.endswith("...")
+    assert len(said) - len("evolution.population: expected an integer in [2, 10000], got ") == 80
+    with pytest.raises(ConfigError, match=r"^the config names more than 100,000 values \(YAML aliases expanded"):
+        check_expanded({"evolution": {"population": bomb}}, "the config")
+    assert time.perf_counter() - start < 0.5
+    assert excerpt("x" * 10**7).startswith("'xxx") and len(excerpt("x" * 10**7)) == 80
+    assert excerpt({"a": 1, "b": [1.5, "c"]}) == repr({"a": 1, "b": [1.5, "c"]})  # a short value: its repr
+    check_expanded(Config().to_dict(), "the config")  # a config: within the budget
+
+
+def test_a_dangling_output_link_is_refused_and_a_link_to_a_file_is_replaced(tmp_path, capsys):
+    """A symbolic link to nothing is refused, not replaced by a file (which would drop the
+    link); a link to a regular file is replaced, as a file is, and the file it named is
+    left as it was (docs/checks.md)."""
+    dangling, live, target = tmp_path / "dangling.yaml", tmp_path / "live.yaml", tmp_path / "target.yaml"
+    dangling.symlink_to(tmp_path / "nowhere" / "x.yaml")
+    said = f"cannot write {dangling}: it is a symbolic link to {tmp_path / 'nowhere' / 'x.yaml'}, which does not exist"
+    refused(capsys, ["config", "--out", dangling], 2, f"--out: {said}")
+    assert dangling.is_symlink() and not (tmp_path / "nowhere").exists()
+    refused(capsys, ["aggregate", __file__, "--out", f"evolution={dangling}"], 2, f"--out evolution: {said}")
+    target.write_text("earlier\n")
+    live.symlink_to(target)
+    assert main(["config", "--out", str(live)]) == 0
+    assert not live.is_symlink() and "experiment:" in live.read_text() and target.read_text() == "earlier\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["dangling.yaml", "live.yaml", "target.yaml"]
+
+
+def test_a_missing_or_folder_log_given_to_aggregate_is_a_bad_argument(tmp_path, capsys):
+    folder = tmp_path / "folder.mcap"
+    folder.mkdir()
+    for log in (tmp_path / "missing.mcap", folder):
+        refused(
+            capsys,
+            ["aggregate", log, "--out", f"evolution={tmp_path / 'e.csv'}"],
+            2,
+            f"argument logs: LOG: no such file: {log}",
+        )
+    assert [p.name for p in tmp_path.iterdir()] == ["folder.mcap"]
+
+
+def test_summarize_with_no_table_is_refused(made, tmp_path, capsys):
+    d, _ = made
+    said = "no table given; give at least one of --evolution, --elites, --learning, --childhood, --traces, "
+    said += "--composition, --followers"
+    refused(
+        capsys,
+        ["summarize", "--config", d / "tiny.yaml", "--md", tmp_path / "s.md", "--csv", tmp_path / "s.csv"],
+        2,
+        said,
+    )
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("run", ["00", "01", "+1", " 1", "1_0", "-1", "٣"])
+def test_a_run_index_written_otherwise_is_refused(made, tmp_path, capsys, run):
+    """A run is 0, 1, 2, ... as the workflow names its logs (run0.mcap, never run00.mcap)."""
+    d, _ = made
+    said = f"argument --run: --run must be a run index (0, 1, 2, ...; no sign or leading zero), got {run!r}"
+    argv = ["evolve", "--config", d / "tiny.yaml", "--condition", "experts", "--run", run, "--out", tmp_path / "e.mcap"]
+    refused(capsys, argv, 2, said)
+    argv = ["learn", "--config", d / "tiny.yaml", "--condition", "flat", "--run", run, "--out", tmp_path / "l.mcap"]
+    refused(capsys, argv, 2, said)
+    assert list(tmp_path.iterdir()) == []

@@ -72,3 +72,33 @@ def test_the_studies_beyond_the_paper_restore_into_their_own_layout(tmp_path):
     assert max(p.stat().st_mtime_ns for p in evolution) < min(p.stat().st_mtime_ns for p in arms)
     config = max(p.stat().st_mtime_ns for p in (results / "config").glob("*.yaml"))
     assert config < min(p.stat().st_mtime_ns for p in evolution)
+
+
+def test_a_published_folder_whose_files_differ_from_its_crate_is_refused_with_one_line(tmp_path):
+    """--restore checks the folder against its RO-Crate first (tools/crate.py's check): a
+    log changed, a file gone or one the crate does not list refuses it, nothing restored."""
+    import shutil
+
+    src = shutil.copytree(ROOT / "docs/results/camera_2x2", tmp_path / "published")
+    log = sorted(src.rglob("*.mcap"))[0]
+    assert publish.restore(src, tmp_path / "ok" / "results")  # as its crate says: restored
+
+    def refused(folder, says):
+        try:
+            publish.restore_into(folder, tmp_path / "new")
+        except SystemExit as exc:
+            said = str(exc)
+        else:
+            raise AssertionError("a folder unlike its crate was restored")
+        assert said.startswith(f"restore: {folder} is not what its crate says: {says}") and "\n" not in said, said
+        assert not (tmp_path / "new").exists()
+
+    data = log.read_bytes()
+    log.write_bytes(data[:-1] + bytes([data[-1] ^ 1]))
+    refused(src, f"{log}: changed (the crate says sha256 ")
+    log.write_bytes(data)
+    (src / "extra.txt").write_text("x")
+    refused(src, f"{src / 'extra.txt'}: not in the crate")
+    (src / "extra.txt").unlink()
+    log.unlink()
+    refused(src, f"{log}: missing")

@@ -23,8 +23,8 @@ HEADER = """\
 
 Every `tdcbim` command with its usage and options, as `--help` prints them.
 Worked examples are in [Commands by example](commands.md).
-Errors are one line on stderr, with exit status 2 for bad arguments and 1 for bad data
-([Checks and provenance](checks.md)).
+Errors are one line on stderr, with exit status 2 for bad arguments, 1 for bad data and 3
+when the machine runs out of memory ([Checks and provenance](checks.md)).
 """
 
 

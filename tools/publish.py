@@ -6,17 +6,21 @@
 
 Publishing copies what a reader needs to audit and rebuild a run without simulating it:
 the resolved configs (results/config/), every MCAP log (evolution, learning tests,
-traces, composition read-outs), the claims table (summary.md, summary.csv), metrics.csv, the audit's report and
-the figures (PNG). The tables are left out: they are rebuilt from the logs, byte for byte
-(the audit checks it). Files of an earlier publication in DEST that this run lacks are
-removed, so DEST holds one run. Last, DEST gets its data package and its Workflow Run
-RO-Crate (tools/crate.py): what a rebuild's tables hold, and every file with its sha256.
+traces, composition read-outs), the claims table (summary.md, summary.csv), metrics.csv,
+the audit's report (and its replay certificate, replay.json and replay.md, where the run
+has one) and the figures (PNG). The tables are left out: they are rebuilt from the logs,
+byte for byte (the audit checks it). Files of an earlier publication in DEST that this
+run lacks are removed, so DEST holds one run. Last, DEST gets its data package and its
+Workflow Run RO-Crate (tools/crate.py): what a rebuild's tables hold, and every file with
+its sha256.
 
-Restoring copies the configs and logs back under results/ and makes each log newer than
-the config it was made from and every learning and trace log newer than the evolution
-logs (a copy keeps no order of times), so that `snakemake` with the run's config file
-runs only the aggregation, the figures, the summary and the audit. A test does this for
-every published run and compares the result with the published files, byte for byte.
+Restoring first checks the folder against its crate (crate.check): a file missing,
+changed or not listed, in it or a nested crate, refuses it with one line. Then it copies
+the configs and logs back under results/ and makes each log newer than the config it
+was made from and every learning and trace log newer than the evolution logs (a copy
+keeps no order of times), so that `snakemake` with the run's config file runs only the
+aggregation, the figures, the summary and the audit. A test does this for every
+published run and compares the result with the published files, byte for byte.
 DIR (default: the repository root) must not have run a workflow before: Snakemake's
 records there (.snakemake/) would make the restored run's config look changed, and it
 would simulate everything again. Such a folder is refused with one line.
@@ -36,6 +40,7 @@ import crate  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 LOGS = ("evolution", "learning", "traces", "composition")  # in the order their jobs run
 FILES = ("summary.md", "summary.csv", "metrics.csv", "audit.txt")
+CERTIFICATE = ("replay.json", "replay.md")  # the audit's replay certificate, where the run has one
 
 
 def publish(dest: Path, results: Path = ROOT / "results", figures: Path = ROOT / "figures") -> list[Path]:
@@ -55,7 +60,7 @@ def publish(dest: Path, results: Path = ROOT / "results", figures: Path = ROOT /
                 out = dest / src.relative_to(results)
                 out.parent.mkdir(parents=True, exist_ok=True)
                 written.append(Path(shutil.copyfile(src, out)))
-    for name in FILES:
+    for name in FILES + tuple(n for n in CERTIFICATE if (results / n).is_file()):
         written.append(Path(shutil.copyfile(results / name, dest / name)))
     for png in sorted(figures.glob("*.png")):
         written.append(Path(shutil.copyfile(png, dest / png.name)))
@@ -76,9 +81,15 @@ RESTORED = (
 
 
 def restore(src: Path, results: Path = ROOT / "results") -> list[Path]:
-    """Put a published run's configs and logs under results/, newest last; returns the logs."""
+    """Put a published run's configs and logs under results/, newest last; returns the logs.
+    A folder whose files are not those its crate lists (crate.check: one missing, changed
+    or unlisted, in it or a nested crate) is refused with one line, and nothing is copied."""
     if not (src / "config").is_dir():
         raise SystemExit(f"restore: {src} holds no config/ folder: not a published run")
+    differ = crate.check(src)
+    if differ:
+        more = f" (and {len(differ) - 1} more)" if len(differ) > 1 else ""
+        raise SystemExit(f"restore: {src} is not what its crate says: {differ[0]}{more}")
     shutil.copytree(src / "config", results / "config", dirs_exist_ok=True)
     stamp = max(p.stat().st_mtime_ns for p in (results / "config").glob("*.yaml"))
     logs = []

@@ -28,10 +28,11 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from tdcbim.config import Config
+from tdcbim.config import Config, LifeConfig, excerpt
 from tdcbim.constants import BLACK, N_INPUTS, TASK_IDS, TRACK_RGB
 from tdcbim.model import elementary as el
 from tdcbim.model import kernel
+from tdcbim.model.oracle import reward_rates
 from tdcbim.model.world import World
 
 ENV_ID = "tdcbim/HexArena-v0"  # the command in Box(0, 1), float64
@@ -49,20 +50,39 @@ SAMPLE_RGB = (255, 0, 255)  # the camera's floor samples
 def _task_id(value, key: str) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or int(value) not in TASK_IDS:
         allowed = ", ".join(map(str, TASK_IDS))
-        raise ValueError(f"{key}: {value!r} is not a sub-task (allowed: {allowed}, or None to draw one)")
+        raise ValueError(f"{key}: {excerpt(value)} is not a sub-task (allowed: {allowed}, or None to draw one)")
     return int(value)
 
 
 def _config(config) -> Config:
+    """The config of `config=`, refused (a ConfigError, a ValueError) where every command
+    refuses it: a key or value out of range, or an arena that leaves a sub-task unsolvable
+    (oracle.reward_rates' Unsolvable). The oracle is given at least the default trial
+    timeout, so that a shorter life.trial_timeout stays the env's to set."""
     if config is None:
         return Config()
     if isinstance(config, Config):
-        return config
-    if isinstance(config, Mapping):
-        return Config.from_dict(dict(config))
-    if isinstance(config, (str, Path)):
-        return Config.from_file(config)
-    raise TypeError(f"config: expected a Config, a mapping or a YAML file's path, got {type(config).__name__}")
+        cfg = config
+    elif isinstance(config, Mapping):
+        cfg = Config.from_dict(dict(config))
+    elif isinstance(config, (str, Path)):
+        cfg = Config.from_file(config)
+    else:
+        raise TypeError(f"config: expected a Config, a mapping or a YAML file's path, got {type(config).__name__}")
+    timeout = max(cfg.life.trial_timeout, LifeConfig.trial_timeout)
+    reward_rates(cfg if timeout == cfg.life.trial_timeout else cfg.replace(life__trial_timeout=timeout))
+    return cfg
+
+
+def _action(action) -> np.ndarray:
+    """The action as float64: real numbers only (a complex, boolean, text or object one is
+    refused, not cast: NumPy would drop an imaginary part with only a warning)."""
+    a = np.asarray(action)
+    if a.dtype.kind not in "iuf":
+        raise ValueError(
+            f"action: expected real numbers (a0 translation, a1 rotation), got {excerpt(action)} (dtype {a.dtype})"
+        )
+    return a.astype(np.float64)
 
 
 class HexArenaEnv(gym.Env):
@@ -91,6 +111,8 @@ class HexArenaEnv(gym.Env):
     v1: u = (u0, u1) in Box(-1, 1, (2,), float32); the command is a = (u + 1) / 2.
     a0 sets the translation, a1 the rotation. A command outside [0, 1] is clipped, as the
     kernel clips the actor's noisy output. So u = (0, 0) is a = (0.5, 0.5): straight on, 0.0075 m.
+    An action of anything but real numbers (complex, boolean, text, objects) is a ValueError,
+    not cast (NumPy would drop an imaginary part with only a warning).
 
     ## Transition dynamics (body.py; the robot config's defaults)
 
@@ -126,8 +148,11 @@ class HexArenaEnv(gym.Env):
 
     task: 1-6, the sub-task of every episode whose reset names none; None draws one per
     episode. config: a Config, a mapping of its sections or a YAML file (default: the
-    model's defaults). render_mode: None or "rgb_array". render_size: the side of the
-    rgb_array image in pixels. symmetric: v1's spaces (gym.make of v1 sets it).
+    model's defaults); refused (ValueError) where every command refuses it, an arena
+    that leaves a sub-task unsolvable by the oracle included (its trial timeout at least
+    the default 500 steps, so that a shorter life.trial_timeout stays the env's to set).
+    render_mode: None or "rgb_array". render_size: the side of the rgb_array image in
+    pixels. symmetric: v1's spaces (gym.make of v1 sets it).
 
     ## Version history
 
@@ -202,7 +227,7 @@ class HexArenaEnv(gym.Env):
                 if self._state == "new"
                 else "the episode has ended (terminated or truncated): call reset() before step()"
             )
-        a = np.asarray(action, dtype=np.float64)
+        a = _action(action)
         if a.shape != (2,):
             raise ValueError(f"action: expected shape (2,) (a0 translation, a1 rotation), got shape {a.shape}")
         if not np.all(np.isfinite(a)):

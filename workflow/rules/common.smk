@@ -227,9 +227,11 @@ def baseline_minutes(wildcards, threads):
     return max(10, math.ceil(3 * steps / 1000 / 60))
 
 
+# A run is named one way: 0, 1, ... (not run00.mcap, a second name of run 0; nor a
+# digit of another script, which \d takes), as `tdcbim --run` reads it.
 wildcard_constraints:
     condition="|".join(CONDITIONS),
-    run=r"\d+",
+    run=r"0|[1-9][0-9]*",
     learner="|".join(LEARNERS),
     baseline="|".join(BASELINES),
     traced="|".join(TRACED),

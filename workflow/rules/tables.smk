@@ -65,6 +65,8 @@ rule aggregate_traces:
 #      rebuild from its logs and its provenance record. Nothing downstream (summary,
 #      figures) is built unless it passes; and results/audit.txt names each file's sha256:
 #      the Snakefile removes it when one has changed or gone since, so the audit runs again.
+#      It replays the default sample (lives the logs name, lived again, at most a tenth of
+#      the run's cost) and writes its certificate, results/replay.json and replay.md.
 rule audit:
     input:
         config=expand(rules.settings.output.config, stage="report"),
@@ -87,10 +89,13 @@ rule audit:
         ],
     output:
         report="results/audit.txt",
+        certificate="results/replay.json",
+        certificate_md="results/replay.md",
     log:
         "results/logs/audit.log",
     benchmark:
         "results/benchmarks/audit.tsv"
+    threads: MAX_THREADS
     conda:
         ENV
     shell:
@@ -101,7 +106,8 @@ rule audit:
         " --logs {input.trace} --table traces={input.traces}"
         " --logs {input.composition} --table composition={input.composition_table}"
         " --table followers={input.followers}"
-        " --config {input.config} --out {output.report} 2> {log}"
+        " --config {input.config} --replay --threads {threads}"
+        " --certificate {output.certificate} --out {output.report} 2> {log}"
 
 
 # ---- the claims table, from the tables, once the audit has passed them

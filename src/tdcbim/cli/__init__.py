@@ -12,7 +12,7 @@
     tdcbim genome EVOLUTION_LOG... [--run-best] [--generation G] [--out GENES.json]
     tdcbim aggregate LOG.mcap... --out NAME=CSV [--out NAME=CSV ...] [--config FILE]
     tdcbim audit LOG.mcap... [--table NAME=CSV ...] [--logs LOG.mcap... [--table NAME=CSV ...]]... [--json]
-                 [--out FILE] [--config FILE]
+                 [--out FILE] [--config FILE] [--replay [sample|all]] [--threads N] [--certificate FILE]
     tdcbim figure {fig3a,fig3b,fig4} --evolution|--learning|--traces CSV --out STEM [--config FILE]
                   [--condition reinforcers|handmade]   (fig4: whose trace)
     tdcbim summarize --config FILE [--evolution CSV --elites CSV] [--learning CSV] [--childhood CSV]
@@ -37,27 +37,35 @@ command's arguments beside its function. arguments.py holds what they share.
     status  what                                                  the line
     0       done
     1       bad data: a log or table damaged, of another config   tdcbim: error: FILE: ...
-            or job, or not what was asked for (LogError); out of memory
+            or job, or not what was asked for (LogError)
     2       a bad argument, config or output (UsageError,         tdcbim: error: --OPTION: ...
             ConfigError, OutputError, a file not found)
+    3       out of memory: while starting (numpy, numba's         tdcbim: out of memory while starting (...)
+            llvmlite or the CLI itself cannot load), or running   tdcbim: error: out of memory
     130     Ctrl-C                                                tdcbim: interrupted
 An output that is one of the inputs, that two outputs share, or that exists and is not
 a regular file (a device, a FIFO, a folder) is refused before anything is run.
-`audit` also exits 1 when it finds anything BAD.
+`audit` also exits 1 when it finds anything BAD. Importing this package imports none of
+the layers below it (numpy, numba, yaml): `main` loads them, so that a machine with too
+little memory to load them (`ulimit -v`) gets its one line too, not a traceback.
 """
 
 from __future__ import annotations
 
 import contextlib
+import errno
 import gc
 import importlib
+import re
 import sys
+from typing import TYPE_CHECKING
 
 from tdcbim import __version__
-from tdcbim.cli.arguments import Parser, UsageError
-from tdcbim.config import ConfigError
-from tdcbim.data.files import OutputError
-from tdcbim.data.logs import LogError
+
+if TYPE_CHECKING:
+    from tdcbim.cli.arguments import Parser
+
+OUT_OF_MEMORY = 3  # the exit status when the machine runs out of memory
 
 # The module of each command, in the order `tdcbim --help` lists them. A command imports
 # only its own module, and that module its layer: the model's kernel (loaded with a numba
@@ -101,10 +109,13 @@ def modules_for(argv: list[str]) -> tuple[str, ...]:
 def build_parser(modules: tuple[str, ...] = tuple(MODULES)) -> Parser:
     """A new parser of the commands of `modules` (default: every command); nothing is kept
     between two calls of `main`."""
+    from tdcbim.cli.arguments import Parser
+
     ap = Parser(
         prog="tdcbim",
         description="TD-CB-IM (Schembri, Mirolli & Baldassarre 2007): every job of the workflow, by hand.",
-        epilog="Exit status: 0 done, 1 bad data (a log or table), 2 a bad argument, config or output, 130 Ctrl-C.",
+        epilog="Exit status: 0 done, 1 bad data (a log or table), 2 a bad argument, config or output, "
+        "3 out of memory, 130 Ctrl-C.",
     )
     ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = ap.add_subparsers(dest="command", title="commands", metavar="command", required=True, parser_class=Parser)
@@ -133,8 +144,27 @@ def few_collections():
 def main(argv: list[str] | None = None) -> int:
     """Run one command (`argv`, default sys.argv[1:]) and return its exit status."""
     argv = sys.argv[1:] if argv is None else argv
+    try:  # start: the parser and the layers its commands import (numpy, numba and its llvmlite)
+        parser = build_parser(modules_for(argv))
+    except KeyboardInterrupt:
+        return _interrupted()
+    except Exception as exc:
+        why = out_of_memory(exc)
+        if why is None:
+            raise
+        print(f"tdcbim: out of memory while starting ({why})", file=sys.stderr)
+        return OUT_OF_MEMORY
+    return _run(parser, argv)
+
+
+def _run(parser, argv: list[str]) -> int:
+    from tdcbim.cli.arguments import UsageError
+    from tdcbim.config import ConfigError
+    from tdcbim.data.files import OutputError
+    from tdcbim.data.logs import LogError
+
     try:
-        args = build_parser(modules_for(argv)).parse_args(argv)
+        args = parser.parse_args(argv)
         with few_collections():
             return args.func(args)
     except SystemExit as exc:  # --help: argparse prints it and exits 0
@@ -145,11 +175,54 @@ def main(argv: list[str] | None = None) -> int:
         return _error(f"--config: {exc}", 2)
     except (UsageError, OutputError, FileNotFoundError) as exc:
         return _error(exc, 2)
-    except MemoryError:
-        return _error("out of memory", 1)
     except KeyboardInterrupt:
-        print("tdcbim: interrupted", file=sys.stderr)
-        return 130
+        return _interrupted()
+    except Exception as exc:
+        if out_of_memory(exc) is None:
+            raise
+        return _error("out of memory", OUT_OF_MEMORY)
+
+
+# what a shared library that cannot be mapped says (dlopen under `ulimit -v`: llvmlite's
+# libllvmlite.so, numpy's OpenBLAS), and ENOMEM's words
+_NO_MEMORY = re.compile(r"failed to map segment from shared object|cannot allocate memory|out of memory", re.I)
+
+
+def out_of_memory(exc: BaseException) -> str | None:
+    """Why `exc`, or an exception it was raised from or while handling, is the machine
+    running out of memory, in a few words; None if none of them is. A MemoryError; an
+    OSError of ENOMEM; or a library that could not be loaded for want of memory (an
+    ImportError or OSError saying so: llvmlite raises its own OSError, numpy its own
+    ImportError, each from dlopen's)."""
+    seen: set[int] = set()
+    while exc is not None and id(exc) not in seen:
+        seen.add(id(exc))
+        text = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
+        if isinstance(exc, MemoryError):
+            return f"MemoryError{_address_space()}"
+        if isinstance(exc, OSError) and exc.errno == errno.ENOMEM:
+            return f"{exc.strerror}{_address_space()}"
+        if isinstance(exc, (OSError, ImportError)) and _NO_MEMORY.search(text):
+            where, sep, what = text.rpartition(": ")
+            return f"{where.rsplit('/', 1)[-1]}{sep}{what}{_address_space()}"
+        exc = exc.__cause__ or exc.__context__
+    return None
+
+
+def _address_space() -> str:
+    """'; ulimit -v N' where the address space is limited, else ''."""
+    try:
+        import resource
+
+        soft, _ = resource.getrlimit(resource.RLIMIT_AS)
+    except (ImportError, OSError, ValueError):
+        return ""
+    return "" if soft == resource.RLIM_INFINITY else f"; ulimit -v {soft // 1024}"
+
+
+def _interrupted() -> int:
+    print("tdcbim: interrupted", file=sys.stderr)
+    return 130
 
 
 def _error(message, status: int) -> int:

@@ -180,6 +180,8 @@ def cmd_summarize(args) -> int:
     if (args.evolution is None) != (args.elites is None):
         raise UsageError("--evolution and --elites go together")
     given = {name: path for name in TABLES if (path := getattr(args, name)) is not None}
+    if not given:  # a claims table of no claim
+        raise UsageError(f"no table given; give at least one of {', '.join(f'--{name}' for name in TABLES)}")
     outs = [("--md", args.md), ("--csv", args.csv)] + ([("--metrics", args.metrics)] if args.metrics else [])
     outputs(outs, [*given.values(), args.config])
     read = {name: read_table(path, name, cfg, config_name(args.config)) for name, path in given.items()}

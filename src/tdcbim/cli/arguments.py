@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import re
 import sys
 from pathlib import Path
 
@@ -41,6 +42,20 @@ def nonneg_int(name):
         if value < 0:
             raise argparse.ArgumentTypeError(f"{name} must be a non-negative integer, got {text!r}")
         return value
+
+    return parse
+
+
+def run_index(name):
+    """A run's index, written as the workflow names it: 0 or a number without leading zeros
+    (not 00, +1, 1_0 or ' 1', each another name of a run)."""
+
+    def parse(text):
+        if not re.fullmatch(r"0|[1-9][0-9]*", text):
+            raise argparse.ArgumentTypeError(
+                f"{name} must be a run index (0, 1, 2, ...; no sign or leading zero), got {text!r}"
+            )
+        return int(text)
 
     return parse
 
@@ -106,7 +121,7 @@ def add_job(p, conditions, what: str) -> None:
     """--config, --condition, --run, --out, --quiet, --threads: what `evolve` and `learn` take."""
     add_config(p)
     p.add_argument("--condition", required=True, choices=conditions, help=what)
-    p.add_argument("--run", required=True, type=nonneg_int("--run"), metavar="R", help="index of the run")
+    p.add_argument("--run", required=True, type=run_index("--run"), metavar="R", help="index of the run")
     add_log_out(p)
     add_threads(p)
 

@@ -1,7 +1,8 @@
 """The commands on saved data: aggregate (logs into tables) and audit (logs and tables checked).
 
 aggregate   logs -> tables, each with its provenance record   (data/tables.py, data/provenance.py)
-audit       each log whole and valid, each table rebuilt        (data/audit.py)
+audit       each log whole and valid, each table rebuilt        (data/audit.py; the model's checks and
+            --replay: replay.py)
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from tdcbim.numba_cache import load_kernel
 
 load_kernel()  # first: this module imports the model, whose kernel needs a numba cache
 
+from tdcbim.cli import replay as replay_cli  # noqa: E402
 from tdcbim.cli.arguments import (  # noqa: E402
     UsageError,
     add_config,
@@ -56,7 +58,7 @@ def _aggregate_parser(sub) -> None:
         "--config) made with another config is refused by name, as are logs of two configs in one table.",
         epilog=f"NAME: one of {', '.join(NAMES)}.",
     )
-    p.add_argument("logs", nargs="+", type=Path, help="MCAP logs")
+    p.add_argument("logs", nargs="+", type=existing_file("LOG"), help="MCAP logs")
     p.add_argument(
         "--out",
         action="append",
@@ -105,13 +107,16 @@ def _audit_parser(sub) -> None:
         "audit",
         help="check logs (CRCs, index, statistics, schemas) and saved tables",
         description="Check each log: whole (CRCs), indexed, statistics equal to what it holds, log times in "
-        "order, every message valid against its schema. Each log must carry its provenance fingerprint, and "
+        "order, every message valid against its schema and the project's own, its numbers in agreement with "
+        "each other (a fitness and its performance, a generation's best, its genomes rebuilt from the seeds, a "
+        "curve and its rewards). Each log must carry its provenance fingerprint, and "
         "with --config be made with that config. A learning-test or trace log that names the evolution log it "
         "comes from (its sha256) must come from the evolution log of its condition and run among the logs "
         "audited (any group), where there is one. Each --table NAME=CSV is rebuilt from the logs of its group "
         "and compared byte for byte; its provenance record must name those logs. A group is the positional "
         "logs, or those of the --logs before the --table. Each OK line names the file's sha256 (a table's, "
-        "also its record's). Exit status 1 if anything is BAD.",
+        "also its record's). With --replay, lives that the logs name are lived again and every number "
+        "compared bit for bit. Exit status 1 if anything is BAD.",
         epilog=f"NAME: one of {', '.join(NAMES)}.",
     )
     p.add_argument("logs", nargs="+", type=existing_file("LOG"), help="MCAP logs")
@@ -137,31 +142,46 @@ def _audit_parser(sub) -> None:
         "--out", type=out_path, metavar="FILE", help="write the report to this file (atomically), not to stdout"
     )
     add_config(p, help="every log must be made with this config (its stage's sections)")
+    replay_cli.add_options(p)
     p.set_defaults(func=cmd_audit)
 
 
 def cmd_audit(args) -> int:
     groups = [(logs or args.logs, tables) for logs, tables in args.groups or [([], [])]]  # positional, each --logs
+    inputs = [p for logs, tables in groups for p in [*logs, *(csv for _, csv in tables)]]
     if args.out is not None:
-        inputs = [p for logs, tables in groups for p in [*logs, *(csv for _, csv in tables)]]
         outputs([("--out", args.out)], [*inputs, args.config])
+    replay_cli.check_options(args, [*inputs, args.config])
     cfg = load_config(args.config) if args.config else None
     evolution = evolution_index([p for logs, _ in groups for p in logs])  # of every group
     report = []  # (ok, line)
+    passed = {}  # path -> (its line's index, findings, (run metadata, messages)): the logs that pass, for --replay
     for logs, tables in groups:
         known = {}  # the group's logs that pass, as read: its tables are built from them, not decoded again
         for path in logs:
             found = audited(path)  # an evolution log audited once already, by evolution_index
             if not found:
                 found += audit_provenance(path, cfg, config_name(args.config), evolution, expected, known)
+            if not found:  # the numbers the model gives from its other numbers (experiments/derived.py)
+                found += replay_cli.derived_problems(path, known[path])
             report.append(_log_line(path, found, args.json))
-            if args.out is None:
+            if not found:
+                passed.setdefault(path, (len(report) - 1, found, known[path]))
+            if args.out is None and args.replay is None:
                 print(report[-1][1])
         for name, csv in tables:
             found = audit_table(name, csv, logs, cfg, config_name(args.config), expected, to_upper, known)
             report.append(_table_line(name, csv, found, args.json))
-            if args.out is None:
+            if args.out is None and args.replay is None:
                 print(report[-1][1])
+    if args.replay is not None:  # after every log is read: a learn log's genome is its evolution log's
+        differ = replay_cli.run_replay(args, {path: read for path, (_, _, read) in passed.items()})
+        for path, (line, found, _) in passed.items():
+            if differ[path]:  # a number re-lived is not the log's: BAD (what matched, the certificate says)
+                found += differ[path]
+                report[line] = _log_line(path, found, args.json)
+        if args.out is None:
+            print("".join(f"{line}\n" for _, line in report), end="")
     if args.out is not None:  # the report to the file, whole or not at all; what is BAD also on stderr
         with writing("--out"):
             write_text(args.out, "".join(f"{line}\n" for _, line in report))

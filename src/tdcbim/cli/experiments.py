@@ -39,6 +39,7 @@ from tdcbim.cli.arguments import (  # noqa: E402
     outputs,
     pos_int,
     progress,
+    run_index,
     run_job,
     writing,
 )
@@ -49,7 +50,7 @@ from tdcbim.experiments import bench, jobs  # noqa: E402
 from tdcbim.experiments.plan import EVOLVED, LEARNERS  # noqa: E402
 from tdcbim.experiments.seeds import genes_of_life  # noqa: E402
 from tdcbim.experiments.studies import ARMS, run_arm  # noqa: E402
-from tdcbim.model.life import CONDITIONS, genome_size, live, random_genome  # noqa: E402
+from tdcbim.model.life import CONDITIONS, genes, live, random_genome  # noqa: E402
 
 
 def add_parsers(sub) -> None:
@@ -103,7 +104,7 @@ def cmd_life(args) -> int:
     genome = _load_genome(args.genome)
     if genome is None and args.condition != "flat":
         genome = random_genome(args.condition, cfg, genes_of_life(args.seed))
-    n = genome_size(args.condition, cfg.life.n_experts)
+    n = genes(args.condition, cfg)
     if genome is not None and genome.shape != (n,):
         raise UsageError(f"--genome: a {args.condition} genome has {n} genes, got shape {genome.shape}")
     t = time.perf_counter()
@@ -298,7 +299,7 @@ def _baseline_parser(sub) -> None:
         "(learner ppo). Needs the baselines extra (environment-baselines.lock). Not resumable.",
     )
     add_config(p)
-    p.add_argument("--run", required=True, type=nonneg_int("--run"), metavar="R", help="index of the run")
+    p.add_argument("--run", required=True, type=run_index("--run"), metavar="R", help="index of the run")
     add_log_out(p)
     p.set_defaults(func=cmd_baseline)
 

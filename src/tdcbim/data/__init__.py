@@ -8,6 +8,7 @@ importing only those below it (an import-linter contract in pyproject.toml):
     audit       is a log whole: CRCs, index, statistics, schemas (beside catalog, contents)
     catalog     every table: its kind of log, columns, key and builder
     contents    does a log hold the numbers its config gives its job (seeds, sizes, steps)
+    substance   do a log's numbers agree with each other (fitness and performance, best, curves)
     studies     the channels and table rows of the studies beyond the paper
     composition the channels and table rows of the composition read-outs (beside studies)
     rows        the rows of the paper's tables, from log messages

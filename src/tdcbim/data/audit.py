@@ -2,6 +2,8 @@
 (provenance.read_log), and the first part of `tdcbim audit`.
 
 Checks on one log (`audit_log`), each problem one line:
+    sizes       no message, schema, attachment, metadata record or chunk past logs.LIMITS,
+                from the lengths the records carry, before any is decoded (logs.check_sizes)
     whole       a stream pass with chunk and data-section CRCs holds (logs.read_verified), and
                 the CRCs are there (a zero CRC means "not computed", which our logs never are)
     indexed     a summary section with chunk indexes, and its CRC (in the footer) holds
@@ -13,6 +15,9 @@ Checks on one log (`audit_log`), each problem one line:
                 `Infinity` and `1e999`; they are refused here) and is valid against its
                 channel's JSON Schema as stored in the file
     encodings   message encoding "json", schema encoding "jsonschema"; one definition per id
+    project     every message is valid against the project's own schema of its channel too,
+                whatever schema the log brings; a channel the project has none for is BAD
+                (data/substance.py)
 The rest of `tdcbim audit` is above this module: the provenance of a log
 (provenance.audit_provenance: the checks of provenance.read_log) and the saved tables
 (tables.audit_table: each rebuilt from its logs, byte for byte).
@@ -36,6 +41,7 @@ from typing import Any
 
 from tdcbim.data.files import sha256_file
 from tdcbim.data.logs import LogError, Message, file_version, keep_decoded, read_verified
+from tdcbim.data.substance import check_schemas
 
 
 class Findings(list):
@@ -315,6 +321,8 @@ def audit_log(path: str | Path) -> Findings:
             found.append("holds no messages")
         found += check_crcs(contents) + check_index(path, summary) + check_statistics(contents, summary)
         found += check_times(contents, summary) + check_encodings(contents) + check_messages(contents)
+        if not found:  # every message against the project's own schema too (data/substance.py)
+            found += check_schemas(contents, _validator)
         if not found:
             keep_decoded(path, version, _decoded(contents, summary))
     except LogError as exc:

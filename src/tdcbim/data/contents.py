@@ -12,6 +12,10 @@ config attachment were edited to another config's is refused by its own numbers.
                         field -> the value it must hold, or a Shape (a nested list of
                         those lengths). A topic the log holds that is not named is refused.
     Contents.metadata   key -> the value the `run` metadata record must hold
+    Contents.sources    the keys the `run` metadata record must hold, whatever their value:
+                        a log made from an evolution log names it (evolution_log,
+                        evolution_sha256), but for the published logs made before it was
+                        recorded (BEFORE_EVOLUTION_SHA256, by sha256)
 
 What it cannot see: the numbers a life's simulation gives (fitness, rewards, poses),
 short of living the life again. See docs/provenance-checks.md.
@@ -22,7 +26,27 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from tdcbim.data.files import sha256_file
 from tdcbim.data.logs import LogError, Message
+
+# The published logs made from an evolution log before its sha256 was recorded, by their
+# own sha256 (docs/results/ is never rewritten): the default scale's first learning tests
+# and trace, docs/results/default_view/. Any other log made from one names it.
+BEFORE_EVOLUTION_SHA256 = frozenset(
+    {
+        "aa24785b716005821edb4b2e8e49b625762599a97b23a2277c2901ede674d22f",  # default_view/learning/experts/run0.mcap
+        "643cefcb273b63b18ae39b90adf5d0571126bac1742172d281d7b7bb4c08abba",  # default_view/learning/experts/run1.mcap
+        "7877ec0531375d2e3519e865a2a6b3ae62f0fde72f9a7afc8090ec7494d8205a",  # default_view/learning/experts/run2.mcap
+        "0c20b6d72fc0396107b8a3583412884bcb09d23d08078e119d3a8a45c7fdc8a2",  # default_view/learning/experts/run3.mcap
+        "e996862fab8e8a695a28380589f9396760ddcc0981cd21b5cbba0d59fcca7cb0",  # default_view/learning/experts/run4.mcap
+        "6460aa3e4adb53ca12ed4af0e5e8f1ec56100aa62a73cf9676522db10784e6f7",  # default_view/learning/reinforcers/run0
+        "f2c326bcc583c25ff5a659888ed6e87771286f4535f97374566a0b694c6f0bb0",  # default_view/learning/reinforcers/run1
+        "892a39ee08064c2fc41c1e4ebab40f178969002a374c32069ad3072da8ca7a45",  # default_view/learning/reinforcers/run2
+        "ebf3054c027be661eec809b836345d989abadc01ddf2734329829d1bac628344",  # default_view/learning/reinforcers/run3
+        "9c43bfce8c0d9b39e624809b60e3a60ead3ef367b5c631c74577b4619f07fa24",  # default_view/learning/reinforcers/run4
+        "53a7b68b072697c145e3c9d3d86dba4e3adcee8126195627cc32ff89e88a9dd7",  # default_view/traces/reinforcers.mcap
+    }
+)
 
 
 @dataclass(frozen=True)
@@ -38,6 +62,7 @@ class Contents:
 
     messages: dict[str, list[dict[str, Any]]]
     metadata: dict[str, str] = field(default_factory=dict)
+    sources: tuple[str, ...] = ()
 
 
 def shape(value: Any, depth: int) -> tuple[int, ...] | None:
@@ -73,6 +98,12 @@ def check_contents(path, meta: dict[str, str], messages: list[Message], want: Co
     for key, value in want.metadata.items():
         if meta.get(key) != value:
             raise LogError(f"{path}: its metadata says {key} {meta.get(key)!r}, its config gives {value!r}")
+    missing = [key for key in want.sources if key not in meta]
+    if missing and sha256_file(path) not in BEFORE_EVOLUTION_SHA256:
+        raise LogError(
+            f"{path}: its metadata names no {missing[0]} (of the evolution log it was made from, which every "
+            f"{meta['kind']} log of {meta['condition']} names); re-run it"
+        )
     unknown = sorted({m.topic for m in messages} - set(want.messages))
     if unknown:
         raise LogError(f"{path}: holds {unknown[0]} messages, which its job does not write")

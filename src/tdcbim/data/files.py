@@ -5,7 +5,9 @@ disk, and is then renamed over the final name, so an interrupted job leaves eith
 old file or nothing, never a half-written file that looks complete. A write that fails
 (read-only folder, full disk) raises OutputError naming the file, and leaves any earlier
 file of that name untouched. An output that exists and is not a regular file (a device,
-a FIFO, a folder) is refused, never replaced. A temporary sibling left by a killed writer
+a FIFO, a folder) is refused, never replaced; so is a symbolic link to nothing. A link to a
+regular file is replaced by the file written, as a file is (the file it named is left as it
+was). A temporary sibling left by a killed writer
 (its process gone) is removed by the next write of that file. `write_all` writes several
 files all or nothing: every one under its temporary name first, then the renames.
 `check_outputs` is the one check of a command's outputs before it runs: each must be a
@@ -44,13 +46,18 @@ def _kind(mode: int) -> str:
 
 
 def check_output(path: str | Path) -> Path:
-    """`path` as an output: not empty, and a regular file if it exists; else OutputError."""
+    """`path` as an output: not empty, a regular file if it exists, not a symbolic link to
+    nothing; else OutputError."""
     if str(path) == "":
         raise OutputError("cannot write '': an empty path")
     path = Path(path)
     try:
         mode = path.stat().st_mode
     except FileNotFoundError:
+        if path.is_symlink():  # a link to nothing: renaming over it would drop the link
+            raise OutputError(
+                f"cannot write {path}: it is a symbolic link to {os.readlink(path)}, which does not exist"
+            ) from None
         return path
     except OSError as exc:
         raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None

@@ -302,9 +302,11 @@ _OPCODES = {3: "schema", 5: "message", 6: "chunk", 9: "attachment", 12: "metadat
 
 def _too_big(path, what: str, size: int, limit: str) -> LogError:
     """`<path>: <what> <size> bytes, over the <LIMITS[limit]> limit on <the limit's name>`."""
-    bound = LIMITS[limit]
-    said = f"{bound // MiB} MiB" if bound % MiB == 0 else f"{bound:,}-byte"
-    return LogError(f"{path}: {what} {size:,} bytes, over the {said} limit on {_LIMIT_NAMES[limit]}")
+    return LogError(f"{path}: {what} {size:,} bytes, over the {_bytes(LIMITS[limit])} limit on {_LIMIT_NAMES[limit]}")
+
+
+def _bytes(bound: int) -> str:
+    return f"{bound // MiB} MiB" if bound % MiB == 0 else f"{bound:,}-byte"
 
 
 _LIMIT_NAMES = {
@@ -361,7 +363,7 @@ def check_sizes(path: str | Path) -> None:
     if unpacked > max(LIMITS["decompressed"], EXPANSION * size):
         raise LogError(
             f"{path}: its chunks decompress to {unpacked:,} bytes, over the limit on a log's chunks decompressed "
-            f"({LIMITS['decompressed'] // MiB} MiB, or {EXPANSION} times its {size:,} bytes on disk)"
+            f"(the {_bytes(LIMITS['decompressed'])} limit, or {EXPANSION} times its {size:,} bytes on disk)"
         )
 
 

@@ -17,8 +17,10 @@ messages must say the condition and run its metadata says. Whatever the config g
 the attachment must give the log's fingerprint and its `experiment.seed` the metadata's
 `seed`; and, given `expect` (experiments/expected.py), the numbers the log holds must be
 those its config gives its job (data/contents.py: the seeds of every life, the sizes,
-the step counts). `read_logs` reads the logs of one table so, all of one config
-(`same_config`), with a warning line on stderr when they were made by different code
+the step counts), and its numbers must agree with each other (data/substance.py: a
+fitness and its performance, a generation's best, a curve and its rewards). `read_logs`
+reads the logs of one table so, all of one config (`same_config`), with a warning line
+on stderr when they were made by different code
 (git revision, package versions); `audit_provenance` gives `tdcbim audit` read_log's
 refusal as a problem.
 
@@ -57,6 +59,7 @@ from tdcbim.data.catalog import CATALOG
 from tdcbim.data.contents import check_contents
 from tdcbim.data.files import sha256_file
 from tdcbim.data.logs import LogError, Message, file_version, read_messages, read_metadata
+from tdcbim.data.substance import check_numbers
 
 KINDS = {"evolve": "an evolution", "learn": "a learning-test", "trace": "a trace", "compose": "a composition"}
 ALL_RUNS = "all"  # the `run` of a log that holds every run (an arm of a study beyond the paper)
@@ -279,6 +282,9 @@ def read_log(
                 raise LogError(f"{path}: a {m.topic} message says {key} {m.payload[key]!r}, its metadata {meta[key]!r}")
     if expect is not None:
         check_contents(path, meta, messages, expect(_held_config(path), meta), topics)
+    problems = check_numbers(messages)  # the numbers against each other (data/substance.py)
+    if problems:
+        raise LogError(f"{path}: {problems[0]}" + (f" (and {len(problems) - 1} more problems)" if problems[1:] else ""))
     return meta, messages
 
 

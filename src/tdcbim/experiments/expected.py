@@ -4,7 +4,7 @@
     evolve C run R      generation g = 0..G-1: its number, the seeds of every life
                         (evolution.generation_seeds), P fitnesses, P x 6 performances, P
                         parents (all -1 in generation 0); best genome g: its number,
-                        genome_size(C, E) genes; the re-evaluation: generation G-1, its
+                        life.genes(C, cfg) genes; the re-evaluation: generation G-1, its
                         seeds (evolution.reevaluation_seeds), R lives, the genome's size
     learn L run R       per test t and sub-task k: test, task, its seed (learner_seed),
                         window, steps, W = n_windows(steps, window) numbers per curve; a
@@ -23,7 +23,9 @@
                         6 best colour maps' performances and the 6 maps (4 experts each)
 
 G, P, R: evolution.generations, population, reevaluations; E: life.n_experts (an arm's own).
-A log of a job no command runs (an unknown condition) has no Contents (None).
+A log of a job no command runs (an unknown condition) has no Contents (None). A log made
+from an evolution log (an evolved learner's tests, the evolved reinforcers' trace, a
+composition) names it in its metadata (SOURCE: evolution_log, evolution_sha256).
 """
 
 from __future__ import annotations
@@ -37,10 +39,13 @@ from tdcbim.data.provenance import ALL_RUNS
 from tdcbim.experiments.composition import HANDS, composition_seeds
 from tdcbim.experiments.evolution import generation_seeds, reevaluation_seeds
 from tdcbim.experiments.learning_tests import learner_seed
-from tdcbim.experiments.plan import EVOLVED, LEARNERS, LIVES_AS, TRACED
+from tdcbim.experiments.plan import EVOLVED, EVOLVED_LEARNERS, LEARNERS, LIVES_AS, TRACED
 from tdcbim.experiments.studies import ARMS, arm_about, arm_metadata
 from tdcbim.experiments.traces import SEGMENTS
-from tdcbim.model.life import genome_size, n_windows
+from tdcbim.model.life import genes as genome_genes
+from tdcbim.model.life import n_windows
+
+SOURCE = ("evolution_log", "evolution_sha256")  # what jobs._source writes
 
 
 def expected(cfg: Config, meta: dict[str, str]) -> Contents | None:
@@ -69,7 +74,7 @@ def _expected(cfg: Config, kind: str, condition: str, run: str) -> Contents | No
 def _evolution(cfg: Config, condition: str, run: int) -> Contents:
     ev = cfg.evolution
     P, G, R = ev.population, ev.generations, ev.reevaluations
-    genes = Shape((genome_size(condition, cfg.life.n_experts),))
+    genes = Shape((genome_genes(condition, cfg),))
     generations = [
         {
             "condition": condition,
@@ -127,7 +132,8 @@ def _learning(cfg: Config, learner: str, run: int) -> Contents:
     lives_a_childhood = LIVES_AS.get(learner) == "reinforcers"  # recorded in the test's windows
     runs = range(run, run + 1)
     childhood = _per_test(cfg, learner, runs, picks) if lives_a_childhood else []
-    return Contents({"/learning/curve": _curves(cfg, learner, learner, runs), "/learning/childhood": childhood})
+    messages = {"/learning/curve": _curves(cfg, learner, learner, runs), "/learning/childhood": childhood}
+    return Contents(messages, sources=SOURCE if learner in EVOLVED_LEARNERS else ())
 
 
 def _arm(cfg: Config, name: str) -> Contents:
@@ -158,7 +164,8 @@ def _trace(cfg: Config, learner: str, run: int) -> Contents:
             "/trace/step": steps,
             "/robot/pose": [{}] * len(steps),
             "/robot": [{}] * len(steps),
-        }
+        },
+        sources=SOURCE if learner != "handmade" else (),
     )
 
 
@@ -183,4 +190,4 @@ def _composition(cfg: Config, condition: str, run: int) -> Contents:
         }
         for rep, seed in enumerate(composition_seeds(cfg, condition, run))
     ]
-    return Contents({"/composition/followers": [followers], "/composition/life": lives})
+    return Contents({"/composition/followers": [followers], "/composition/life": lives}, sources=SOURCE)
