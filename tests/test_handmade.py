@@ -2,6 +2,7 @@
 and a childhood with them gives each colour its own expert in most seeds."""
 
 import numpy as np
+import pytest
 
 from helpers import TINY
 from tdcbim.config import Config
@@ -31,10 +32,25 @@ def test_each_reinforcer_rewards_its_own_colour_under_the_central_cells():
     assert np.allclose([ac.reinforcer_reward(g, black) for g in G], np.tanh(-1.0))
 
 
-def test_most_childhoods_give_each_colour_its_own_expert():
-    """With the default config, a 100k-step childhood ends with the three track colours
-    picked mostly by three different experts in at least 8 of 10 seeds."""
-    cfg = Config.from_dict({"life": {"window": 10_000}})
+@pytest.mark.parametrize(
+    "rule",
+    [
+        "picked",
+        pytest.param(
+            "onehot",
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="under the one-hot rule (the paper's reading) the hand-made reinforcers split the three "
+                "colours over three experts in 5 of 10 seeds: the mirror image of the picked rule, which splits "
+                "them but loses the preference for the learning expert (test_learning.py)",
+            ),
+        ),
+    ],
+)
+def test_most_childhoods_give_each_colour_its_own_expert(rule):
+    """A 100k-step childhood with the hand-made reinforcers ends with the three track colours
+    picked mostly by three different experts in at least 8 of 10 seeds (the picked rule)."""
+    cfg = Config.from_dict({"life": {"window": 10_000}, "learning": {"selector_rule": rule}})
     world = World.build(cfg)
     G = handmade_genome(3).reshape(3, N_INPUTS)
     distinct = 0
