@@ -575,6 +575,8 @@ def test_the_slurm_profile_plans_every_job_of_the_paper_scale(workdir):
     assert local.returncode == 0 and slurm.returncode == 0, slurm.stderr[-2000:]
     plan = _planned(slurm)
     assert plan == _planned(local) and plan["evolve"] == 30 and plan["learn"] == 50, plan
+    said = re.search(r"the same (\d+) jobs", " ".join((ROOT / "docs/cluster.md").read_text().split()))
+    assert said and int(said[1]) == sum(plan.values()), "docs/cluster.md's job count is not the dry run's"
 
 
 # a stand-in for sbatch: runs the job script in the background, on this machine, in the
