@@ -5,6 +5,7 @@ arena:
   line_width: 0.035
   raster: 1024
   target_radius: 0.04
+  layout: junctions
 robot:
   max_translation: 0.01
   speed_floor: 0.5
@@ -24,7 +25,7 @@ learning:
   selector_actor_lr_adult: 1.0
   selector_critic_lr_adult: 0.02
   uniform_mix: 0.1
-  selector_rule: picked
+  selector_rule: onehot
   init_weight: 0.1
   flat_actor_lr: 0.02
   flat_critic_lr: 0.02
@@ -36,7 +37,6 @@ life:
   trial_timeout: 500
   window: 1000
   childhood_signal: td
-  reinforcer_credit: distance
 evolution:
   generations: 30
   population: 20
