@@ -13,9 +13,9 @@ import math
 import numpy as np
 
 from helpers import TINY
+from tdcbim import elementary as el
 from tdcbim.config import Config
 from tdcbim.experiments import evolution as ga
-from tdcbim.model import elementary as el
 from tdcbim.model.arena import rasterise
 from tdcbim.model.life import CONDITIONS, live, random_genome, run_flat
 from tdcbim.model.normal import standard_normal

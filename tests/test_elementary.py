@@ -1,4 +1,4 @@
-"""The portable elementary functions (model/elementary.py, plain Python, and
+"""The portable elementary functions (tdcbim/elementary.py, plain Python, and
 model/elementary_jit.py, the same compiled): accurate against mpmath, the special values
 of C99 Annex F, the same bits compiled and as plain Python, and the same bits as recorded
 here (the golden bits, which pin them across machines)."""
@@ -15,7 +15,7 @@ import pytest
 from numba import njit
 from numba.core.errors import TypingError
 
-from tdcbim.model import elementary as el
+from tdcbim import elementary as el
 from tdcbim.model import elementary_jit as jit
 
 UNARY = ("exp", "expm1", "log", "tanh", "sin", "cos", "atan", "sigmoid")

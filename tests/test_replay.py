@@ -149,10 +149,11 @@ def test_a_number_forged_with_consistent_checksums_fails_the_replay_by_name(run,
 
 
 def test_a_log_made_before_the_simulation_was_portable_is_not_replayed(tmp_path):
-    """Every published log was made with the C library's functions and NumPy's normals
-    (derived.portable): the replay says so and lives none of its lives; forced to, it
-    names the field that differs and why."""
-    published = ROOT / "docs/results/evolution/reinforcers/run0.mcap"
+    """The logs published before 2026-12-25 were made with the C library's functions and
+    NumPy's normals (derived.portable): the replay says so and lives none of its lives;
+    forced to, it names the field that differs and why. (The default run's, made since,
+    is replayed: the workflow's audit does it.)"""
+    published = ROOT / "docs/results/baselines/evolution/reinforcers/run0.mcap"
     out = run_cli("audit", published, "--replay")
     assert out.returncode == 0, out.stdout + out.stderr
     assert f"not replayed: {published}: made at revision " in out.stderr

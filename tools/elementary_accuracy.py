@@ -1,4 +1,4 @@
-"""The accuracy of tdcbim.model.elementary against mpmath, and its speed against math.
+"""The accuracy of tdcbim.elementary against mpmath, and its speed against math.
 
     python tools/elementary_accuracy.py [--points N] [--workers 2] [--seed 0]
     python tools/elementary_accuracy.py --speed

@@ -28,9 +28,9 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from tdcbim import elementary as el
 from tdcbim.config import Config, LifeConfig, excerpt
 from tdcbim.constants import BLACK, N_INPUTS, TASK_IDS, TRACK_RGB
-from tdcbim.model import elementary as el
 from tdcbim.model import kernel
 from tdcbim.model.oracle import reward_rates
 from tdcbim.model.world import World

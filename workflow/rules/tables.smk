@@ -95,9 +95,9 @@ rule audit:
         "results/logs/audit.log",
     benchmark:
         "results/benchmarks/audit.tsv"
-    threads: MAX_THREADS
     conda:
         ENV
+    threads: MAX_THREADS
     shell:
         "tdcbim audit {input.evolution} --table evolution={input.evolution_table}"
         " --table elites={input.elites}"

@@ -41,7 +41,6 @@ each chunk as it breaks it up. Past a limit, LogError names it, e.g. `a message 
 from __future__ import annotations
 
 import json
-import math
 import os
 import platform
 import struct
@@ -51,6 +50,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from tdcbim import elementary as el
 from tdcbim.constants import TRACK_RGB
 from tdcbim.data.files import OutputError, atomic_path
 
@@ -90,8 +90,8 @@ def _stamp(ns: int) -> dict[str, int]:
 
 def _pose(x: float, y: float, z: float = 0.0, heading: float = 0.0) -> dict[str, Any]:
     """A foxglove.Pose: position (m), heading (rad) as a rotation about z."""
-    half = float(heading) / 2  # the C library's sin and cos: numpy's vectorised ones differ with AVX-512
-    orientation = {"x": 0.0, "y": 0.0, "z": math.sin(half), "w": math.cos(half)}
+    half = float(heading) / 2  # the project's sin and cos: the C library's differ by CPU (elementary.py)
+    orientation = {"x": 0.0, "y": 0.0, "z": el.sin(half), "w": el.cos(half)}
     return {"position": {"x": float(x), "y": float(y), "z": float(z)}, "orientation": orientation}
 
 

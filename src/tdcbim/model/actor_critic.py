@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tdcbim.model import elementary as el
+from tdcbim import elementary as el
 from tdcbim.model.ordered import dot, matvec
 
 

@@ -71,9 +71,9 @@ from functools import lru_cache
 
 import numpy as np
 
+from tdcbim import elementary as el
 from tdcbim.config import ArenaConfig
 from tdcbim.constants import BLACK, BLUE, GREEN, RED
-from tdcbim.model import elementary as el
 
 
 @dataclass(frozen=True)

@@ -29,9 +29,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tdcbim import elementary as el
 from tdcbim.config import ArenaConfig, CameraConfig, RobotConfig
 from tdcbim.constants import CHANNELS, COLS, N_INPUTS, N_PIXELS, ROWS
-from tdcbim.model import elementary as el
 
 
 @dataclass(frozen=True)

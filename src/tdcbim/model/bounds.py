@@ -37,8 +37,8 @@ from functools import lru_cache
 
 import numpy as np
 
+from tdcbim import elementary as el
 from tdcbim.config import Config
-from tdcbim.model import elementary as el
 from tdcbim.model.arena import Floor, SubTask
 from tdcbim.model.oracle import reward_rates
 

@@ -25,7 +25,7 @@ from numba import njit, types
 from numba.core.errors import TypingError
 from numba.extending import intrinsic, overload
 
-from tdcbim.model import elementary as _el
+from tdcbim import elementary as _el
 
 # ---------------------------------------------------------------- exact bit moves
 
@@ -49,7 +49,7 @@ def _bitcast_i2f(typingctx, i):
 @overload(_el._bits, inline="always")
 def _bits_numba(x):
     if x != types.float64:
-        raise TypingError(f"tdcbim.model.elementary takes float64 arguments, not {x}")
+        raise TypingError(f"tdcbim.elementary takes float64 arguments, not {x}")
     return lambda x: _bitcast_f2i(x)
 
 

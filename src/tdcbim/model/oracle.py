@@ -21,9 +21,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tdcbim import elementary as el
 from tdcbim.config import Config, ConfigError
 from tdcbim.constants import COLS
-from tdcbim.model import elementary as el
 from tdcbim.model.arena import Floor, SubTask, rasterise
 from tdcbim.model.body import Body
 from tdcbim.model.ordered import total

@@ -21,9 +21,9 @@ import math
 
 import numpy as np
 
+from tdcbim import elementary as el
 from tdcbim.constants import CREDITS, SIGNALS
 from tdcbim.model import actor_critic as ac
-from tdcbim.model import elementary as el
 from tdcbim.model import selector as sel
 from tdcbim.model.body import dominant_colour
 from tdcbim.model.ordered import dot
