@@ -166,3 +166,41 @@ def test_the_baselines_target_plans_ppo_and_the_default_target_does_not(tmp_path
     assert "results/learning/ppo/run1.mcap" in text.split("rule aggregate_learning:", 1)[1].split("output:", 1)[0]
     counts, _ = plan()
     assert "baseline" not in counts and counts["learn"] == "10"
+
+
+@needs_sb3
+def test_a_baseline_killed_after_a_sub_task_resumes_to_the_whole_log(tmp_path, monkeypatch):
+    """The job checkpoints after every sub-task (resumable.py) and, started again, goes on
+    from there: the log of a run never stopped. PPO is replaced by a curve made from the
+    seed and sub-task, so that only the job's own bookkeeping is under test."""
+    from tdcbim import baselines
+    from tdcbim.experiments import resumable
+    from tdcbim.experiments.learning_tests import Curve
+
+    trained = []
+
+    def fake_train(tcfg, world, k, seed):
+        trained.append(k)
+        x = np.random.default_rng([seed, k]).random(2)
+        return Curve(k, x, x.round(), x / world.rates[k])
+
+    monkeypatch.setattr(baselines, "train", fake_train)
+    cfg = Config.from_dict(SMALL)
+    whole = baselines.baseline(cfg, 0, tmp_path / "whole.mcap", progress=None)
+    save = resumable.save_checkpoint
+
+    def save_then_stop(ckpt, state):
+        save(ckpt, state)
+        if state["done"] == 2:
+            raise KeyboardInterrupt
+
+    trained.clear()
+    out = tmp_path / "resumed.mcap"
+    with monkeypatch.context() as m:
+        m.setattr(resumable, "save_checkpoint", save_then_stop)
+        with pytest.raises(KeyboardInterrupt):
+            baselines.baseline(cfg, 0, out, progress=None)
+    assert not out.exists() and resumable.checkpoint_path(out).exists() and trained == [0, 1]
+    baselines.baseline(cfg, 0, out, progress=None)
+    assert trained == [0, 1, 2, 3, 4, 5]  # sub-tasks 1 and 2 were not trained again
+    assert out.read_bytes() == whole.read_bytes() and not resumable.checkpoint_path(out).exists()

@@ -20,7 +20,8 @@ from tdcbim.data.audit import stale_report
 from tdcbim.data.logs import read_messages, read_metadata
 from tdcbim.data.provenance import log_config, sidecar
 from tdcbim.experiments.evolution import generation_seeds, reevaluation_seeds
-from tdcbim.experiments.jobs import checkpoint_path, learn, trace
+from tdcbim.experiments.jobs import learn, trace
+from tdcbim.experiments.resumable import checkpoint_path
 from tdcbim.experiments.studies import run_arm
 from tdcbim.experiments.sweep import points
 
@@ -179,7 +180,7 @@ def test_an_attachment_that_does_not_give_the_fingerprint_is_refused_without_a_c
 @pytest.mark.parametrize("dropped", [("evolution_sha256",), ("evolution_log", "evolution_sha256")])
 def test_a_learning_log_without_its_evolution_keys_is_bad(made, tmp_path, capsys, dropped):
     """Every learning-test log of an evolved learner names the evolution log it was made
-    from (jobs._source writes both keys); only the published ones made before it was
+    from (elites.source writes both keys); only the published ones made before it was
     recorded lack them (contents.BEFORE_EVOLUTION_SHA256, checked by config:
     test_provenance). One dropped is BAD, by name, beside its own evolution log too."""
     d, logs = made

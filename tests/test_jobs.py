@@ -1,12 +1,16 @@
 """A GA run logs to MCAP every generation, the best genome and the re-evaluation, the
 same bytes for the same seed, with progress on stderr. Kills and resumes: test_resume.py."""
 
+import io
+
 from helpers import TINY, run_cli
 from tdcbim.config import Config
 from tdcbim.data.logs import read_messages, read_metadata
 from tdcbim.experiments import evolution as ga
-from tdcbim.experiments.jobs import checkpoint_path, evolve
+from tdcbim.experiments.jobs import evolve
 from tdcbim.experiments.plan import run_steps
+from tdcbim.experiments.progress import Progress
+from tdcbim.experiments.resumable import checkpoint_path
 
 
 def test_log_holds_every_generation_the_best_genome_and_the_reevaluation(tiny_cfg, tmp_path):
@@ -71,3 +75,37 @@ def test_genome_writes_the_elite_that_life_re_runs(tiny_log, tiny_file, tmp_path
     ):
         bad = run_cli("genome", *args)
         assert bad.returncode == 2 and needle in bad.stderr and len(bad.stderr.splitlines()) == 1, bad.stderr
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_progress_draws_a_bar_on_a_terminal_and_plain_lines_elsewhere():
+    """On a terminal a job's progress is one bar (rich) with its count, summary, speed and
+    ETA, its other lines above it; in a file or a pipe, one plain line per unit."""
+    plain, tty = io.StringIO(), _Terminal()
+    for stream in (plain, tty):
+        bar = Progress("experts run 0", 3, stream)
+        bar.say("resuming after generation 1/3")
+        for n in (2, 3):
+            bar.step(n, f"best 0.{n}00", 1000)
+        bar.close()
+    lines = plain.getvalue().splitlines()
+    assert lines[0] == "[experts run 0] resuming after generation 1/3"
+    expected = [["[experts run 0] 2/3", "best 0.200"], ["[experts run 0] 3/3", "best 0.300"]]
+    assert [line.split("  ")[:2] for line in lines[1:]] == expected
+    assert all(" M steps/s  ETA " in line for line in lines[1:])
+    drawn = tty.getvalue()
+    assert "[experts run 0] resuming after generation 1/3" in drawn
+    assert "3/3" in drawn and "best 0.300" in drawn and "M steps/s  ETA" in drawn
+    assert "━" in drawn  # the bar
+    assert "[experts run 0] 2/3  best" not in drawn  # no plain line per unit
+
+
+def test_progress_to_nowhere_says_nothing():
+    bar = Progress("x", 2, None)
+    bar.say("nothing")
+    bar.step(1, "", 10)
+    bar.close()

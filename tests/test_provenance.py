@@ -20,7 +20,8 @@ from tdcbim.data.audit import stale_report
 from tdcbim.data.files import sha256_file, write_text
 from tdcbim.data.logs import read_metadata
 from tdcbim.data.provenance import BEFORE_FINGERPRINTS, sidecar
-from tdcbim.experiments.jobs import checkpoint_path, learn, trace
+from tdcbim.experiments.jobs import learn, trace
+from tdcbim.experiments.resumable import checkpoint_path, save_checkpoint
 
 SEED1 = dict(TINY, experiment=dict(TINY["experiment"], seed=1))
 
@@ -450,10 +451,8 @@ def test_an_edited_checkpoint_is_not_trusted(tiny_log, tmp_path):
     ckpt = checkpoint_path(out)
     (tmp_path / "c.yaml").write_text(yaml.safe_dump(TINY))
     cmd = ["evolve", "--config", tmp_path / "c.yaml", "--condition", "experts", "--run", 0, "--out", out]
-    from tdcbim.experiments import jobs
-
     state = {"fingerprint": "x", "generation": 2, "messages": [], "population": [], "parent": [], "fitness": None}
-    jobs._save_checkpoint(ckpt, state)
+    save_checkpoint(ckpt, state)
     edited = json.loads(ckpt.read_text())
     edited["generation"] = 1
     ckpt.write_text(json.dumps(edited))

@@ -16,7 +16,8 @@ from helpers import TINY, kill_after_checkpoint, run_cli
 from tdcbim.config import Config
 from tdcbim.data.logs import read_messages
 from tdcbim.data.tables import build_table
-from tdcbim.experiments.jobs import checkpoint_path, evolve, learn, trace
+from tdcbim.experiments.jobs import evolve, learn, trace
+from tdcbim.experiments.resumable import checkpoint_path
 from tdcbim.model.bounds import to_upper
 
 

@@ -11,7 +11,8 @@ import yaml
 from helpers import TINY
 from tdcbim.cli import main
 from tdcbim.config import Config
-from tdcbim.experiments import bench, jobs, studies
+from tdcbim.experiments import bench, jobs, resumable, studies
+from tdcbim.experiments.resumable import checkpoint_path
 from tdcbim.experiments.workers import in_order
 from tdcbim.model import kernel
 from tdcbim.model.world import World
@@ -27,14 +28,14 @@ class Killed(Exception):
 
 def _killed_after(monkeypatch, key: str, at: int) -> None:
     """Every job stops (Killed) once its checkpoint's `key` reaches `at`."""
-    save = jobs._save_checkpoint
+    save = resumable.save_checkpoint
 
     def save_then_stop(ckpt, state):
         save(ckpt, state)
         if state[key] >= at:
             raise Killed
 
-    monkeypatch.setattr(jobs, "_save_checkpoint", save_then_stop)
+    monkeypatch.setattr(resumable, "save_checkpoint", save_then_stop)
 
 
 def _job(job: str, evolution_log):
@@ -100,7 +101,7 @@ def test_a_job_resumed_at_another_thread_count_writes_the_same_bytes(
         _killed_after(m, key, at)
         with pytest.raises(Killed):
             run(out, 3)
-    assert not out.exists() and jobs.checkpoint_path(out).exists()
+    assert not out.exists() and checkpoint_path(out).exists()
     said = io.StringIO()
     assert run(out, 2, said).read_bytes() == whole.read_bytes()
     assert "resuming after" in said.getvalue()

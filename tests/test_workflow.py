@@ -20,8 +20,8 @@ from tdcbim.config import Config, config_markdown, recon_table, schema_yaml
 from tdcbim.data.catalog import TABLES
 from tdcbim.data.logs import read_messages
 from tdcbim.data.tables import build_table, read_csv
-from tdcbim.experiments.jobs import checkpoint_path
 from tdcbim.experiments.plan import EVOLVED, LEARNERS, TRACED
+from tdcbim.experiments.resumable import checkpoint_path
 from tdcbim.model.bounds import to_upper
 
 

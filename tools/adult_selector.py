@@ -40,7 +40,7 @@ import numpy as np
 
 from tdcbim.config import Config, ConfigError, read_yaml_file
 from tdcbim.experiments.composition import composition_seeds, map_steps
-from tdcbim.experiments.jobs import elite
+from tdcbim.experiments.elites import elite
 from tdcbim.model.life import live_alone, live_readout
 from tdcbim.model.world import World
 

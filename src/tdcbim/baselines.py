@@ -16,7 +16,8 @@
                learning table reads it as one more learner
 
 torch runs on one thread (torch.set_num_threads(1)), so a run writes the same log every
-time with the same packages. A job is not checkpointed: run again, it starts over.
+time with the same packages. A job is checkpointed after every sub-task (resumable.py):
+run again after an interruption, it goes on from there with the same packages.
 stable-baselines3 and torch come with the `baselines` extra (environment-baselines.lock).
 """
 
@@ -36,8 +37,8 @@ from stable_baselines3.common.logger import Logger
 from tdcbim.config import Config
 from tdcbim.constants import BASELINES, N_TASKS, TASK_IDS
 from tdcbim.env import ENV_ID_V1
-from tdcbim.experiments.jobs import Progress, _write, curve_message
-from tdcbim.experiments.learning_tests import Curve, learner_seed, learning_config
+from tdcbim.experiments.learning_tests import Curve, curve_message, learner_seed, learning_config
+from tdcbim.experiments.resumable import Resumable, fingerprint
 from tdcbim.model.life import n_windows
 from tdcbim.model.world import World
 
@@ -84,21 +85,20 @@ def train(tcfg: Config, world: World, k: int, seed: int) -> Curve:
 
 
 def baseline(cfg: Config, run: int, out: str | Path, progress: TextIO | None = sys.stderr) -> Path:
-    """learning_test.repeats tests of PPO on the six sub-tasks, run `run`; writes the log `out`."""
-    out, lt = Path(out), cfg.learning_test
+    """learning_test.repeats tests of PPO on the six sub-tasks, run `run`; writes the log
+    `out`. Checkpointed after every sub-task; a checkpoint made with other versions of
+    stable-baselines3 or torch is not taken."""
+    lt = cfg.learning_test
     tcfg = learning_config(cfg, "flat")
     world = World.build(tcfg)
-    bar = Progress(f"baseline {BASELINE} run {run}", lt.repeats * N_TASKS, progress)
-    messages = []
-    for test in range(lt.repeats):
-        seed = learner_seed(cfg, BASELINE, run, test)
-        for k in range(N_TASKS):
-            curve = train(tcfg, world, k, seed)
-            messages.append(curve_message(cfg, BASELINE, run, test, test, curve, seed))
-            bar.step(
-                test * N_TASKS + k + 1, f"task {k + 1} last-window performance {curve.performance[-1]:.3f}", lt.steps
-            )
     versions = {"stable_baselines3": stable_baselines3.__version__, "torch": torch.__version__}
-    _write(out, messages, cfg, kind="learn", condition=BASELINE, run=str(run), **versions)
-    bar.say(f"done: wrote {out}")
-    return out
+    key = fingerprint(cfg, kind="learn", condition=BASELINE, run=run, **versions)
+    label = f"baseline {BASELINE} run {run}"
+    with Resumable(out, key, label, lt.repeats * N_TASKS, "sub-task", progress) as job:
+        for i in job.todo():
+            test, k = divmod(i, N_TASKS)
+            seed = learner_seed(cfg, BASELINE, run, test)
+            curve = train(tcfg, world, k, seed)
+            message = curve_message(cfg, BASELINE, run, test, test, curve, seed)
+            job.record([message], f"task {k + 1} last-window performance {curve.performance[-1]:.3f}", lt.steps)
+        return job.finish(cfg, kind="learn", condition=BASELINE, run=str(run), **versions)

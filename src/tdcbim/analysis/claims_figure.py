@@ -19,7 +19,7 @@ import pandas as pd
 
 from tdcbim.analysis.claims import c1, c2, c5
 from tdcbim.analysis.claims.common import SHORT
-from tdcbim.analysis.figures import _pyplot, save
+from tdcbim.analysis.figures import pyplot, save
 from tdcbim.constants import TASK_IDS
 
 FLAT_NAMES = {"flat": "matched flat", "flat_tuned": "tuned flat"}
@@ -123,7 +123,7 @@ def _title(summary: pd.DataFrame, claim: str) -> str:
 
 def figure(summary: pd.DataFrame, stem: str | Path, scale: str = "") -> list[Path]:
     """A panel per claim C1-C5 (see the module docstring); the legend in the sixth."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(2, 3, figsize=(12, 7.8))
     for ax, claim in zip(axes.ravel(), PANELS):
         _panel(plt, ax, summary, claim)

@@ -37,8 +37,10 @@ LABELS = {
 STYLES = {"reinforcers": ("black", "-"), "experts": ("0.35", "--"), "experts_selector": ("0.6", ":")}
 
 
-def _pyplot():
-    import matplotlib
+def pyplot():
+    """matplotlib's pyplot on the Agg backend, in the project's figure style (every figure
+    module draws with it)."""
+    import matplotlib  # imported when a figure is drawn: the CLI and the tables start without it
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -74,7 +76,7 @@ def save(fig, stem: str | Path, also: dict[Path, bytes] | None = None) -> list[P
 
 def fig3a(evo: pd.DataFrame, stem: str | Path, scale: str = "") -> list[Path]:
     """Best fitness per generation, mean +/- sd over runs, per condition."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(4.6, 3.2))
     for c in ORDER:
         if c not in set(evo.condition):
@@ -134,7 +136,7 @@ def _curves(ax, learning: pd.DataFrame, task: int | None = None) -> None:
 def fig3b(learning: pd.DataFrame, stem: str | Path, scale: str = "") -> list[Path]:
     """Mean normalised performance (over the 6 sub-tasks) vs adult learning steps, with a
     band of +/- sd over learning tests."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(4.6, 4.4))
     fig.subplots_adjust(bottom=0.38)
     _curves(ax, learning)
@@ -154,7 +156,7 @@ def fig3b(learning: pd.DataFrame, stem: str | Path, scale: str = "") -> list[Pat
 def fig3b_tasks(learning: pd.DataFrame, stem: str | Path, scale: str = "") -> list[Path]:
     """Figure 3b's curves, one panel per sub-task (the mean of Figure 3b hides a weak
     sub-task), on one y scale; band +/- sd over learning tests."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(2, 3, figsize=(9.2, 5.6), sharex=True, sharey=True)
     for ax, k in zip(axes.ravel(), TASK_IDS):
         _curves(ax, learning, task=k)
@@ -209,7 +211,7 @@ def fig4(
     show the start (triangle) and the target (circle of the target radius); panel (a) has
     a scale bar."""
     line_width, side, target_radius = arena.line_width, arena.side, arena.target_radius
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(2, 4, figsize=(10, 5.4))
     lw_pt = line_width / side * 5.4 / 2 * 72 * 0.9  # track width in points, roughly to scale
     for ax, (seg, title) in zip(axes.ravel(), PANELS.items()):
@@ -263,7 +265,7 @@ def composition(df: pd.DataFrame, stem: str | Path, scale: str = "", seed: int =
     of the sub-task's best colour map (no learning time: a reference); the composition gain
     (hierarchy / best single expert, mean over runs) in the panel's title, its CI drawn
     from `seed` as the claims table draws it (experiment.seed), so the two agree."""
-    plt = _pyplot()
+    plt = pyplot()
     conds = [c for c in ORDER if c in set(df.condition)]
     est = comp.estimates(df, seed)
     fig, axes = plt.subplots(1, len(conds), figsize=(3.4 * len(conds), 3.2), sharey=True, squeeze=False)

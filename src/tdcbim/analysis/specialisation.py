@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 
 from tdcbim.analysis.claims.c3_c4 import childhood_arrays, edge_windows
-from tdcbim.analysis.figures import _pyplot, save
+from tdcbim.analysis.figures import pyplot, save
 from tdcbim.constants import BLACK, BLUE, COLOUR_NAMES, GREEN, RED
 
 ROWS = {"reinforcers": "evolved reinforcers", "handmade": "hand-made reinforcers (control)"}
@@ -54,7 +54,7 @@ LEGEND = ("red's at the end", "green's", "blue's")  # what renumbered experts 1-
 def figure(childhood: pd.DataFrame, stem: str | Path, window: int, steps: int, scale: str = "") -> list[Path]:
     """A row per learner with a childhood, a panel per colour in view: the shares of
     `shares` stacked per window of `window` steps, over the `steps` of childhood."""
-    plt = _pyplot()
+    plt = pyplot()
     conditions = [c for c in ROWS if c in set(childhood.condition)]
     fig, axes = plt.subplots(len(conditions), 4, figsize=(10, 2.3 * len(conditions) + 0.9), squeeze=False)
     for row, condition in zip(axes, conditions):

@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 
 from tdcbim.analysis.claims.common import METRIC_COLUMNS
-from tdcbim.analysis.figures import _pyplot, save
+from tdcbim.analysis.figures import pyplot, save
 
 REQUIRED = [c for c in METRIC_COLUMNS if c != "bound"]  # bound may be absent (then "")
 NUMERIC = ("value", "lo", "hi", "n")
@@ -112,7 +112,7 @@ def figure(
     points = list(dict.fromkeys(table.point))
     baseline = points[0] if baseline is None else baseline
     by_key = {key: d.set_index("point") for key, d in table.groupby(["claim", "metric"], sort=False)}
-    plt = _pyplot()
+    plt = pyplot()
     n_rows = -(-len(KEY_METRICS) // COLUMNS_PER_ROW)
     width = max(2.3, 0.5 * len(points) + 1.1)
     fig, axes = plt.subplots(n_rows, COLUMNS_PER_ROW, figsize=(width * COLUMNS_PER_ROW, 2.1 * n_rows), squeeze=False)

@@ -47,7 +47,9 @@ from tdcbim.constants import TASK_IDS  # noqa: E402
 from tdcbim.data.files import write_text  # noqa: E402
 from tdcbim.data.logs import read_messages, read_metadata  # noqa: E402
 from tdcbim.experiments import bench, jobs  # noqa: E402
+from tdcbim.experiments.elites import best_elite  # noqa: E402
 from tdcbim.experiments.plan import EVOLVED, LEARNERS  # noqa: E402
+from tdcbim.experiments.resumable import checkpoint_path  # noqa: E402
 from tdcbim.experiments.seeds import genes_of_life  # noqa: E402
 from tdcbim.experiments.studies import ARMS, run_arm  # noqa: E402
 from tdcbim.model.life import CONDITIONS, genes, live, random_genome  # noqa: E402
@@ -243,7 +245,7 @@ def _evolve_parser(sub) -> None:
 
 def cmd_evolve(args) -> int:
     cfg = model_config(args.config, "evolve")
-    outputs([("--out", args.out), ("--out", jobs.checkpoint_path(args.out))], [args.config])
+    outputs([("--out", args.out), ("--out", checkpoint_path(args.out))], [args.config])
     with writing("--out"):
         jobs.evolve(cfg, args.condition, args.run, args.out, progress=progress(args), threads=args.threads)
     return 0
@@ -270,7 +272,7 @@ def _learn_parser(sub) -> None:
 def _run_from_evolution(args, stage: str, job) -> int:
     """A job of one condition and run that reads the run's evolution log (learn, composition)."""
     cfg = model_config(args.config, stage)
-    outputs([("--out", args.out), ("--out", jobs.checkpoint_path(args.out))], [args.config, args.evolution])
+    outputs([("--out", args.out), ("--out", checkpoint_path(args.out))], [args.config, args.evolution])
     run_job(
         job,
         cfg,
@@ -296,7 +298,8 @@ def _baseline_parser(sub) -> None:
         description="Train PPO from stable-baselines3 (its defaults, torch on one thread) on each of the six "
         "sub-tasks of tdcbim/HexArena-v1, for learning_test.repeats tests of run R on the flat learner's seeds "
         "and learning_test.steps steps each. Write their learning curves to PATH.mcap, as `learn` does "
-        "(learner ppo). Needs the baselines extra (environment-baselines.lock). Not resumable.",
+        "(learner ppo). Needs the baselines extra (environment-baselines.lock). Checkpointed after every "
+        "sub-task: killed and started again with the same arguments and packages, it resumes.",
     )
     add_config(p)
     p.add_argument("--run", required=True, type=run_index("--run"), metavar="R", help="index of the run")
@@ -313,7 +316,7 @@ def cmd_baseline(args) -> int:
             "(pip install --require-hashes -r environment-baselines.lock, or pip install .[baselines])"
         ) from None
     cfg = model_config(args.config, "learn")
-    outputs([("--out", args.out)], [args.config])
+    outputs([("--out", args.out), ("--out", checkpoint_path(args.out))], [args.config])
     with writing("--out"):
         baselines.baseline(cfg, args.run, args.out, progress=progress(args))
     return 0
@@ -347,7 +350,7 @@ def _study_parser(sub) -> None:
 
 def cmd_study(args) -> int:
     cfg = experiment_config(args.config, "learn")
-    checkpoint = ("--out", jobs.checkpoint_path(args.out))
+    checkpoint = ("--out", checkpoint_path(args.out))
     outputs([("--out", args.out), checkpoint], [args.config, *(args.evolution or [])])
     run_job(run_arm, cfg, args.arm, args.out, args.evolution, progress=progress(args), threads=args.threads)
     return 0
@@ -430,7 +433,7 @@ def cmd_genome(args) -> int:
     if len(args.logs) > 1 and not args.run_best:
         raise UsageError(f"{len(args.logs)} logs given: add --run-best to pick the run whose elite re-evaluated best")
     outputs([("--out", args.out)] if args.out else [], args.logs)
-    log, genome, fitness, _ = jobs.best_elite(args.logs)
+    log, genome, fitness, _ = best_elite(args.logs)
     meta = read_metadata(log).get("run", {})
     condition = meta.get("condition", "?")
     if args.generation is None:

@@ -7,11 +7,12 @@ Arm          one way to live the learning tests: reinforcers (REINFORCERS), the
              UNLEARNABLE_EXPERT's)
 STUDIES      study -> its arms' names; an arm in two studies (e.g. handmade_td) runs once
 ARMS         name -> arm
+arm_about    what an arm's log says of it (its /beyond/arm message, its metadata)
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 from tdcbim.constants import SIGNALS
 
@@ -54,3 +55,13 @@ STUDIES = {
     "experts": [a.name for a in _EXPERTS],
 }
 ARMS = {a.name: a for a in _ABLATION + _UNLEARNABLE + _EXPERTS}
+
+
+def arm_about(arm: Arm) -> dict:
+    """What an arm's log says of it: its /beyond/arm message (and, less `arm` and
+    `colours`, as text, its metadata)."""
+    return asdict(arm) | {"arm": arm.name, "unlearnable_expert": arm.unlearnable_expert, "colours": arm.colours()}
+
+
+def arm_metadata(arm: Arm) -> dict[str, str]:
+    return {k: str(v) for k, v in arm_about(arm).items() if k not in ("arm", "colours")}

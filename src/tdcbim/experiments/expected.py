@@ -12,7 +12,7 @@
                         (n_windows(life.childhood_steps, window) x 4 colours x E experts);
                         a baseline (ppo) likewise, on the flat learner's seeds
     learn arm (all)     every run's tests as above, on the reinforcers' seeds, the arm's
-                        /beyond/arm message and metadata (experiments/studies.py)
+                        /beyond/arm message and metadata (experiments/arms.py)
     trace L run R       per segment its steps t (traces.py: the first and last
                         trace.childhood_steps of childhood, the last trace.adult_steps of
                         each sub-task), E probabilities and reinforcer outputs per step;
@@ -36,16 +36,16 @@ from tdcbim.config import Config
 from tdcbim.constants import BASELINES, N_COLOURS, N_TASKS, TASK_IDS, TRACK_RGB
 from tdcbim.data.contents import Contents, Shape
 from tdcbim.data.provenance import ALL_RUNS
+from tdcbim.experiments.arms import ARMS, arm_about, arm_metadata
 from tdcbim.experiments.composition import HANDS, composition_seeds
 from tdcbim.experiments.evolution import generation_seeds, reevaluation_seeds
 from tdcbim.experiments.learning_tests import learner_seed
 from tdcbim.experiments.plan import EVOLVED, EVOLVED_LEARNERS, LEARNERS, LIVES_AS, TRACED
-from tdcbim.experiments.studies import ARMS, arm_about, arm_metadata
 from tdcbim.experiments.traces import SEGMENTS
 from tdcbim.model.life import genes as genome_genes
 from tdcbim.model.life import n_windows
 
-SOURCE = ("evolution_log", "evolution_sha256")  # what jobs._source writes
+SOURCE = ("evolution_log", "evolution_sha256")  # what elites.source writes
 
 
 def expected(cfg: Config, meta: dict[str, str]) -> Contents | None:

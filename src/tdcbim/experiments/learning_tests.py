@@ -25,7 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from tdcbim.config import Config
-from tdcbim.constants import BASELINES
+from tdcbim.constants import BASELINES, N_TASKS
+from tdcbim.data.logs import SECOND
 from tdcbim.experiments.handmade import handmade_genome
 from tdcbim.experiments.plan import LIVES_AS
 from tdcbim.experiments.seeds import learning_seed
@@ -77,3 +78,25 @@ def run_test(
         perf = rec.rewards / (world.rates[k] * sizes)
         curves.append(Curve(k, rec.rewards.copy(), rec.trials.copy(), perf))
     return result, curves
+
+
+def curve_message(cfg: Config, condition: str, run: int, test: int, index: int, curve: Curve, seed: int) -> dict:
+    """The /learning/curve message of one sub-task's curve of a learning test, the
+    `index`-th test of its log."""
+    lt = cfg.learning_test
+    return {
+        "topic": "/learning/curve",
+        "log_time": (index * N_TASKS + curve.task) * SECOND,
+        "payload": {
+            "condition": condition,
+            "run": run,
+            "test": test,
+            "task": curve.task + 1,
+            "seed": seed,
+            "window": lt.window,
+            "steps": lt.steps,
+            "rewards": curve.rewards.tolist(),
+            "trials": curve.trials.tolist(),
+            "performance": curve.performance.tolist(),
+        },
+    }

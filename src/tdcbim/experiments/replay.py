@@ -363,11 +363,9 @@ def _learn_items(log: Log, logs: dict[Path, Log]) -> tuple[list[Item], str]:
     genome = learning.learner_genome(cfg, learner, evolved)
 
     def test_parts(test: int) -> list[Part]:
-        from tdcbim.experiments.jobs import curve_message
-
         result, curves = learning.run_test(cfg, learner, genome, run, test)
         seed = learning.learner_seed(cfg, learner, run, test)
-        parts = [_whole(curve_message(cfg, learner, run, test, test, c, seed)) for c in curves]
+        parts = [_whole(learning.curve_message(cfg, learner, run, test, test, c, seed)) for c in curves]
         if result.child is not None:
             ch = result.child
             head = {"condition": learner, "run": run, "test": test, "window": lt.window}
@@ -625,7 +623,7 @@ def _round_robin(lists: list[list[Item]]):
 def run(todo: Plan, progress: TextIO | None = sys.stderr, threads: int = 1) -> list[Outcome]:
     """Replay every item of a plan, `threads` at a time (workers.in_order: the same
     outcomes for any number), one line of progress each on `progress`, in order."""
-    from tdcbim.experiments.jobs import Progress
+    from tdcbim.experiments.progress import Progress
     from tdcbim.experiments.workers import in_order
 
     bar = Progress("replay", len(todo.items), progress)

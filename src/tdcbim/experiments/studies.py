@@ -44,10 +44,13 @@ import numpy as np
 from tdcbim.config import Config
 from tdcbim.constants import N_INPUTS, N_TASKS
 from tdcbim.data.logs import SECOND, LogError
+from tdcbim.data.studies import SCHEMAS
 from tdcbim.experiments import learning_tests as learning
 from tdcbim.experiments import plan
-from tdcbim.experiments.arms import ARMS, Arm
+from tdcbim.experiments.arms import ARMS, Arm, arm_about, arm_metadata
+from tdcbim.experiments.elites import elite
 from tdcbim.experiments.handmade import handmade_genome
+from tdcbim.experiments.resumable import Resumable, fingerprint
 from tdcbim.experiments.seeds import study_genes_rng
 from tdcbim.experiments.workers import in_order
 
@@ -77,8 +80,6 @@ def arm_genome(cfg: Config, arm: Arm, run: int, test: int, elite: np.ndarray | N
 
 def _elites(cfg: Config, arm: Arm, logs) -> dict[int, np.ndarray]:
     """run -> the elite of that run's evolution log (an evolved arm needs one per run)."""
-    from tdcbim.experiments.jobs import elite
-
     logs = [Path(p) for p in logs or []]
     if arm.reinforcers != "evolved":
         if logs:
@@ -94,8 +95,6 @@ def _elites(cfg: Config, arm: Arm, logs) -> dict[int, np.ndarray]:
 
 def arm_messages(cfg: Config, arm: Arm, run: int, test: int, elite=None) -> list[dict]:
     """One learning test of the arm: its six learning curves and its childhood, as messages."""
-    from tdcbim.experiments.jobs import curve_message
-
     index = run * cfg.learning_test.repeats + test
     acfg = arm_config(cfg, arm)
     lives_as = "reinforcers" if arm.reinforcers == "evolved" else "handmade"  # both on the reinforcers' seeds
@@ -104,7 +103,7 @@ def arm_messages(cfg: Config, arm: Arm, run: int, test: int, elite=None) -> list
     result, curves = learning.run_test(acfg, lives_as, genome, run, test, noise_expert=noise)
     ch, seed = result.child, learning.learner_seed(cfg, lives_as, run, test)
     head = {"condition": arm.name, "run": run, "test": test}
-    out = [curve_message(cfg, arm.name, run, test, index, c, seed) for c in curves]
+    out = [learning.curve_message(cfg, arm.name, run, test, index, c, seed) for c in curves]
     payload = head | {
         "window": cfg.learning_test.window,
         "picks": ch.picks.tolist(),
@@ -112,16 +111,6 @@ def arm_messages(cfg: Config, arm: Arm, run: int, test: int, elite=None) -> list
         "r": ch.r_colour.tolist(),
     }
     return out + [{"topic": "/beyond/childhood", "log_time": index * N_TASKS * SECOND, "payload": payload}]
-
-
-def arm_about(arm: Arm) -> dict:
-    """What an arm's log says of it: its /beyond/arm message (and, less `arm` and
-    `colours`, as text, its metadata)."""
-    return asdict(arm) | {"arm": arm.name, "unlearnable_expert": arm.unlearnable_expert, "colours": arm.colours()}
-
-
-def arm_metadata(arm: Arm) -> dict[str, str]:
-    return {k: str(v) for k, v in arm_about(arm).items() if k not in ("arm", "colours")}
 
 
 def run_arm(
@@ -133,44 +122,23 @@ def run_arm(
     threads: int = 1,
 ) -> Path:
     """Every learning test of arm `name`; writes its MCAP log `out`. Checkpointed after
-    every test and resumable, like jobs.learn; the tests run on `threads` threads."""
-    from tdcbim.data.studies import SCHEMAS
-    from tdcbim.experiments.jobs import (
-        Progress,
-        _fingerprint,
-        _load_checkpoint,
-        _save_checkpoint,
-        _write,
-        checkpoint_path,
-    )
-
+    every test and resumable (resumable.py), like jobs.learn; the tests run on `threads`."""
     if name not in ARMS:
         raise ValueError(f"unknown arm {name!r} (allowed: {', '.join(ARMS)})")
     arm, out = ARMS[name], Path(out)
     elites = _elites(cfg, arm, evolution_logs)
     lt = cfg.learning_test
     total = cfg.experiment.runs * lt.repeats
-    ckpt = checkpoint_path(out)
     genomes = {r: g.tolist() for r, g in elites.items()}
-    fingerprint = _fingerprint(cfg, kind="learn", condition=name, arm=asdict(arm), elites=genomes)
-    bar = Progress(f"beyond {name}", total, progress)
-    state = _load_checkpoint(ckpt, fingerprint, bar) or {"fingerprint": fingerprint, "done": 0, "messages": []}
-    if state["done"]:
-        bar.say(f"resuming after test {state['done']}/{total} from {ckpt}")
+    key = fingerprint(cfg, kind="learn", condition=name, arm=asdict(arm), elites=genomes)
     steps = plan.learning_test_steps(cfg, "handmade")
-    todo = [divmod(i, lt.repeats) for i in range(state["done"], total)]  # (run, test)
-    tests = in_order(lambda job: arm_messages(cfg, arm, *job, elites.get(job[0])), todo, threads)
-    for msgs in tests:
-        state["messages"] += msgs
-        state["done"] += 1
-        _save_checkpoint(ckpt, state)
-        last = np.mean([m["payload"]["performance"][-1] for m in msgs if m["topic"] == "/learning/curve"])
-        bar.step(state["done"], f"last-window performance {last:.3f}", steps)
-    messages = [{"topic": "/beyond/arm", "log_time": 0, "payload": arm_about(arm)}, *state["messages"]]
-    messages.sort(key=lambda m: m["log_time"])
-    meta = arm_metadata(arm)
-    sources = " ".join(sorted(Path(p).name for p in evolution_logs or []))
-    _write(out, messages, cfg, SCHEMAS, kind="learn", condition=name, run="all", **meta, evolution_logs=sources)
-    ckpt.unlink(missing_ok=True)
-    bar.say(f"done: wrote {out}")
-    return out
+    with Resumable(out, key, f"beyond {name}", total, "test", progress) as job:
+        todo = [divmod(i, lt.repeats) for i in job.todo()]  # (run, test)
+        for msgs in in_order(lambda t: arm_messages(cfg, arm, *t, elites.get(t[0])), todo, threads):
+            last = np.mean([m["payload"]["performance"][-1] for m in msgs if m["topic"] == "/learning/curve"])
+            job.record(msgs, f"last-window performance {last:.3f}", steps)
+        messages = [{"topic": "/beyond/arm", "log_time": 0, "payload": arm_about(arm)}, *job.messages]
+        messages.sort(key=lambda m: m["log_time"])
+        sources = " ".join(sorted(Path(p).name for p in evolution_logs or []))
+        meta = arm_metadata(arm) | {"evolution_logs": sources}
+        return job.finish(cfg, messages, SCHEMAS, kind="learn", condition=name, run="all", **meta)

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tdcbim.analysis.figures import _pyplot, save
+from tdcbim.analysis.figures import pyplot, save
 from tdcbim.analysis.studies.common import LABELS
 from tdcbim.constants import SIGNALS
 
@@ -52,7 +52,7 @@ def _differs(result: dict, arm: str, metric: str, key: str = "ref") -> bool:
 
 
 def ablation(result: dict, stem: str | Path) -> list[Path]:
-    plt = _pyplot()
+    plt = pyplot()
     metrics = ("nmi_end", "distinct", "track_end", "fitness", "steps90")
     kinds = [k for k in ("handmade", "evolved") if any(a.startswith(k + "_") for a in result["arms"])]
     fig, axes = plt.subplots(len(kinds), len(metrics), figsize=(2.3 * len(metrics), 2.4 * len(kinds)), squeeze=False)
@@ -69,7 +69,7 @@ def ablation(result: dict, stem: str | Path) -> list[Path]:
 
 
 def unlearnable(result: dict, stem: str | Path) -> list[Path]:
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(1, 5, figsize=(15, 2.9))
     for ax, kind in zip(axes[:3], ("noise", "zero", "handmade")):
         for s in SIGNALS:
@@ -125,7 +125,7 @@ def unlearnable(result: dict, stem: str | Path) -> list[Path]:
 
 
 def experts(result: dict, stem: str | Path) -> list[Path]:
-    plt = _pyplot()
+    plt = pyplot()
     metrics = ("nmi_end", "entropy_end", "match_end", "fitness", "steps90")
     fig, axes = plt.subplots(1, len(metrics), figsize=(2.6 * len(metrics), 2.6))
     for kind, colour in (("handmade", "black"), ("random", "tab:green")):
