@@ -107,23 +107,33 @@ def test_the_data_package_is_docs_tables_md(tmp_path):
     folder = shutil.copytree(RUN, tmp_path / "run")
     package = datapackage.describe(folder)
     tables = datapackage.dictionary()
-    assert [r["name"] for r in package["resources"]] == [
-        *("evolution", "elites", "learning", "childhood", "traces"),
-        *("metrics", "summary"),
-    ]
-    traces = next(r for r in package["resources"] if r["name"] == "traces")
+    assert [r["name"] for r in package["resources"]] == ["metrics", "summary"]  # what the folder holds
+    rebuilt = package[datapackage.REBUILT]  # what a rebuild of its logs makes
+    assert [r["name"] for r in rebuilt] == ["evolution", "elites", "learning", "childhood", "traces"]
+    traces = next(r for r in rebuilt if r["name"] == "traces")
     names = [f["name"] for f in traces["schema"]["fields"]]
     assert names[-6:] == ["prob_1", "prob_2", "prob_3", "reinforcer_1", "reinforcer_2", "reinforcer_3"]
-    evolution = package["resources"][0]["schema"]
+    evolution = rebuilt[0]["schema"]
     assert {f["name"]: f["type"] for f in evolution["fields"]}["best"] == "boolean"
     assert evolution["primaryKey"] == ["condition", "run", "generation", "individual"]
     assert all(kind in datapackage.TYPES for t in tables.values() for _, kind, _ in t["fields"])
     descriptor = frictionless.Package.validate_descriptor(package)  # against the Data Package profile
     assert descriptor.valid, descriptor.flatten(["type", "note"])
     for resource in package["resources"]:
-        if (folder / resource["path"]).is_file():  # summary.csv, metrics.csv; the tables come with a rebuild
-            report = frictionless.Resource(resource, basepath=str(folder)).validate()
-            assert report.valid, report.flatten(["rowNumber", "fieldName", "type", "note"])[:5]
+        report = frictionless.Resource(resource, basepath=str(folder)).validate()
+        assert report.valid, report.flatten(["rowNumber", "fieldName", "type", "note"])[:5]
+
+
+@pytest.mark.parametrize(
+    "package", sorted(str(p.relative_to(ROOT)) for p in (ROOT / "docs/results").rglob("datapackage.json"))
+)
+def test_every_published_data_package_validates_as_published(package):
+    """`frictionless validate` of a published package: every table it lists is in the
+    folder, with its columns and types; the tables of a rebuild are only described."""
+    on_disk = json.loads((ROOT / package).read_text())
+    assert on_disk == datapackage.describe((ROOT / package).parent)  # as tools/datapackage.py writes it
+    report = frictionless.Package(str(ROOT / package)).validate()
+    assert report.valid, report.flatten(["resourceName", "type", "note"])[:5]
 
 
 def test_a_sweep_s_claims_are_its_package_and_a_study_without_documented_tables_has_none(tmp_path):

@@ -4,10 +4,12 @@
 
 Each table is a resource with its columns, their types and meanings from docs/tables.md,
 and its key. A folder with a learning/ folder is a run of the paper's workflow: its
-package names the five tables under tables/, which the workflow builds from its logs. A
-published run holds no tables/: its package says what a rebuild gives, under the rebuild's
-results/. Beside them come the folder's CSVs whose header is a table of docs/tables.md:
-summary.csv, metrics.csv, a sweep's claims.csv. A folder within that holds its own crate
+package names the tables under tables/, which the workflow builds from its logs. Beside
+them come the folder's CSVs whose header is a table of docs/tables.md: summary.csv,
+metrics.csv, a sweep's claims.csv. The package's `resources` are the tables the folder
+holds, so that `frictionless validate` checks every one. A published run holds no
+tables/: the tables a rebuild makes from its logs are described, with the rebuild's paths,
+under REBUILT (`tdcbim:rebuilt`), which validators leave alone. A folder within that holds its own crate
 is a run of its own, left out. A folder with none of these gets no package. The bytes
 follow from docs/tables.md, the folder's configs and its CSV headers only: the same
 folder gives the same file.
@@ -31,6 +33,7 @@ ROOT = Path(__file__).resolve().parents[1]
 NAME = "datapackage.json"
 CRATE = "ro-crate-metadata.json"  # a folder within that holds one is a run of its own (tools/crate.py)
 PROFILE = "https://datapackage.org/profiles/2.0/datapackage.json"
+REBUILT = "tdcbim:rebuilt"  # the tables a rebuild of the folder's logs makes, where it holds none
 TYPES = {"text": "string", "integer": "integer", "number": "number", "boolean": "boolean"}
 
 
@@ -109,7 +112,8 @@ def _header(path: Path) -> list[str]:
 
 
 def resources(folder: Path, tables: dict[str, dict] | None = None) -> list[dict]:
-    """The resources of folder's package, in a fixed order: the built tables, then its CSVs."""
+    """The tables of folder's package, in a fixed order: the built tables (held or not),
+    then its CSVs."""
     tables = tables or dictionary()
     experts = _experts(folder)
     counts = {"perf_<k>": len(TASK_IDS), "perf_upper_<k>": len(TASK_IDS), "prob_<k>": experts}
@@ -134,11 +138,13 @@ def resources(folder: Path, tables: dict[str, dict] | None = None) -> list[dict]
 
 
 def describe(folder: Path) -> dict | None:
-    """The data package of folder's tables; None where it has none."""
+    """The data package of folder's tables; None where it has none. Its resources are the
+    tables the folder holds; REBUILT the others, which a rebuild of its logs makes."""
     found = resources(folder)
     if not found:
         return None
-    return {
+    held = [r for r in found if (folder / r["path"]).is_file()]
+    package = {
         "$schema": PROFILE,
         "name": "tdcbim-tables",
         "title": "The tables of a tdcbim run",
@@ -147,8 +153,10 @@ def describe(folder: Path) -> dict | None:
             "results/ folder. Column meanings: docs/tables.md of the tdcbim repository."
         ),
         "licenses": [{"name": "MIT", "path": "https://spdx.org/licenses/MIT"}],
-        "resources": found,
+        "resources": held,
     }
+    rebuilt = [r for r in found if r not in held]
+    return package | ({REBUILT: rebuilt} if rebuilt else {})
 
 
 def dumps(package: dict) -> str:
