@@ -105,3 +105,18 @@ def test_the_bootstrap_draws_its_resamples_at_once_and_gets_the_same_bits(k):
             got, want = mine(a), reference(b)
             assert np.array_equal(got, want, equal_nan=True), (seed, got, want)
             assert a.bit_generator.state == b.bit_generator.state
+
+
+def test_the_percentile_bootstrap_is_scipys_on_the_same_generator():
+    """stats.py's bootstrap is scipy.stats.bootstrap's percentile method, resample for
+    resample on the same generator, equal to the last bits (docs/contributing.md: why the
+    project keeps its own)."""
+    from scipy.stats import bootstrap
+
+    for seed in range(5):
+        v = np.random.default_rng(seed).random(4 + 3 * seed)
+        ours = stats.bootstrap_mean_ci(v, np.random.default_rng(seed + 100))
+        theirs = bootstrap(
+            (v,), np.mean, n_resamples=stats.BOOTSTRAP, method="percentile", rng=np.random.default_rng(seed + 100)
+        )
+        assert np.allclose(ours, tuple(theirs.confidence_interval), rtol=0, atol=1e-12)
