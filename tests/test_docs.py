@@ -147,3 +147,13 @@ def test_the_sentences_are_short():
         assert words, f"{page}: no prose found: the pattern is wrong"
         assert sum(words) / len(words) <= 20, f"{page}: {sum(words) / len(words):.1f} words a sentence"
         assert max(words) <= 45, f"{page}: a sentence of {max(words)} words"
+
+
+def test_layout_lists_every_module_once():
+    """docs/layout.md's table names every module of src/tdcbim (but the packages'
+    __init__.py) once, and no module that is not there."""
+    package = ROOT / "src/tdcbim"
+    modules = sorted(str(p.relative_to(package)) for p in package.rglob("*.py") if p.name != "__init__.py")
+    listed = re.findall(r"^\| `([\w/]+\.py)` \|", (ROOT / "docs/layout.md").read_text(), re.M)
+    assert sorted(listed) == sorted(set(listed)), "a module listed twice"
+    assert sorted(set(listed) - {"cli/__init__.py"}) == modules
