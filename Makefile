@@ -1,7 +1,7 @@
 # Two commands do everything on a fresh machine (Python 3.11 on PATH):
 #   make run    set up .venv from environment.lock and run the workflow (snakemake --cores 2)
 #   make test   set up .venv from environment.lock and run the test suite (on two cores: pytest -n 2)
-#   make publish  run the workflow, then publish its logs, claims and figures to docs/results/
+#   make publish  run the workflow, then publish its logs, claims and figures to docs/results/default/
 #   make setup-baselines  add the baselines extra (PPO: stable-baselines3, torch's CPU build) to .venv
 #   make baselines  then run the workflow's baselines target (docs/baselines.md: its cost)
 PYTHON ?= python3.11
@@ -35,7 +35,7 @@ test: setup
 	$(BIN)/python -m pytest -q -n 2
 
 publish: run
-	$(BIN)/python tools/publish.py docs/results
+	$(BIN)/python tools/publish.py docs/results/default
 
 bench: setup
 	$(BIN)/tdcbim bench --json

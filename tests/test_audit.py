@@ -292,7 +292,7 @@ def test_the_fast_schema_check_agrees_with_jsonschema_on_every_channel_and_mutan
     of the published default run's logs, for a real message and ~100 edits of it, it says valid
     exactly where jsonschema (2020-12) does."""
     checked = set()
-    logs = sorted(ROOT.glob("docs/results/*/*/*.mcap")) + sorted(ROOT.glob("docs/results/*/*.mcap"))
+    logs = sorted(ROOT.glob("docs/results/default/*/*/*.mcap")) + sorted(ROOT.glob("docs/results/default/*/*.mcap"))
     for path in logs:
         contents = audit._read(path)
         for ch in contents.channels.values():

@@ -56,7 +56,7 @@ def test_each_figure_is_a_png_and_the_same_bytes_drawn_twice(tmp_path):
         for e in range(3)
     ]
     childhood = pd.DataFrame(rows, columns=["condition", "run", "test", "window", "colour", "expert", "picks"])
-    summary = pd.read_csv(ROOT / "docs/results/summary.csv")
+    summary = pd.read_csv(ROOT / "docs/results/default/summary.csv")
     draw = {
         "fig3b_tasks": lambda stem: figures.fig3b_tasks(learning, stem, scale="3 tests"),
         "specialisation": lambda stem: specialisation.figure(childhood, stem, window=500, steps=3000),
@@ -73,7 +73,7 @@ def test_each_figure_is_a_png_and_the_same_bytes_drawn_twice(tmp_path):
 
 def test_the_claims_figure_refuses_a_file_that_is_not_a_claims_table(tmp_path):
     bad = tmp_path / "metrics.csv"
-    shutil.copyfile(ROOT / "docs/results/metrics.csv", bad)
+    shutil.copyfile(ROOT / "docs/results/default/metrics.csv", bad)
     out = run_cli("figure", "claims", "--summary", bad, "--out", tmp_path / "f")
     assert out.returncode != 0 and "not a claims table" in out.stderr and "Traceback" not in out.stderr
     assert not (tmp_path / "f.png").exists()

@@ -25,7 +25,7 @@ BEFORE = tuple(str(ROOT / f"config/levers/{name}.yaml") for name in ("picked", "
 DISTANCE = str(ROOT / "config/levers/distance.yaml")
 
 PUBLISHED = {
-    "default": (ROOT / "docs/results", ()),
+    "default": (ROOT / "docs/results/default", ()),
     # the default scale and the paper scale under the reward per view, as published
     # before issue 20 settled the protocol
     "default_view": (
@@ -123,7 +123,7 @@ def test_the_published_studies_beyond_the_paper_are_rebuilt_from_their_logs(name
 
 
 CRATED = (
-    "",
+    "default",
     "baselines",
     "default_view",
     "paper",
@@ -148,4 +148,10 @@ def test_every_published_run_is_as_its_ro_crate_says():
         sys.path.pop(0)
     missing = [name for name in CRATED if not (ROOT / "docs/results" / name / crate.NAME).is_file()]
     assert not missing, f"no crate in docs/results/{missing[0]}: docs/releases.md says how to write them"
-    assert crate.check(ROOT / "docs/results") == []
+    problems = [line for name in CRATED for line in crate.check(ROOT / "docs/results" / name)]
+    assert problems == []
+    runs = [ROOT / "docs/results" / name for name in CRATED]
+    loose = [
+        p for p in (ROOT / "docs/results").rglob("*") if p.is_file() and not any(p.is_relative_to(r) for r in runs)
+    ]
+    assert loose == [], f"docs/results/ holds published runs' folders only, not {loose[:3]}"

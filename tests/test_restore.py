@@ -49,7 +49,7 @@ def test_restoring_into_a_folder_that_has_run_is_refused_with_one_line(tmp_path,
         (folder / used).mkdir(parents=True)
         before = _tree(folder)
         try:
-            publish.main(["--restore", str(ROOT / "docs/results"), "--directory", str(folder)])
+            publish.main(["--restore", str(ROOT / "docs/results/default"), "--directory", str(folder)])
         except SystemExit as exc:
             said = str(exc)
         else:

@@ -1,6 +1,6 @@
 """Publish a finished run under docs/results/, or put a published run back under results/.
 
-    python tools/publish.py DEST              results/ and figures/ -> DEST (e.g. docs/results)
+    python tools/publish.py DEST              results/ and figures/ -> DEST (e.g. docs/results/default)
     python tools/publish.py --restore SRC --directory DIR
                                               SRC -> DIR/results/, for `snakemake --directory DIR`
 
