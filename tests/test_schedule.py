@@ -74,7 +74,7 @@ def paper_dry_run():
 
 @pytest.mark.slow
 def test_the_reinforcers_ga_runs_have_the_highest_priority_of_the_paper_scale(paper_dry_run):
-    """A rule's priority is its job's agent steps in millions (workflow/rules/common.smk), so
+    """A rule's priority is its job's agent steps in millions (workflow/rules/resources.smk), so
     the reinforcers GA runs start first, then the other GA runs, then the learning tests;
     the resolved configs, which take a second and gate them, before all."""
     jobs = schedule.dry_run_jobs(paper_dry_run)

@@ -1,3 +1,6 @@
+import json  # the rule passes its stage's config to `tdcbim config --json`
+
+
 # ---- the resolved config of each stage (every key written out, only the sections the
 #      stage reads), so that a change re-runs only the stages that read it
 rule settings:

@@ -7,6 +7,11 @@
 #      The points are read only where the command line asks for the sweep
 #      (sweep_wanted): reading them costs seconds every time Snakemake starts.
 
+import json  # a point's config goes to `tdcbim config --json`
+
+
+include: "sweep_common.smk"
+
 
 if POINT is None and sweep_wanted():
     _names = {}

@@ -64,7 +64,7 @@ rule aggregate_traces:
 # ---- every log audited (and made with this config), and every table checked against a
 #      rebuild from its logs and its provenance record. Nothing downstream (summary,
 #      figures) is built unless it passes; and results/audit.txt names each file's sha256:
-#      the Snakefile removes it when one has changed or gone since, so the audit runs again.
+#      freshness.smk removes it when one has changed or gone since, so the audit runs again.
 #      It replays the default sample (lives the logs name, lived again, at most a tenth of
 #      the run's cost) and writes its certificate, results/replay.json and replay.md.
 rule audit:

@@ -10,8 +10,8 @@ colour_maps, composition_steps
                      agent steps of a life and of a job, for progress reports and the
                      workflow's wall-time requests
 
-The Snakefile reads these (workflow/rules/common.smk). Nothing here imports the model, so
-a Snakemake start imports no numba and no kernel.
+The Snakefile reads these (workflow/rules/wildcards.smk, resources.smk). Nothing here
+imports the model, so a Snakemake start imports no numba and no kernel.
 """
 
 from __future__ import annotations

@@ -5,7 +5,7 @@
 # Each GA run and study arm is one SLURM job; the learning-test jobs (half a minute each
 # at the paper scale) go ten to one SLURM job (group "learn", below). A job runs its lives
 # on threads (`--threads`), and asks for up to 4 CPUs (the rule's `threads:`, which the
-# plugin passes as --cpus-per-task; see workflow/rules/common.smk). Lower that with
+# plugin passes as --cpus-per-task; see workflow/rules/resources.smk). Lower that with
 # `max-threads: N` here. Its memory (--mem) is the rule's `mem_mb`, else the default
 # below. Its wall-time request comes from the rule (three times an estimate from the
 # config and the threads, at least 10 minutes). The longest jobs are submitted first (the
