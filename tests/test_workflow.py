@@ -529,16 +529,61 @@ def test_a_changed_table_stops_the_workflow_before_the_summary(tiny_run, tmp_pat
 @pytest.mark.slow
 def test_a_deleted_log_is_made_again_and_audited(tiny_run, tmp_path):
     """Snakemake alone would not re-make a missing intermediate file ("Nothing to be
-    done"): the audit report names it, so it is removed and the audit runs again."""
+    done"): the default target names every file the audit reads, so it is made again and
+    the audit runs again; the report, stale, stays where it is until then."""
     folder = tmp_path / "copy"
     shutil.copytree(tiny_run[0], folder, symlinks=True)
     (folder / "results/evolution/experts/run1.mcap").unlink()
     out = snakemake(folder, "-n", *TINY_RUN)
     assert out.returncode == 0, out.stderr[-2000:]
-    said = "results/audit.txt: results/evolution/experts/run1.mcap is gone since it was written; removed"
+    said = "results/audit.txt: results/evolution/experts/run1.mcap is gone since it was written; the audit runs again"
     assert said in out.stderr
     plan = _planned(out)
     assert plan.get("evolve") == 1 and plan.get("audit") == 1 and plan.get("summary") == 1, plan
+    assert (folder / "results/audit.txt").read_bytes() == (tiny_run[0] / "results/audit.txt").read_bytes()
+
+
+@pytest.mark.slow
+def test_a_table_changed_under_an_older_time_is_audited_again(tiny_run, tmp_path):
+    """A table whose bytes changed but whose time did not pass the report's: the audit's
+    parameter (one sha256 of what it reads) has changed, so the audit runs again."""
+    folder = tmp_path / "copy"
+    shutil.copytree(tiny_run[0], folder, symlinks=True)
+    table = folder / "results/tables/traces.csv"
+    was = table.stat()
+    table.write_bytes(table.read_bytes().replace(b"\n", b"\r\n", 1))
+    os.utime(table, ns=(was.st_atime_ns, was.st_mtime_ns))
+    out = snakemake(folder, "-n", *TINY_RUN)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert "results/audit.txt: results/tables/traces.csv changed since it was written" in out.stderr
+    plan = _planned(out)
+    assert plan.get("audit") == 1 and plan.get("summary") == 1 and "aggregate_traces" not in plan, plan
+    assert "Params have changed since last execution" in out.stdout + out.stderr
+
+
+def _tree(folder) -> dict[str, tuple[int, bytes]]:
+    """Every file under `folder` but Snakemake's own records (.snakemake/): its time and bytes."""
+    return {
+        str(p.relative_to(folder)): (p.stat().st_mtime_ns, p.read_bytes())
+        for p in sorted(folder.rglob("*"))
+        if p.is_file() and ".snakemake" not in p.relative_to(folder).parts
+    }
+
+
+@pytest.mark.slow
+def test_a_dry_run_and_lint_change_no_file_where_the_audit_is_stale(workdir):
+    """A report that names a log gone since: a dry run and --lint say so, and neither
+    removes or writes a file (nothing is done while Snakemake reads the Snakefile)."""
+    (workdir / "results").mkdir()
+    gone = "results/evolution/experts/run1.mcap"
+    (workdir / "results/audit.txt").write_text(f"OK  {gone}  (12 messages, sha256 {'0' * 64})\n")
+    before = _tree(workdir)
+    said = f"results/audit.txt: {gone} is gone since it was written; the audit runs again"
+    for args in (("-n", "--cores", "1"), ("--lint",)):
+        out = snakemake(workdir, *args, *TINY_RUN)
+        assert out.returncode == 0 and said in out.stderr, out.stdout[-2000:] + out.stderr[-2000:]
+        assert _tree(workdir) == before, args
+    assert "Congratulations" in out.stdout + out.stderr
 
 
 @pytest.mark.slow
@@ -618,3 +663,6 @@ def test_the_tiny_config_through_a_cluster_executor_is_the_local_run_byte_for_by
     assert all(log.is_file() for log in remade)
     differences, logs, files = compare_runs.compare(tiny_run[0], folder)
     assert differences == [] and (logs, files) == (24, 11), differences  # 6 composition logs; 8 figures
+    # the audit's parameter is the one it ran with, the remade logs' sha256s: nothing to do
+    again = snakemake(folder, "-n", *TINY_RUN)
+    assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr, again.stderr[-2000:]

@@ -64,7 +64,7 @@ rule aggregate_traces:
 # ---- every log audited (and made with this config), and every table checked against a
 #      rebuild from its logs and its provenance record. Nothing downstream (summary,
 #      figures) is built unless it passes; and results/audit.txt names each file's sha256:
-#      freshness.smk removes it when one has changed or gone since, so the audit runs again.
+#      when one has changed or gone since, the audit runs again (freshness.smk: `certified`).
 #      It replays the default sample (lives the logs name, lived again, at most a tenth of
 #      the run's cost) and writes its certificate, results/replay.json and replay.md.
 rule audit:
@@ -98,6 +98,8 @@ rule audit:
     conda:
         ENV
     threads: MAX_THREADS
+    params:
+        certified=certified,
     shell:
         "tdcbim audit {input.evolution} --table evolution={input.evolution_table}"
         " --table elites={input.elites}"
