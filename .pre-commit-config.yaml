@@ -24,4 +24,4 @@ repos:
         name: snakefmt --check
         entry: snakefmt --check
         language: system
-        files: (^workflow/Snakefile$|\.smk$)
+        files: (^Snakefile$|^workflow/Snakefile$|\.smk$)

@@ -1,7 +1,8 @@
 # How the Snakemake workflow catalog shows this workflow's usage
 # (https://snakemake.github.io/snakemake-workflow-catalog, "Adding workflows" lists the keys).
 # The catalog also runs `snakemake --lint` from the root and `snakefmt --check` on
-# workflow/Snakefile and workflow/rules/*.smk; the test suite runs both.
+# workflow/Snakefile and workflow/rules/*.smk; the test suite runs both, and on the
+# Snakefile at the root (which workflow/Snakefile includes whole).
 usage:
   mandatory-flags:
     desc: >-

@@ -53,9 +53,11 @@ def third_party_imports() -> dict[str, set[str]]:
 
 
 def copy_workflow(folder):
-    """A copy of the workflow (workflow/, its Snakefile and profiles, and config/) in `folder`."""
-    for name in ("workflow", "config"):
-        shutil.copytree(ROOT / name, folder / name)
+    """A copy of the workflow in `folder`: the Snakefile, workflow/ (its rules, schemas and
+    profiles, and the standard layout's Snakefile), profiles/ and config/."""
+    shutil.copy(ROOT / "Snakefile", folder / "Snakefile")
+    for name in ("workflow", "profiles", "config"):
+        shutil.copytree(ROOT / name, folder / name, symlinks=True)
     return folder
 
 

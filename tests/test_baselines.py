@@ -8,7 +8,6 @@ installed."""
 
 import importlib.util
 import re
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -20,7 +19,7 @@ import pytest
 import yaml
 
 import tdcbim
-from helpers import ROOT, TINY, learning_table, run_cli
+from helpers import TINY, copy_workflow, learning_table, run_cli
 from tdcbim.analysis.claims import c2
 from tdcbim.config import Config
 from tdcbim.constants import BASELINES
@@ -152,8 +151,7 @@ def test_figure_3b_draws_ppo_as_one_more_line(tmp_path):
 def test_the_baselines_target_plans_ppo_and_the_default_target_does_not(tmp_path):
     """A dry run at the tiny scale: `baselines` runs one PPO job per run and aggregates
     them; the default target plans none, so its tables are what they were."""
-    for name in ("workflow", "config"):
-        shutil.copytree(ROOT / name, tmp_path / name)
+    copy_workflow(tmp_path)
 
     def plan(*target):
         cmd = [sys.executable, "-m", "snakemake", *target, "-n", "--configfile", "config/tiny.yaml"]

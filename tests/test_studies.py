@@ -5,7 +5,6 @@ the workflow's targets planned, and the analysis on synthetic tables with known 
 import copy
 import json
 import re
-import shutil
 import subprocess
 import sys
 
@@ -13,7 +12,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from helpers import ROOT, TINY
+from helpers import TINY, copy_workflow
 from tdcbim.analysis import studies as analysis
 from tdcbim.analysis.stats import Estimate
 from tdcbim.analysis.studies import common, experts, unlearnable
@@ -147,8 +146,7 @@ def test_a_tiny_scope_runs_into_tables_a_summary_and_figures(tmp_path):
 def test_the_targets_plan(tmp_path, target, arms, evolves):
     """A dry run of a target at the tiny scale: its arms, and the evolution only where an
     evolved arm needs it."""
-    for name in ("workflow", "config"):
-        shutil.copytree(ROOT / name, tmp_path / name)
+    copy_workflow(tmp_path)
     cmd = [sys.executable, "-m", "snakemake", "-n", target, "--configfile", "config/tiny.yaml"]
     out = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True)
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr[-2000:]
@@ -159,8 +157,7 @@ def test_the_targets_plan(tmp_path, target, arms, evolves):
 @pytest.mark.slow
 def test_the_old_target_name_plans_what_the_new_one_does(tmp_path):
     """`snakemake beyond`, the old name of the `studies` target, plans the same jobs."""
-    for name in ("workflow", "config"):
-        shutil.copytree(ROOT / name, tmp_path / name)
+    copy_workflow(tmp_path)
     plans = {}
     for target in ("studies", "beyond"):
         cmd = [sys.executable, "-m", "snakemake", "-n", target, "--configfile", "config/tiny.yaml"]

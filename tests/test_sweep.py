@@ -13,7 +13,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from helpers import ROOT, run_cli
+from helpers import ROOT, copy_workflow, run_cli
 from tdcbim.config import Config, ConfigError
 from tdcbim.experiments.sweep import merged, points
 
@@ -60,8 +60,7 @@ def test_the_shipped_sweep_is_valid_and_has_a_baseline():
 
 @pytest.mark.slow
 def test_a_bad_sweep_stops_the_workflow_before_any_job(tmp_path):
-    for name in ("workflow", "config"):
-        shutil.copytree(ROOT / name, tmp_path / name)
+    copy_workflow(tmp_path)
     (tmp_path / "config/sweep.yaml").write_text(yaml.safe_dump({"points": {"x": {"life": {"adult_steps": 0}}}}))
     out = subprocess.run([sys.executable, "-m", "snakemake", "-n"], cwd=tmp_path, capture_output=True, text=True)
     assert out.returncode != 0 and "point x: life.adult_steps: 0 is outside" in out.stdout + out.stderr
@@ -77,8 +76,7 @@ def test_a_sweep_runs_each_point_in_its_own_folder_and_gathers_their_claims(tiny
     its audit report names the files under the point's folder): none of its jobs runs
     again. The default run's results/ gets nothing else, and claims.csv holds every
     point's metrics in order."""
-    for name in ("workflow", "config"):
-        shutil.copytree(ROOT / name, tmp_path / name)
+    copy_workflow(tmp_path)
     tiny = yaml.safe_load((ROOT / "config/tiny.yaml").read_text())
     onehot = {"learning": {"selector_rule": "onehot"}, "experiment": {"runs": 1}}
     sweep = {"base": tiny, "points": {"baseline": {}, "onehot": onehot}}
@@ -119,8 +117,7 @@ def test_a_sweep_runs_each_point_in_its_own_folder_and_gathers_their_claims(tiny
 
 
 def _two_points(folder, points):
-    for name in ("workflow", "config"):
-        shutil.copytree(ROOT / name, folder / name)
+    copy_workflow(folder)
     tiny = yaml.safe_load((ROOT / "config/tiny.yaml").read_text())
     (folder / "config/sweep.yaml").write_text(yaml.safe_dump({"base": tiny, "points": points}))
 

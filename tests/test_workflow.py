@@ -97,12 +97,15 @@ def test_paper_config_restores_the_full_protocol_over_the_default():
 
 @pytest.mark.slow
 def test_lint_and_format_are_clean():
-    lint = snakemake(ROOT, "--lint")
-    assert lint.returncode == 0 and "Congratulations" in lint.stdout + lint.stderr, lint.stdout + lint.stderr
+    """snakemake --lint through both Snakefiles (the root's, and workflow/Snakefile of the
+    standard layout, which includes it), and snakefmt on both and on the rules."""
+    for snakefile in ("Snakefile", "workflow/Snakefile"):
+        lint = snakemake(ROOT, "--lint", "-s", snakefile)
+        assert lint.returncode == 0 and "Congratulations" in lint.stdout + lint.stderr, lint.stdout + lint.stderr
     fmt = subprocess.run(
-        [sys.executable, "-m", "snakefmt", "--check", "workflow"], cwd=ROOT, capture_output=True, text=True
+        [sys.executable, "-m", "snakefmt", "--check", "workflow", "Snakefile"], cwd=ROOT, capture_output=True, text=True
     )
-    assert fmt.returncode == 0, fmt.stdout + fmt.stderr
+    assert fmt.returncode == 0 and "21 file(s)" in fmt.stderr, fmt.stdout + fmt.stderr
 
 
 @pytest.mark.slow
@@ -475,8 +478,9 @@ def test_a_change_re_runs_only_the_stages_that_read_it(tiny_run, tmp_path, chang
 
 @pytest.mark.slow
 def test_the_snakefile_finds_its_own_config_when_run_from_elsewhere(tmp_path):
-    """-s path/workflow/Snakefile from another folder reads path/config/config.yaml under the
-    --configfile, as from the project's own folder: the same jobs and commands."""
+    """-s path/Snakefile, or path/workflow/Snakefile (the standard layout's, which includes
+    it), from another folder reads path/config/config.yaml under the --configfile, as from
+    the project's own folder: the same jobs and commands."""
     (tmp_path / "project").mkdir()
     folder = copy_workflow(tmp_path / "project")
     elsewhere = tmp_path / "elsewhere"
@@ -488,8 +492,9 @@ def test_the_snakefile_finds_its_own_config_when_run_from_elsewhere(tmp_path):
         return [line for line in (out.stdout + out.stderr).splitlines() if "tdcbim config --stage" in line]
 
     here = plan(folder, *TINY_RUN)
-    there = plan(elsewhere, "-s", folder / "workflow/Snakefile", "--configfile", folder / "config/tiny.yaml")
-    assert here and sorted(there) == sorted(here)  # the same jobs, whatever order a dry run lists them in
+    for snakefile in ("Snakefile", "workflow/Snakefile"):
+        there = plan(elsewhere, "-s", folder / snakefile, "--configfile", folder / "config/tiny.yaml")
+        assert here and sorted(there) == sorted(here), snakefile  # the same jobs, in any order
 
 
 @pytest.mark.slow

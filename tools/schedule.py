@@ -176,7 +176,7 @@ def dry_run_jobs(text: str) -> list[dict]:
 def paper_dry_run() -> str:
     """A dry run of config/paper.yaml with every rule's own threads (256 cores)."""
     with tempfile.TemporaryDirectory() as folder:
-        cmd = [sys.executable, "-m", "snakemake", "-n", "--cores", "256", "-s", str(ROOT / "workflow/Snakefile")]
+        cmd = [sys.executable, "-m", "snakemake", "-n", "--cores", "256", "-s", str(ROOT / "Snakefile")]
         cmd += ["-d", folder, "--configfile", str(ROOT / "config/paper.yaml")]
         out = subprocess.run(cmd, capture_output=True, text=True, check=True)
     return out.stdout + out.stderr

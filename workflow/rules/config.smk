@@ -103,8 +103,7 @@ POINT = (
 SWEEP = {}
 if POINT is None:
     try:  # the sweep's points (target `sweep`), checked like any config before any job
-        SWEEP = sweep_points(
-            os.path.join(os.path.dirname(workflow.basedir), "config/sweep.yaml")
-        )
+        # PROJECT: the root Snakefile's folder, whichever Snakefile Snakemake was given
+        SWEEP = sweep_points(os.path.join(PROJECT, "config/sweep.yaml"))
     except ConfigError as exc:
         refuse(f"config/sweep.yaml: {exc}")

@@ -1,6 +1,6 @@
 # ---- the RECON sweep (target `sweep`, not part of the default target): every point of
 #      config/sweep.yaml is this whole workflow again, under results/sweep/<point>/. Each
-#      point is a Snakemake module of workflow/Snakefile with the point's config and that
+#      point is a Snakemake module of the Snakefile with the point's config and that
 #      prefix, its rules named sweep_<point>_<rule> (a point's name with _ for . and -).
 #      So a point's jobs are jobs of this run, like the default run's: an executor
 #      (a cluster's) gets each of them, and a point's finished jobs are not run again.
@@ -32,7 +32,7 @@ if POINT is None and sweep_wanted():
         module:
             name: _module
             snakefile:
-                "../Snakefile"
+                "../../Snakefile"
             config:
                 _point_config
             prefix:
