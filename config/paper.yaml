@@ -12,8 +12,8 @@ evolution:
 life:
   childhood_steps: 200000
   adult_steps: 20000
-  # reinforcer_credit: distance comes from config/config.yaml (issue 20's protocol); the
-  # paper scale under the reward per view is docs/results/paper_view/
+  # the model (reward per view, one-hot rule, junctions) is config/config.yaml's; the
+  # paper-scale runs published under other levers name them (docs/results-paper.md)
 learning_test:
   repeats: 10
   steps: 1000000
