@@ -72,10 +72,23 @@ def _loop_state(world, task):
     a selector that does not learn, on sub-task `task`, for the adult loops."""
     k, cfg = TASK_IDS.index(task), world.cfg
     zeros = np.zeros((1, N_INPUTS))
-    brain = Brain(np.zeros((1, 2, N_INPUTS)), zeros.copy(), zeros.copy(), zeros.copy(), np.zeros(N_INPUTS))
+    brain = Brain(
+        Wa=np.zeros((1, 2, N_INPUTS)), Wc=zeros.copy(), G=zeros.copy(), Ws=zeros.copy(), Vs=np.zeros(N_INPUTS)
+    )
     tx, ty = world.tasks[k].target
     rule = SELECTOR_RULES.index(cfg.learning.selector_rule)
-    p = AdultParams(cfg.learning.gamma, 0.0, 0.0, 1.0, tx, ty, cfg.arena.target_radius, TIMEOUT, 1, rule)
+    p = AdultParams(
+        gamma=cfg.learning.gamma,
+        lr_c=0.0,
+        lr_a=0.0,
+        sd=1.0,
+        tx=tx,
+        ty=ty,
+        radius=cfg.arena.target_radius,
+        timeout=TIMEOUT,
+        window=1,
+        rule=rule,
+    )
     start = np.array(world.tasks[k].start)
     return brain, p, start, Carry.start(start, 1)
 

@@ -1,16 +1,19 @@
 """The numba kernels compute the same steps as the plain reference (same seeds, 1e-9)."""
 
+import ast
 import copy
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 from numba import njit
 
+from helpers import ROOT
 from tdcbim.config import Config, LearningConfig
 from tdcbim.constants import CREDITS, N_INPUTS, N_TASKS, SIGNALS
-from tdcbim.model import kernel, reference
+from tdcbim.model import kernel, reference, state
 from tdcbim.model.life import World, adult_params, child_params
 from tdcbim.model.normal import standard_normal
 from tdcbim.model.selector import SELECTOR_RULES
@@ -278,3 +281,23 @@ def test_an_evolved_speed_factor_of_0_or_1_is_the_reward_per_view_or_per_distanc
         out["evolved", "mixed", "tdcbim.model.kernel"], out["evolved", "mixed", "tdcbim.model.reference"]
     )
     assert not np.array_equal(out["evolved", "mixed", "tdcbim.model.kernel"], out["view", None, "tdcbim.model.kernel"])
+
+
+def test_the_kernel_reads_parameters_and_state_by_name_and_src_builds_them_by_keyword():
+    """No field order matters (issue 36): kernel.py neither unpacks a parameter or state
+    tuple nor indexes one by position (it reads p.gamma, geo.scale, mo.lo), and src builds
+    every state.py NamedTuple by keyword (or copies one field by field, in its own order)."""
+    names = {n for n, v in vars(state).items() if isinstance(v, type) and issubclass(v, tuple)}
+    tuples = {"p", "geo", "mo", "brain", "carry", "rec"}  # the kernel's names for them
+    tree = ast.parse(Path(kernel.__file__).read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Assign) and isinstance(node.value, ast.Name) and node.value.id in tuples:
+            assert not isinstance(node.targets[0], ast.Tuple), f"kernel.py:{node.lineno} unpacks {node.value.id}"
+        if isinstance(node, ast.Subscript) and isinstance(node.value, ast.Name) and node.value.id in tuples:
+            raise AssertionError(f"kernel.py:{node.lineno} indexes {node.value.id} by position")
+    for path in sorted((ROOT / "src/tdcbim").rglob("*.py")):
+        builders = names | ({"cls"} if path.name == "state.py" else set())  # its classmethods' cls(...)
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Call) and getattr(node.func, "id", None) in builders:
+                plain = [a for a in node.args if not isinstance(a, ast.Starred)]
+                assert not plain, f"{path.relative_to(ROOT)}:{node.lineno} builds {node.func.id} by position"

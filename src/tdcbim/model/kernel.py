@@ -24,8 +24,13 @@ are frozen into the compiled code, and numba's cache is keyed on this file and t
 argument types only. A new state field changes the types, so it recompiles. But after
 changing one of those integers where it is defined (constants.py, state.py, selector.py),
 changing elementary.py or elementary_jit.py (their functions are inlined here), or
-renaming or reordering state fields, delete the cache (__pycache__/kernel.*.nbi and
-.nbc) or touch this file.
+renaming or reordering state fields (a NamedTuple's numba type is its class and its
+fields' types, not their names), delete the cache (__pycache__/kernel.*.nbi and .nbc)
+or touch this file.
+
+The loops read every parameter and state field by name (p.gamma, geo.scale, carry.pose),
+and state.py's NamedTuples are built by keyword, so no field's order matters in the code
+(test_kernel checks both).
 """
 
 from __future__ import annotations
@@ -134,7 +139,8 @@ def _see(geo, pose, ct, st, x, nz, idx):
     vectorises: the bordered raster needs no bounds check, and unsigned offsets need no
     negative-index wraparound), then the lookups cell by cell.
     """
-    _, scale, fwd, left, _, per_cell, padded, pad, stride = geo
+    scale, fwd, left, per_cell = geo.scale, geo.fwd, geo.left, geo.per_cell
+    padded, pad, stride = geo.padded, geo.pad, geo.stride
     cs = ct * scale
     ss = st * scale
     pu = pose[0] * scale + pad
@@ -174,7 +180,7 @@ def move(mo, pose, a0, a1):
     """Turn, then move along the new heading; clip to the walls (body.Body.move).
 
     Returns the new heading's cosine and sine, which the next step's camera reuses."""
-    max_t, floor_, max_r, lo, hi = mo
+    max_t, floor_, max_r, lo, hi = mo.max_translation, mo.speed_floor, mo.max_rotation, mo.lo, mo.hi
     a0 = _clip01(a0)
     a1 = _clip01(a1)
     th = pose[2] + (a1 - 0.5) * 2.0 * max_r
@@ -354,17 +360,20 @@ def childhood(
 
 # The loops read carry and rec by attribute, as the reference does, but bind the brain's
 # arrays to locals before the step loop: with brain.Wc[e] and the like inside it, numba's
-# childhood ran ~8% slower (measured; not a matter of reference counts).
+# childhood ran ~8% slower (measured; not a matter of reference counts). They bind the
+# parameters they read (p, and geo and mo in _see and move) to locals the same way, by
+# name, so no field's order matters: with p.gamma and the like inside the step loop,
+# the three loops ran about 15% slower (measured 2026-12-25, issue 36).
 @_loop
 def _childhood(geo, mo, brain, carry, rec, p, u, z, q, speed, t0):
     """The childhood loop (childhood), on the world's geometry and motion."""
-    gamma, lr_ec, lr_ea, sd, lr_sc, lr_sa, mix, signal, window, rule, noise, credit = p
-    floor_ = mo[1]  # the speed floor: a step's translation is max * (floor + (1 - floor) a0)
+    gamma, sd, window, signal, rule, noise, credit = p.gamma, p.sd, p.window, p.signal, p.rule, p.noise, p.credit
+    lr_ec, lr_ea, lr_sc, lr_sa = p.lr_ec, p.lr_ea, p.lr_sc, p.lr_sa
+    floor_ = mo.speed_floor  # the speed floor: a step's translation is max * (floor + (1 - floor) a0)
     Wa, Wc, G, Ws, Vs = brain.Wa, brain.Wc, brain.G, brain.Ws, brain.Vs  # locals: see the note above
     x, nz, y, a, s, idx, nz_prev, n_prev = _scratch(geo, carry)
     ct, st = _heading(carry.pose)
-    if signal == SIG_RANDOM:  # random selector: uniform picks, no learning
-        mix = 1.0
+    mix = 1.0 if signal == SIG_RANDOM else p.mix  # a random selector: uniform picks, no learning
     for i in range(u.shape[0]):
         w = (t0 + i) // window
         dom, n = _see(geo, carry.pose, ct, st, x, nz, idx)
@@ -430,7 +439,8 @@ def adulthood(
 @_loop
 def _adulthood(geo, mo, brain, carry, rec, p, start, u, z, t0):
     """The adult sub-task loop (adulthood), on the world's geometry and motion."""
-    gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window, rule, forced, greedy = p
+    gamma, lr_c, lr_a, sd, window, rule = p.gamma, p.lr_c, p.lr_a, p.sd, p.window, p.rule
+    tx, ty, radius, timeout, forced, greedy = p.tx, p.ty, p.radius, p.timeout, p.forced, p.greedy
     Wa, Ws, Vs = brain.Wa, brain.Ws, brain.Vs  # locals: see the note above
     x, nz, y, a, s, idx, nz_prev, n_prev = _scratch(geo, carry)
     ct, st = _heading(carry.pose)
@@ -477,8 +487,10 @@ def flat(
 
 @_loop
 def _flat(geo, mo, Wa, Wc, carry, rec, p, start, z, t0):
-    """The flat learner's loop (flat), on the world's geometry and motion."""
-    gamma, lr_c, lr_a, sd, tx, ty, radius, timeout, window, _, _, _ = p  # the flat learner has no selector
+    """The flat learner's loop (flat), on the world's geometry and motion; it has no
+    selector, so p's rule, forced and greedy go unread."""
+    gamma, lr_c, lr_a, sd, window = p.gamma, p.lr_c, p.lr_a, p.sd, p.window
+    tx, ty, radius, timeout = p.tx, p.ty, p.radius, p.timeout
     x, nz, y, a, _, idx, nz_prev, n_prev = _scratch(geo, carry)
     ct, st = _heading(carry.pose)
     for i in range(z.shape[0]):

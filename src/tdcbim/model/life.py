@@ -116,16 +116,16 @@ def child_params(cfg: Config, signal: str) -> ChildParams:
     """Childhood parameters from cfg, with the selector rewarded by `signal` (one of SIGNALS)."""
     L = cfg.learning
     return ChildParams(
-        L.gamma,
-        L.expert_critic_lr,
-        L.expert_actor_lr,
-        L.expert_noise_child,
-        L.selector_critic_lr,
-        L.selector_actor_lr_child,
-        L.uniform_mix,
-        SIGNALS.index(signal),
-        cfg.life.window,
-        SELECTOR_RULES.index(L.selector_rule),
+        gamma=L.gamma,
+        lr_ec=L.expert_critic_lr,
+        lr_ea=L.expert_actor_lr,
+        sd=L.expert_noise_child,
+        lr_sc=L.selector_critic_lr,
+        lr_sa=L.selector_actor_lr_child,
+        mix=L.uniform_mix,
+        signal=SIGNALS.index(signal),
+        window=cfg.life.window,
+        rule=SELECTOR_RULES.index(L.selector_rule),
         credit=CREDITS.index(cfg.life.reinforcer_credit),
     )
 
@@ -135,16 +135,16 @@ def adult_params(world: World, k: int, lr_c: float, lr_a: float, sd: float) -> A
     cfg = world.cfg
     tx, ty = world.tasks[k].target
     return AdultParams(
-        cfg.learning.gamma,
-        lr_c,
-        lr_a,
-        sd,
-        tx,
-        ty,
-        cfg.arena.target_radius,
-        cfg.life.trial_timeout,
-        cfg.life.window,
-        SELECTOR_RULES.index(cfg.learning.selector_rule),
+        gamma=cfg.learning.gamma,
+        lr_c=lr_c,
+        lr_a=lr_a,
+        sd=sd,
+        tx=tx,
+        ty=ty,
+        radius=cfg.arena.target_radius,
+        timeout=cfg.life.trial_timeout,
+        window=cfg.life.window,
+        rule=SELECTOR_RULES.index(cfg.learning.selector_rule),
     )
 
 

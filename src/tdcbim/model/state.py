@@ -96,12 +96,12 @@ class ChildRecord(NamedTuple):
         W, E = n_windows, n_experts
         by_colour = (W, N_COLOURS, E)
         return cls(
-            np.zeros(by_colour),
-            np.zeros((W, E)),
-            np.zeros((W, E)),
-            np.zeros(W),
-            np.zeros(by_colour),
-            np.zeros(by_colour),
+            picks=np.zeros(by_colour),
+            td_sum=np.zeros((W, E)),
+            r_sum=np.zeros((W, E)),
+            rho_sum=np.zeros(W),
+            td_colour=np.zeros(by_colour),
+            r_colour=np.zeros(by_colour),
         )
 
 
@@ -114,7 +114,8 @@ class AdultRecord(NamedTuple):
 
     @classmethod
     def empty(cls, n_windows: int, n_experts: int) -> AdultRecord:
-        return cls(np.zeros(n_windows), np.zeros(n_windows), np.zeros((n_windows, N_COLOURS, n_experts)))
+        W = n_windows
+        return cls(rewards=np.zeros(W), trials=np.zeros(W), picks=np.zeros((W, N_COLOURS, n_experts)))
 
 
 class Geometry(NamedTuple):

@@ -55,8 +55,24 @@ def _build(cfg: Config, oracle: bool) -> World:
     padded = np.pad(floor, pad).ravel()
     for shared in (fwd, left, cell, padded):  # every life reads them, none may write
         shared.setflags(write=False)
-    geo = Geometry(floor, scale, fwd, left, cell, cfg.camera.samples**2, padded, pad, floor.shape[0] + 2 * pad)
+    geo = Geometry(
+        floor=floor,
+        scale=scale,
+        fwd=fwd,
+        left=left,
+        cell=cell,
+        per_cell=cfg.camera.samples**2,
+        padded=padded,
+        pad=pad,
+        stride=floor.shape[0] + 2 * pad,
+    )
     m = cfg.arena.wall_margin
-    motion = Motion(cfg.robot.max_translation, cfg.robot.speed_floor, body.max_rotation, m, cfg.arena.side - m)
+    motion = Motion(
+        max_translation=cfg.robot.max_translation,
+        speed_floor=cfg.robot.speed_floor,
+        max_rotation=body.max_rotation,
+        lo=m,
+        hi=cfg.arena.side - m,
+    )
     tasks = Floor(cfg.arena).subtasks()
     return World(cfg, body, geo, motion, tasks, reward_rates(cfg) if oracle else ())
