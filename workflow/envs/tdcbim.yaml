@@ -45,6 +45,7 @@ dependencies:
       - gymnasium==1.4.0
       - humanfriendly==10.1
       - humanize==4.17.0
+      - hypothesis==6.168.3
       - identify==2.6.20
       - idna==3.22
       - immutables==0.21
@@ -125,6 +126,7 @@ dependencies:
       - snakemake-interface-report-plugins==1.3.0
       - snakemake-interface-scheduler-plugins==2.0.2
       - snakemake-interface-storage-plugins==4.4.1
+      - sortedcontainers==2.4.0
       - sqlalchemy==2.0.59
       - sqlmodel==0.0.37
       - tabulate==0.10.0
