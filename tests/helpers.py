@@ -1,7 +1,8 @@
 """Helpers shared by the test files: the repository root, a tiny config, the `tdcbim`
 command in this process (`run_cli`) or as a subprocess (`tdcbim`, for the few smoke tests
 that need a process of its own), a job killed once its checkpoint shows progress, the
-third-party packages the code imports, and a log written again with edits (a crafted log)."""
+third-party packages the code imports, state objects compared bit for bit, and a log
+written again with edits (a crafted log)."""
 
 import ast
 import contextlib
@@ -50,6 +51,17 @@ def third_party_imports() -> dict[str, set[str]]:
                 if name not in sys.stdlib_module_names and name not in ("tdcbim", "__future__"):
                     found.setdefault(name, set()).add(path.relative_to(ROOT / "src/tdcbim").as_posix())
     return found
+
+
+def assert_same_bits(a, b, name=""):
+    """Every array of a and b (a state object of model/state.py, a NamedTuple of arrays,
+    or an array) is the same, bit for bit: shape, dtype and bytes."""
+    if isinstance(a, tuple):
+        for f in a._fields:
+            assert_same_bits(getattr(a, f), getattr(b, f), f"{name}{type(a).__name__}.{f}")
+        return
+    assert a.shape == b.shape and a.dtype == b.dtype, name
+    assert a.tobytes() == b.tobytes(), f"{name}: {np.flatnonzero(a.ravel() != b.ravel())[:5]} differ"
 
 
 def copy_workflow(folder):

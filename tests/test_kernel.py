@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from numba import njit
 
-from helpers import ROOT
+from helpers import ROOT, assert_same_bits
 from tdcbim.config import Config, LearningConfig
 from tdcbim.constants import CREDITS, N_INPUTS, N_TASKS, SIGNALS
 from tdcbim.model import kernel, reference, state
@@ -47,22 +47,12 @@ def _both(step, *state):
     return runs
 
 
-def _assert_same(a, b, name=""):
-    """Every array of a and b (Brain, Carry, ChildRecord, AdultRecord or an array) is the
-    same, bit for bit: the two implementations do the same IEEE operations in the same
-    order (until 2026-12-25 the weights agreed only to 1e-9: the reference multiplied
-    lr TD by the outer product, the kernel lr TD delta by x)."""
-    if isinstance(a, tuple):  # a state object: a NamedTuple of arrays
-        for f in a._fields:
-            _assert_same(getattr(a, f), getattr(b, f), f"{name}{type(a).__name__}.{f}")
-        return
-    assert a.shape == b.shape and a.dtype == b.dtype, name
-    assert a.tobytes() == b.tobytes(), f"{name}: {np.flatnonzero(a.ravel() != b.ravel())[:5]} differ"
-
-
 def _assert_all_same(runs):
+    """The two runs' state, bit for bit (helpers.assert_same_bits): the two implementations
+    do the same IEEE operations in the same order (until 2026-12-25 the weights agreed only
+    to 1e-9: the reference multiplied lr TD by the outer product, the kernel lr TD delta by x)."""
     for a, b in zip(*runs):
-        _assert_same(a, b)
+        assert_same_bits(a, b)
 
 
 @pytest.mark.parametrize("rule", SELECTOR_RULES)
