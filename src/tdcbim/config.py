@@ -18,6 +18,8 @@ shows a value as `excerpt` gives it: at most EXCERPT characters, whatever its si
 from __future__ import annotations
 
 import dataclasses
+import hashlib
+import json
 import math
 import re
 import reprlib
@@ -315,9 +317,6 @@ class Config:
 
 def fingerprint_of(sections: dict[str, Any]) -> str:
     """sha256 (hex) of canonical JSON of typed config sections (see Config.fingerprint)."""
-    import hashlib
-    import json
-
     text = json.dumps(_results_only(sections), sort_keys=True, separators=(",", ":"), allow_nan=False)
     return hashlib.sha256(text.encode()).hexdigest()
 

@@ -10,24 +10,25 @@ imports the model. The Snakefile imports no model (experiments/plan.py).
 
 from __future__ import annotations
 
+import os
 import sys
+import tempfile
+
+import numba
 
 
 def load_kernel() -> None:
     """Import the kernel with a cache; where no cache folder is writable (numba finds
     none), into a temporary one, with a one-line warning."""
     try:
+        # inside the function and its try: the kernel's import is what raises "cannot cache"
         import tdcbim.model.kernel  # noqa: F401
     except RuntimeError as exc:
         if "cannot cache" not in str(exc):
             raise
-        import os
-        import tempfile
-
-        import numba
-
         folder = os.path.join(tempfile.gettempdir(), f"tdcbim-numba-{os.getuid()}")  # reused by later runs
         os.makedirs(folder, exist_ok=True)
         numba.config.CACHE_DIR = folder
         print(f"tdcbim: warning: no writable numba cache folder; compiling into {folder}", file=sys.stderr)
+        # again, into the cache folder just set
         import tdcbim.model.kernel  # noqa: F401, F811

@@ -43,7 +43,7 @@ def pyplot():
     import matplotlib  # imported when a figure is drawn: the CLI and the tables start without it
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # after matplotlib.use
 
     plt.rcParams.update(
         {
@@ -178,7 +178,7 @@ def fig3b_tasks(learning: pd.DataFrame, stem: str | Path, scale: str = "") -> li
 def _scale_bar(ax, side: float) -> None:
     """A bar of a round length (about a fifth of the arena's side) in the lower left
     corner inside the walls, labelled with its length."""
-    from matplotlib.patches import Rectangle
+    from matplotlib.patches import Rectangle  # matplotlib only where a figure is drawn (pyplot)
 
     length = float(f"{side / 5:.0g}")
     x0, y0 = 0.05 * side, 0.05 * side

@@ -101,7 +101,7 @@ def estimate(v: np.ndarray, rng: np.random.Generator) -> Estimate:
 
 def mann_whitney(a, b) -> float:
     """Two-sided Mann-Whitney U p-value (exact for small samples without ties); NaN if undefined."""
-    from scipy.stats import mannwhitneyu
+    from scipy.stats import mannwhitneyu  # scipy.stats (about 1 s) only for a test: the figures import this module
 
     a = np.asarray(a, float)[np.isfinite(a)]
     b = np.asarray(b, float)[np.isfinite(b)]
@@ -112,7 +112,7 @@ def mann_whitney(a, b) -> float:
 
 def wilcoxon(d: np.ndarray) -> float:
     """Two-sided Wilcoxon signed-rank p of paired differences (1 where all are 0)."""
-    from scipy.stats import wilcoxon as test
+    from scipy.stats import wilcoxon as test  # scipy.stats only for a test (mann_whitney)
 
     d = d[np.isfinite(d)]
     if not d.size or not d.any():

@@ -109,7 +109,7 @@ def modules_for(argv: list[str]) -> tuple[str, ...]:
 def build_parser(modules: tuple[str, ...] = tuple(MODULES)) -> Parser:
     """A new parser of the commands of `modules` (default: every command); nothing is kept
     between two calls of `main`."""
-    from tdcbim.cli.arguments import Parser
+    from tdcbim.cli.arguments import Parser  # the layers load inside main's try (module docstring)
 
     ap = Parser(
         prog="tdcbim",
@@ -158,6 +158,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _run(parser, argv: list[str]) -> int:
+    # the errors' layers, not at this package's import (module docstring); build_parser has loaded them
     from tdcbim.cli.arguments import UsageError
     from tdcbim.config import ConfigError
     from tdcbim.data.files import OutputError
@@ -212,7 +213,7 @@ def out_of_memory(exc: BaseException) -> str | None:
 def _address_space() -> str:
     """'; ulimit -v N' where the address space is limited, else ''."""
     try:
-        import resource
+        import resource  # Unix only: its ImportError is caught
 
         soft, _ = resource.getrlimit(resource.RLIMIT_AS)
     except (ImportError, OSError, ValueError):

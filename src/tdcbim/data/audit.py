@@ -75,6 +75,7 @@ def reason(exc: Exception, path: Path) -> str:
 
 def _read(path: Path) -> _Contents:
     """The log's records in one pass that also checks its CRCs (logs.read_verified)."""
+    # mcap and jsonschema only where a log is audited: the Snakefile imports this module (stale_report)
     from mcap.records import Channel, DataEnd, Schema
     from mcap.records import Message as Record
 
@@ -234,6 +235,7 @@ class _Validator:
     fast: Any = None
 
     def first_error(self, payload: Any):
+        # jsonschema only where a log is audited (see _read)
         from fastjsonschema import JsonSchemaException
         from jsonschema.exceptions import best_match
 
@@ -249,6 +251,7 @@ class _Validator:
 @lru_cache(maxsize=64)
 def _validator(data: bytes) -> _Validator:
     """The validator of a schema record's data (raises ValueError or SchemaError)."""
+    # jsonschema (about 0.3 s) only where a log is audited (see _read)
     import fastjsonschema
     import jsonschema
 
@@ -263,7 +266,7 @@ def _validator(data: bytes) -> _Validator:
 
 def _validators(c: _Contents) -> dict[int, Any]:
     """channel id -> a validator for its schema as stored in the file, or the reason there is none."""
-    import jsonschema
+    import jsonschema  # only where a log is audited (see _read)
 
     out = {}
     for ch in c.channels.values():
@@ -306,7 +309,7 @@ def audit_log(path: str | Path) -> Findings:
     """Every check above on one log; never raises for a bad file. The messages of a log
     that passes, decoded by the checks, are kept for the next logs.read_messages of the
     file (logs.keep_decoded), which then does not read it again."""
-    from mcap.reader import make_reader
+    from mcap.reader import make_reader  # only where a log is audited (see _read)
 
     path, found = Path(path), Findings()
     if path.is_file() and path.stat().st_size == 0:

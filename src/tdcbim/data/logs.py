@@ -36,6 +36,10 @@ outside chunks and the chunks' headers carry (a seek past each record), before a
 record is read whole or a chunk decompressed; `read_verified` checks the records inside
 each chunk as it breaks it up. Past a limit, LogError names it, e.g. `a message of
 60,000,062 bytes, over the limit of 16 MiB on a message`.
+
+Imports: every command (the CLI's error mapper, for LogError) and the Snakefile (through
+data/audit.py) import this module, and most of them read no log. So it loads no mcap,
+numpy or numba at import: each function that needs one imports it.
 """
 
 from __future__ import annotations
@@ -50,6 +54,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from tdcbim import __version__
 from tdcbim import elementary as el
 from tdcbim.constants import TRACK_RGB
 from tdcbim.data.files import OutputError, atomic_path
@@ -420,6 +425,7 @@ def _data_length(fh, kind: str, length: int) -> int | None:
 def _check_inner(path, records, schemas: dict[int, int]) -> None:
     """A chunk's records (or one outside chunks) against LIMITS: each message's and schema's
     data, and the schemas so far together (`schemas`: id -> size, updated)."""
+    # mcap only where a log is read or written (module docstring, Imports)
     from mcap.records import Message as Record
     from mcap.records import Schema
 
@@ -442,11 +448,11 @@ def encode(payload: dict[str, Any]) -> bytes:
 
 def provenance(seed: int) -> dict[str, str]:
     """The `run` metadata: seed, versions and git revision (no clock, no host)."""
+    # for the versions a job's log names: numba (about 0.5 s), numpy and mcap stay out of
+    # this module's import (module docstring, Imports)
     import mcap
     import numba
     import numpy
-
-    from tdcbim import __version__
 
     here = Path(__file__).resolve().parent
     try:
@@ -493,7 +499,7 @@ def write_log(
     """Write a complete log atomically. `attachments`: name -> (media type, bytes).
     `schemas`: further channels of this log, topic -> JSON Schema (named by its title),
     registered after SCHEMAS, so a log without them is byte for byte what it was."""
-    from mcap.writer import CompressionType, Writer
+    from mcap.writer import CompressionType, Writer  # mcap only where a log is read or written
 
     extra = schemas or {}
     with atomic_path(path) as tmp, open(tmp, "wb") as fh:
@@ -517,7 +523,7 @@ def write_log(
 
 
 def _reader(fh, path):
-    from mcap.reader import make_reader
+    from mcap.reader import make_reader  # mcap only where a log is read or written
 
     try:
         return make_reader(fh, validate_crcs=True)
@@ -545,6 +551,7 @@ def read_verified(path: str | Path) -> list[tuple[Any, list[Any]]]:
     does, and the file's version then counts as verified; first, what the log brings
     against LIMITS (check_sizes, then each chunk's records as it is broken up). A damaged
     log raises what `verify` raises, or else what mcap raised."""
+    # mcap only where a log is read or written
     from mcap.records import Chunk
     from mcap.stream_reader import StreamReader, breakup_chunk
 
@@ -585,7 +592,7 @@ def _remember(key: tuple[str, tuple], records: int) -> None:
 
 
 def _count_records(path: str) -> int:
-    from mcap.stream_reader import StreamReader
+    from mcap.stream_reader import StreamReader  # mcap only where a log is read or written
 
     n = 0
     with open(path, "rb") as fh:

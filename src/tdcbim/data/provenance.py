@@ -171,7 +171,7 @@ def log_config(path: str | Path) -> dict[str, Any]:
 
 @functools.lru_cache(maxsize=1024)
 def _log_config(path: str, stamp: tuple) -> dict[str, Any]:
-    from mcap.reader import make_reader
+    from mcap.reader import make_reader  # mcap only where a log is read: every command imports this module
 
     with open(path, "rb") as fh:
         for att in make_reader(fh).iter_attachments():
@@ -430,7 +430,7 @@ def record_config(csv, record: dict[str, Any]) -> Config:
 def read_table(csv: str | Path, name: str, cfg: Config | None = None, config_name: str = "the config given"):
     """(table, provenance record): the CSV as a DataFrame once its record holds (and, with
     `cfg`, its logs' config is `cfg`), its columns are the table's and its numbers finite."""
-    import pandas as pd
+    import pandas as pd  # pandas (about 0.5 s) only where a table is read: every command imports this module
 
     record = read_record(csv, name)
     if cfg is not None:

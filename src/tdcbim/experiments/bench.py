@@ -13,9 +13,14 @@ thread and on N, alternating, in this process (see `parallel`).
 
 from __future__ import annotations
 
+import inspect
+import json
 import os
 import platform
 import resource
+import subprocess
+import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -23,8 +28,9 @@ import numpy as np
 
 from tdcbim.config import Config
 from tdcbim.experiments import evolution as ga
-from tdcbim.model import kernel, reference
-from tdcbim.model.life import child_params, live, n_windows
+from tdcbim.experiments import jobs, plan
+from tdcbim.model import kernel, life, reference
+from tdcbim.model.life import child_params, genes, live, n_windows
 from tdcbim.model.normal import standard_normal
 from tdcbim.model.state import Brain, Carry, ChildRecord
 from tdcbim.model.world import World
@@ -68,9 +74,9 @@ def run(
     runs = [time_kernel(world, kernel_steps, seed=i) for i in range(repeats)]
     k = max(runs)
     r = time_reference(world, reference_steps)
-    life = time_lives(world.cfg, "reinforcers", lives)
+    life_rate = time_lives(world.cfg, "reinforcers", lives)
     return {
-        "life_steps_per_s": round(life),
+        "life_steps_per_s": round(life_rate),
         "kernel_steps_per_s": round(k),
         "kernel_runs_steps_per_s": [round(v) for v in runs],  # all runs: how noisy the hour is
         "reference_steps_per_s": round(r),
@@ -137,16 +143,13 @@ def parallel(cfg: Config, threads: int = 2, lives: int = 8, rounds: int = 3) -> 
 
 def time_lives(cfg: Config, condition: str, lives: int, seed: int = 0) -> float:
     """Steps per second of `lives` whole lives of `condition` (random genes), one core."""
-    from tdcbim.experiments.plan import life_steps
-    from tdcbim.model.life import genes
-
     rng = np.random.default_rng(seed)
     genomes = rng.uniform(-1, 1, (lives, genes(condition, cfg)))
     live(condition, genomes[0], seed, cfg.replace(life__childhood_steps=1000, life__adult_steps=100))  # warm
     t = time.perf_counter()
     for i, g in enumerate(genomes):
         live(condition, g, seed + i, cfg)
-    return lives * life_steps(cfg, condition) / (time.perf_counter() - t)
+    return lives * plan.life_steps(cfg, condition) / (time.perf_counter() - t)
 
 
 class _Timers:
@@ -174,8 +177,6 @@ class _Timers:
                     return
                 self.seconds[name] += time.perf_counter() - t
                 yield item
-
-        import inspect
 
         return timed_gen if inspect.isgeneratorfunction(fn) else timed
 
@@ -212,10 +213,6 @@ print(json.dumps({{"import": t1 - t0, "oracle": t2 - t1, "kernel_load": t3 - t2}
 def startup(cfg: Config) -> dict[str, float]:
     """What a fresh `tdcbim` job pays before its first life (seconds, in a subprocess):
     the interpreter and imports, the oracle (World.build), loading the compiled kernel."""
-    import json
-    import subprocess
-    import sys
-
     code = _STARTUP.format(CFG=repr(cfg.to_dict()))
     t = time.perf_counter()
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
@@ -229,11 +226,6 @@ def profile_generation(cfg: Config, condition: str, seed: int = 0) -> dict[str, 
     kernel's childhood and adult steps, the random-number draws, the Python of a life
     between blocks, and the GA's bookkeeping, checkpoint and log (a 2-generation
     `evolve` job, in-process, less its lives, per generation)."""
-    import tempfile
-
-    from tdcbim.experiments import evolution, jobs, plan
-    from tdcbim.model import life
-
     ev_cfg = cfg.replace(evolution__generations=2, evolution__reevaluations=1)
     timers = _Timers(
         {
@@ -241,7 +233,7 @@ def profile_generation(cfg: Config, condition: str, seed: int = 0) -> dict[str, 
             "adult steps": (kernel, "adulthood"),
             "flat steps": (kernel, "flat"),
             "random numbers": (life, "_blocks"),
-            "lives": (evolution, "evaluate_all"),
+            "lives": (ga, "evaluate_all"),
         }
     )
     World.build(cfg)  # the oracle, paid once per job (see startup)
@@ -264,11 +256,9 @@ def profile_generation(cfg: Config, condition: str, seed: int = 0) -> dict[str, 
 def profile(cfg: Config | None = None) -> dict:
     """`tdcbim bench --profile`: profile_generation for each evolved condition and the
     start-up of a job, at the paper scale (the default config) unless told otherwise."""
-    from tdcbim.experiments.plan import EVOLVED
-
     cfg = cfg or Config()
     out: dict = {"start-up of a job (s)": {k: round(v, 3) for k, v in startup(cfg).items()}}
-    for condition in EVOLVED:
+    for condition in plan.EVOLVED:
         parts = profile_generation(cfg, condition)
         total = sum(parts.values())
         out[f"{condition}: one generation (s)"] = {

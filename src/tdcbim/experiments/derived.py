@@ -32,6 +32,7 @@ from tdcbim.data.logs import Message
 from tdcbim.data.substance import as_bits, first_other, window_steps
 from tdcbim.experiments import evolution as ga
 from tdcbim.experiments.seeds import genes_rng
+from tdcbim.model.oracle import reward_rates
 
 # The commit that put the model on its own elementary functions and Box-Muller normals
 # (docs/checks.md, Same numbers everywhere): the logs of earlier revisions were made with
@@ -176,8 +177,6 @@ def curve_performance(rates, payload: dict) -> np.ndarray:
 def check_curves(cfg: Config, messages: list[Message]) -> list[str]:
     """The problems of a learning log's curves (module docstring): the first window of
     each of at most one curve whose performance is not its rewards over the oracle's."""
-    from tdcbim.model.oracle import reward_rates
-
     curves = [(m.log_time, m.payload) for m in messages if m.topic == "/learning/curve"]
     if not curves:
         return []

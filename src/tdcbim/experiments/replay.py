@@ -57,15 +57,23 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TextIO
 
+import llvmlite
+import numba
 import numpy as np
 
+from tdcbim import __version__
 from tdcbim.config import Config
 from tdcbim.constants import N_TASKS
 from tdcbim.data.files import sha256_file, write_all
-from tdcbim.data.logs import SECOND, Message
+from tdcbim.data.logs import SECOND, Message, provenance
 from tdcbim.data.provenance import log_config
 from tdcbim.data.substance import bits
-from tdcbim.experiments import derived
+from tdcbim.experiments import composition as comp
+from tdcbim.experiments import derived, traces
+from tdcbim.experiments import evolution as ga
+from tdcbim.experiments import learning_tests as learning
+from tdcbim.experiments.handmade import handmade_genome
+from tdcbim.experiments.learning_tests import learning_config
 from tdcbim.experiments.plan import (
     EVOLVED_LEARNERS,
     LEARNERS,
@@ -77,6 +85,11 @@ from tdcbim.experiments.plan import (
     map_steps,
     run_steps,
 )
+from tdcbim.experiments.progress import Progress
+from tdcbim.experiments.seeds import trace_seed
+from tdcbim.experiments.studies import ARMS, arm_messages
+from tdcbim.experiments.workers import in_order
+from tdcbim.model.life import World, live, live_alone
 
 SHARE = 0.10  # a sample's cost, at most, as a share of what the logs cost to make
 REFERENCE_STEPS = 250  # agent steps of the kernel that one traced step (in the reference) costs
@@ -275,8 +288,6 @@ def items(log: Log, logs: dict[Path, Log], mode: str, older: bool = False) -> tu
 
 
 def _evolve_items(log: Log) -> list[Item]:
-    from tdcbim.experiments import evolution as ga
-
     cfg, condition, run = log.cfg, log.meta["condition"], int(log.meta["run"])
     gens = [p for _, p in log.topics.get("/evolution/generation", [])]
     pops = derived.populations(cfg, condition, run, gens, legacy=not derived.portable(log.meta))
@@ -326,9 +337,6 @@ def _evolve_items(log: Log) -> list[Item]:
 
 
 def _learn_items(log: Log, logs: dict[Path, Log]) -> tuple[list[Item], str]:
-    from tdcbim.experiments import learning_tests as learning
-    from tdcbim.experiments.studies import ARMS, arm_messages
-
     cfg, learner, run = log.cfg, log.meta["condition"], log.meta["run"]
     lt = cfg.learning_test
     if learner in ARMS:
@@ -390,9 +398,6 @@ def _followers_cost(cfg: Config) -> int:
 
 
 def _compose_items(log: Log, logs: dict[Path, Log], mode: str) -> tuple[list[Item], str]:
-    from tdcbim.experiments import composition as comp
-    from tdcbim.model.life import live_alone
-
     cfg, condition, run = log.cfg, log.meta["condition"], int(log.meta["run"])
     evo, why = _evolution_elite(log, logs)
     if evo is None:
@@ -446,17 +451,12 @@ _FOLLOWERS: dict[Config, dict] = {}  # config -> its followers table, made once 
 
 
 def _followers(cfg: Config) -> dict:
-    from tdcbim.experiments import composition as comp
-
     if cfg not in _FOLLOWERS:
         _FOLLOWERS[cfg] = comp.followers_table(cfg)
     return _FOLLOWERS[cfg]
 
 
 def _trace_items(log: Log, logs: dict[Path, Log], mode: str) -> tuple[list[Item], str]:
-    from tdcbim.experiments import traces
-    from tdcbim.experiments.handmade import handmade_genome
-
     cfg, learner, run = log.cfg, log.meta["condition"], int(log.meta["run"])
     if learner == "handmade":
         genome = handmade_genome(cfg.life.n_experts)
@@ -501,11 +501,6 @@ def _trace_items(log: Log, logs: dict[Path, Log], mode: str) -> tuple[list[Item]
 def _traced(cfg: Config, genome: np.ndarray, run: int, names: tuple[str, ...]) -> dict[str, dict]:
     """The arrays of the traced segments `names` of traces.trace_life's life, only those
     through the reference (the kernel runs the rest: the same numbers, tested)."""
-    from tdcbim.experiments import traces
-    from tdcbim.experiments.learning_tests import learning_config
-    from tdcbim.experiments.seeds import trace_seed
-    from tdcbim.model.life import World, live
-
     lcfg = learning_config(cfg, "reinforcers")
     world = World.build(lcfg)
     G = np.asarray(genome, dtype=float).reshape(cfg.life.n_experts, -1)
@@ -623,9 +618,6 @@ def _round_robin(lists: list[list[Item]]):
 def run(todo: Plan, progress: TextIO | None = sys.stderr, threads: int = 1) -> list[Outcome]:
     """Replay every item of a plan, `threads` at a time (workers.in_order: the same
     outcomes for any number), one line of progress each on `progress`, in order."""
-    from tdcbim.experiments.progress import Progress
-    from tdcbim.experiments.workers import in_order
-
     bar = Progress("replay", len(todo.items), progress)
     share = todo.steps / todo.run_steps if todo.run_steps else 0.0
     bar.say(
@@ -651,11 +643,6 @@ def _replay_one(item: Item) -> Outcome:
 
 def environment() -> dict[str, str]:
     """The machine and the code a replay ran on."""
-    import llvmlite
-    import numba
-
-    from tdcbim import __version__
-
     return {
         "cpu": _cpu(),
         "machine": platform.machine(),
@@ -672,8 +659,6 @@ def environment() -> dict[str, str]:
 @functools.lru_cache(maxsize=1)
 def _here_revision() -> str:
     """The git revision of this code (as a log's metadata names it)."""
-    from tdcbim.data.logs import provenance
-
     return provenance(0)["git_revision"]
 
 
