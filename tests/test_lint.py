@@ -58,10 +58,6 @@ def test_layering_contracts_refuse_a_forbidden_import(tmp_path, module, imports)
     assert f"{importer} -> {imports}" in out.stdout, out.stdout
 
 
-# being refactored (issue 36, item 1: one resumable job, no circle); their imports go with that work
-NOT_YET = {"experiments/jobs.py", "experiments/studies.py", "experiments/expected.py", "baselines.py"}
-
-
 def test_every_import_inside_a_function_says_why():
     """An import inside a function carries a comment, on its line or above its block of
     imports, giving its reason (a heavy library loaded lazily, an optional extra, numba's
@@ -69,8 +65,6 @@ def test_every_import_inside_a_function_says_why():
     bare = []
     for path in sorted((ROOT / "src/tdcbim").rglob("*.py")):
         name = path.relative_to(ROOT / "src/tdcbim").as_posix()
-        if name in NOT_YET:
-            continue
         lines = path.read_text().splitlines()
         for fn in ast.walk(ast.parse("\n".join(lines))):
             if not isinstance(fn, ast.FunctionDef | ast.AsyncFunctionDef):
