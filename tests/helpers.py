@@ -204,6 +204,7 @@ def rewrite_log(src, dst, edit=None, metadata=None, config=None, schema=None):
     from mcap.reader import make_reader
     from mcap.writer import Writer
 
+    from tdcbim.data.best_curve import SCHEMAS as BEST_CURVE_SCHEMAS
     from tdcbim.data.composition import SCHEMAS as COMPOSITION_SCHEMAS
     from tdcbim.data.logs import SCHEMAS, TOPICS
     from tdcbim.data.studies import SCHEMAS as STUDY_SCHEMAS
@@ -213,7 +214,7 @@ def rewrite_log(src, dst, edit=None, metadata=None, config=None, schema=None):
         messages = [(c.topic, m.log_time, json.loads(m.data)) for _, c, m in reader.iter_messages()]
         records = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
         attachments = [(a.name, a.media_type, a.data) for a in reader.iter_attachments()]
-    extra = STUDY_SCHEMAS | COMPOSITION_SCHEMAS
+    extra = STUDY_SCHEMAS | COMPOSITION_SCHEMAS | BEST_CURVE_SCHEMAS
     schemas = SCHEMAS | {s["title"]: s for s in extra.values()}
     schemas = {n: schema(n, s) if schema else s for n, s in schemas.items()}
     topics = TOPICS | {t: s["title"] for t, s in extra.items()}

@@ -89,24 +89,31 @@ def test_numbers_written_as_text_are_read_as_numbers_and_nothing_else_is():
 
 
 def test_stages_list_the_sections_they_read_in_the_config_order():
-    sections = list(Config().to_dict())
+    sections = [f.name for f in dataclasses.fields(Config)]
     for stage, reads in STAGES.items():
         assert [s for s in sections if s in reads] == list(reads), stage
-    assert list(STAGES["report"]) == list(STAGES["trace"]) == sections
-    assert set(sections) - set(STAGES["evolve"]) == {"learning_test", "trace"}
-    assert set(sections) - set(STAGES["learn"]) == {"trace"}
+    assert list(STAGES["report"]) == sections  # the audit and the claims read every log and table
+    assert set(sections) - set(STAGES["trace"]) == {"best_curve"}
+    assert set(sections) - set(STAGES["evolve"]) == {"learning_test", "trace", "best_curve"}
+    assert set(sections) - set(STAGES["learn"]) == {"trace", "best_curve"}
+    assert STAGES["compose"] == STAGES["evolve"]
+    assert set(STAGES["reevaluate"]) - set(STAGES["evolve"]) == {"best_curve"}
     cfg = Config()
     assert cfg.stage_dict("report") == cfg.to_dict()
     assert list(cfg.stage_dict("evolve")) == list(STAGES["evolve"])
+    other = cfg.replace(best_curve__every=5)
+    assert other.stage_dict("report") == other.to_dict() and "best_curve" in other.stage_dict("reevaluate")
 
 
 def test_added_options_leave_the_default_config_and_its_fingerprints_as_they_were():
     """arena.layout, evolution.mutated_genes and life.reinforcer_credit, added after the
     published runs, are left out of the mapping while at their default, so those runs' logs
-    and fingerprints stay valid; set, they are written and change the fingerprint."""
+    and fingerprints stay valid; set, they are written and change the fingerprint. So is
+    the best_curve section, whole: only the best curve's stage and the report read it."""
     cfg = Config()
     before = dataclasses.asdict(cfg)  # every field: the mapping before the options were added
     del before["arena"]["layout"], before["evolution"]["mutated_genes"], before["life"]["reinforcer_credit"]
+    del before["best_curve"]  # a section added whole: left out while all of it is at its default
     assert cfg.to_dict() == before
     assert Config.from_dict(cfg.to_dict()) == cfg
     for key, value in (
@@ -120,5 +127,14 @@ def test_added_options_leave_the_default_config_and_its_fingerprints_as_they_wer
         assert Config.from_dict(other.to_dict()) == other
         assert other.fingerprint("evolve") != cfg.fingerprint("evolve")
     assert cfg.fingerprint("evolve") == fingerprint_of({k: before[k] for k in STAGES["evolve"]})
+    for stage in ("learn", "trace", "compose", "report"):  # no stage made before it reads it at its default
+        assert cfg.fingerprint(stage) == fingerprint_of({k: before[k] for k in STAGES[stage] if k != "best_curve"})
+    for key, value in (("best_curve__lives", 8), ("best_curve__every", 10)):
+        other = cfg.replace(**{key: value})
+        assert other.to_dict()["best_curve"] == {key.split("__")[1]: value}
+        assert Config.from_dict(other.to_dict()) == other
+        assert other.fingerprint("reevaluate") != cfg.fingerprint("reevaluate")
+        assert other.fingerprint("report") != cfg.fingerprint("report")
+        assert all(other.fingerprint(s) == cfg.fingerprint(s) for s in ("evolve", "learn", "trace", "compose"))
     with pytest.raises(ConfigError, match="arena.layout: expected one of rings, junctions"):
         Config.from_dict({"arena": {"layout": "spiral"}})

@@ -535,7 +535,7 @@ def test_a_missing_or_folder_log_given_to_aggregate_is_a_bad_argument(tmp_path, 
 def test_summarize_with_no_table_is_refused(made, tmp_path, capsys):
     d, _ = made
     said = "no table given; give at least one of --evolution, --elites, --learning, --childhood, --traces, "
-    said += "--composition, --followers"
+    said += "--composition, --followers, --best_curve"
     refused(
         capsys,
         ["summarize", "--config", d / "tiny.yaml", "--md", tmp_path / "s.md", "--csv", tmp_path / "s.csv"],

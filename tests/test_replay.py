@@ -23,8 +23,9 @@ def cfg():
 
 @pytest.fixture(scope="module")
 def run(tiny_log, cfg, tmp_path_factory):
-    """A small run of the tiny config: evolution logs, learning tests, a trace, a composition."""
-    from tdcbim.experiments.jobs import compose, learn, trace
+    """A small run of the tiny config: evolution logs, learning tests, a trace, a composition,
+    a best curve."""
+    from tdcbim.experiments.jobs import compose, learn, reevaluate, trace
 
     folder = tmp_path_factory.mktemp("replay_run")
     evo = [tiny_log("reinforcers", 0), tiny_log("experts", 0)]
@@ -34,7 +35,8 @@ def run(tiny_log, cfg, tmp_path_factory):
     ]
     traced = [trace(cfg, [evo[0]], folder / "reinforcers.mcap", progress=None)]
     composed = [compose(cfg, "experts", 0, folder / "compose.mcap", evo[1], progress=None)]
-    return {"evolution": evo, "learning": learning, "trace": traced, "composition": composed}
+    best = [reevaluate(cfg, "reinforcers", 0, folder / "best_curve.mcap", evo[0], progress=None)]
+    return {"evolution": evo, "learning": learning, "trace": traced, "composition": composed, "best_curve": best}
 
 
 def read(paths):
@@ -48,7 +50,11 @@ def read(paths):
 
 def groups(run):
     """The audit's arguments: each kind of log a group of its own."""
-    return [*run["evolution"], "--logs", *run["learning"], "--logs", *run["trace"], "--logs", *run["composition"]]
+    return [
+        *run["evolution"],
+        *("--logs", *run["learning"], "--logs", *run["trace"], "--logs", *run["composition"]),
+        *("--logs", *run["best_curve"]),
+    ]
 
 
 def every(run):
@@ -69,10 +75,12 @@ def test_a_sound_run_replays_bit_for_bit_and_the_certificate_says_what_matched(r
     assert {e["log"] for e in said["logs"]} == {str(p) for p in every(run)}
     assert all(e["replayed"] and all(r["matched"] for r in e["replayed"]) for e in said["logs"])  # every log covered
     kinds = {r["kind"] for e in said["logs"] for r in e["replayed"]}
-    assert kinds == {"individual", "reevaluation", "test", "segment", "life", "followers"}
+    assert kinds == {"individual", "reevaluation", "test", "segment", "life", "followers", "best"}
     rows = {(r["log"], r["topic"]): r for r in said["summary"]}
     assert set(rows[str(run["learning"][0]), "/learning/curve"]["fields"]) >= {"rewards", "trials", "performance"}
     assert rows[str(run["evolution"][0]), "/evolution/generation"]["fields"] == ["fitness", "performance"]
+    best_curve = rows[str(run["best_curve"][0]), "/best_curve/reevaluation"]["fields"]
+    assert best_curve == ["individual", "seeds", "fitness", "performance"]
     assert all(r["numbers"] > 0 and r["messages"] > 0 for r in said["summary"])
     md = replay.markdown_path(cert).read_text()
     assert md.startswith("# Replay certificate\n") and "every number matched" in md and said["environment"]["cpu"] in md
@@ -146,6 +154,38 @@ def test_a_number_forged_with_consistent_checksums_fails_the_replay_by_name(run,
         out.stdout
     )
     assert " re-lived (and 2 more fields)" in out.stdout
+
+
+def test_a_best_curve_forged_with_consistent_numbers_fails_the_replay_by_name(run, tmp_path):
+    """A best-curve life's fitness and performance set to 0.5 (the content checks pass),
+    and a generation's individual set to another: only the replay, with the evolution log,
+    tells. Without its evolution log the log is not replayed, and that is said."""
+    evo, (best,) = run["evolution"][0], run["best_curve"]
+
+    def life(topic, payload):
+        if topic == "/best_curve/reevaluation" and payload["generation"] == 2:
+            payload["fitness"][3], payload["performance"][3] = 0.5, [0.5] * 6
+        return payload
+
+    forged = rewrite_log(best, tmp_path / "best.mcap", edit=life)
+    assert run_cli("audit", evo, "--logs", forged).returncode == 0
+    out = run_cli("audit", evo, "--logs", forged, "--replay", "all")
+    assert out.returncode == 1 and out.stdout.splitlines()[1].startswith(
+        f"BAD {forged}: replay: /best_curve/reevaluation message 2 (log time 2000000000): fitness[3] is 0.5 in the "
+        "log, "
+    ), out.stdout
+
+    def other(topic, payload):
+        if topic == "/best_curve/reevaluation" and payload["generation"] == 1:
+            payload["individual"] = (payload["individual"] + 1) % TINY["evolution"]["population"]
+        return payload
+
+    forged = rewrite_log(best, tmp_path / "individual.mcap", edit=other)
+    out = run_cli("audit", evo, "--logs", forged, "--replay", "all")
+    said = " replay: /best_curve/reevaluation message 1 (log time 1000000000): individual is "
+    assert out.returncode == 1 and said in out.stdout, out.stdout
+    alone = run_cli("audit", best, "--replay")
+    assert alone.returncode == 0 and f"not replayed: {best}: its evolution log (" in alone.stderr
 
 
 def test_a_log_made_before_the_simulation_was_portable_is_not_replayed(tmp_path):

@@ -1,5 +1,6 @@
-"""A job on N threads writes the very log it writes on one: evolve, learn, study and compose, for
-N = 1, 2, 3, and when resumed at one N from a checkpoint written at another."""
+"""A job on N threads writes the very log it writes on one: evolve, learn, study, compose and
+reevaluate (the best curve), for N = 1, 2, 3, and when resumed at one N from a checkpoint
+written at another."""
 
 import io
 import threading
@@ -49,6 +50,9 @@ def _job(job: str, evolution_log):
         "compose": lambda out, n, progress=None: jobs.compose(
             CFG, "reinforcers", 0, out, evolution_log, progress, threads=n
         ),
+        "reevaluate": lambda out, n, progress=None: jobs.reevaluate(
+            CFG, "reinforcers", 0, out, evolution_log, progress, threads=n
+        ),
     }[job]
 
 
@@ -80,7 +84,7 @@ def test_the_kernel_releases_the_gil_while_it_steps():
     assert pause < (time.perf_counter() - start) / 3
 
 
-@pytest.mark.parametrize("job", ["evolve", "learn", "study", "compose"])
+@pytest.mark.parametrize("job", ["evolve", "learn", "study", "compose", "reevaluate"])
 def test_a_job_writes_the_same_bytes_on_1_2_and_3_threads(job, evolution_log, tmp_path):
     run = _job(job, evolution_log)
     logs = [run(tmp_path / f"{n}.mcap", n).read_bytes() for n in (1, 2, 3)]
@@ -88,7 +92,14 @@ def test_a_job_writes_the_same_bytes_on_1_2_and_3_threads(job, evolution_log, tm
 
 
 @pytest.mark.parametrize(
-    "job, key, at", [("evolve", "generation", 2), ("learn", "done", 1), ("study", "done", 2), ("compose", "done", 1)]
+    "job, key, at",
+    [
+        ("evolve", "generation", 2),
+        ("learn", "done", 1),
+        ("study", "done", 2),
+        ("compose", "done", 1),
+        ("reevaluate", "done", 1),
+    ],
 )
 def test_a_job_resumed_at_another_thread_count_writes_the_same_bytes(
     job, key, at, evolution_log, tmp_path, monkeypatch

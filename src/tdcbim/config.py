@@ -218,6 +218,22 @@ class TraceConfig:
 
 
 @dataclass(frozen=True)
+class BestCurveConfig:
+    """The best curve without the winner's curse: each generation's best genome lived again
+    on fresh seeds (not in the paper)."""
+
+    lives: int = _f(4, "fresh-seed lives re-evaluating each generation's best genome", "RECON", 1, 10_000, added=True)
+    every: int = _f(
+        1,
+        "re-evaluate the best genome of every this many generations (0, k, 2k, ...; the last always)",
+        "RECON",
+        1,
+        100_000,
+        added=True,
+    )
+
+
+@dataclass(frozen=True)
 class ExperimentConfig:
     """The experiment as a whole: root seed and number of GA runs."""
 
@@ -237,6 +253,7 @@ class Config:
     evolution: EvolutionConfig = field(default_factory=EvolutionConfig)
     learning_test: LearningTestConfig = field(default_factory=LearningTestConfig)
     trace: TraceConfig = field(default_factory=TraceConfig)
+    best_curve: BestCurveConfig = field(default_factory=BestCurveConfig)
     experiment: ExperimentConfig = field(default_factory=ExperimentConfig)
 
     def __post_init__(self):
@@ -290,15 +307,18 @@ class Config:
         return Config.from_dict(out)
 
     def to_dict(self) -> dict[str, Any]:
-        """Every section as a mapping of its keys, less the added options at their default."""
+        """Every section as a mapping of its keys, less the added options at their default,
+        and less a section added whole (best_curve) while all of it is at its default."""
         out = {}
         for s in fields(self):
             sec = getattr(self, s.name)
-            out[s.name] = {
+            keys = {
                 f.name: getattr(sec, f.name)
                 for f in fields(sec)
                 if not (f.metadata["added"] and getattr(sec, f.name) == f.default)
             }
+            if keys or not all(f.metadata["added"] for f in fields(sec)):
+                out[s.name] = keys
         return out
 
     def stage_dict(self, stage: str) -> dict[str, Any]:
@@ -349,13 +369,18 @@ def first_difference(mine: dict[str, Any], other: dict[str, Any], prefix: str = 
 # Stage -> the sections it reads. Each stage's jobs see (and log, and are re-run by
 # Snakemake for) only these sections, so that e.g. changing the learning tests does not
 # re-run the evolution. A test checks that they are Config's sections, in its order.
+# best_curve, added after the published runs, is read by the best curve's jobs
+# (reevaluate) and by the audit and the claims table (report), which read their logs and
+# table; while it is all at its default it is left out of the mapping (to_dict), so the
+# report's config is what it was.
 _MODEL = ("arena", "robot", "camera", "learning", "life")
 STAGES = {
     "evolve": (*_MODEL, "evolution", "experiment"),
     "learn": (*_MODEL, "evolution", "learning_test", "experiment"),
     "trace": (*_MODEL, "evolution", "learning_test", "trace", "experiment"),
     "compose": (*_MODEL, "evolution", "experiment"),
-    "report": (*_MODEL, "evolution", "learning_test", "trace", "experiment"),
+    "reevaluate": (*_MODEL, "evolution", "best_curve", "experiment"),
+    "report": (*_MODEL, "evolution", "learning_test", "trace", "best_curve", "experiment"),
 }
 
 

@@ -384,6 +384,26 @@ properties:
         maximum: 10000
     description: Behaviour traces of Figure 4 (every step logged).
     default: {}
+  best_curve:
+    type: object
+    additionalProperties: false
+    properties:
+      lives:
+        type: integer
+        description: fresh-seed lives re-evaluating each generation's best genome (RECON)
+        default: 4
+        minimum: 1
+        maximum: 10000
+      every:
+        type: integer
+        description: re-evaluate the best genome of every this many generations (0, k, 2k, ...; the last
+          always) (RECON)
+        default: 1
+        minimum: 1
+        maximum: 100000
+    description: "The best curve without the winner's curse: each generation's best genome lived again\n\
+      \    on fresh seeds (not in the paper)."
+    default: {}
   experiment:
     type: object
     additionalProperties: false

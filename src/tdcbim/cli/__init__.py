@@ -9,6 +9,8 @@
     tdcbim baseline --config FILE --run R --out PATH.mcap   (PPO, the `baselines` extra: baselines.py)
     tdcbim study --config FILE --arm A [--evolution LOG...] --out PATH.mcap [--threads N]   (experiments/studies.py)
     tdcbim trace --config FILE --out PATH.mcap EVOLUTION_LOG...    (or --learner handmade, no logs)
+    tdcbim composition --config FILE --condition C --run R --evolution LOG --out PATH.mcap [--threads N]
+    tdcbim best-curve --config FILE --condition C --run R --evolution LOG --out PATH.mcap [--threads N]
     tdcbim genome EVOLUTION_LOG... [--run-best] [--generation G] [--out GENES.json]
     tdcbim aggregate LOG.mcap... --out NAME=CSV [--out NAME=CSV ...] [--config FILE]
     tdcbim audit LOG.mcap... [--table NAME=CSV ...] [--logs LOG.mcap... [--table NAME=CSV ...]]... [--json]
@@ -16,7 +18,8 @@
     tdcbim figure {fig3a,fig3b,fig4} --evolution|--learning|--traces CSV --out STEM [--config FILE]
                   [--condition reinforcers|handmade]   (fig4: whose trace)
     tdcbim summarize --config FILE [--evolution CSV --elites CSV] [--learning CSV] [--childhood CSV]
-                     [--traces CSV] --md FILE --csv FILE [--metrics CSV]
+                     [--traces CSV] [--composition CSV --followers CSV] [--best_curve CSV]
+                     --md FILE --csv FILE [--metrics CSV]
     tdcbim study-summary --arms CSV --learning CSV --childhood CSV --study S... --md FILE --csv FILE --metrics CSV
     tdcbim study-figure STUDY --arms CSV --learning CSV --childhood CSV --out STEM
     tdcbim sweep-summary --point NAME=CSV [--point NAME=CSV ...] --table OUT.csv --figure STEM
@@ -82,6 +85,7 @@ MODULES = {
         "trace",
         "genome",
         "composition",
+        "best-curve",
         "baseline",
     ),
     "data": ("aggregate", "audit"),

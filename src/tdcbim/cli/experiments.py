@@ -1,4 +1,5 @@
-"""The commands that run the model: life, bench, evolve, learn, baseline, study, trace, composition, genome.
+"""The commands that run the model: life, bench, evolve, learn, baseline, study, trace, composition,
+best-curve, genome.
 
 life     one whole life, its fitness and childhood           (model/life.py)
 bench    the kernel's speed against the reference            (experiments/bench.py)
@@ -8,6 +9,7 @@ baseline PPO's learning tests to an MCAP log, like learn's    (baselines.py; the
 study    one arm of the studies beyond the paper             (experiments/studies.py; old name: beyond)
 trace    the behaviour traces of Figure 4                    (experiments/jobs.py)
 composition  each elite's hierarchy against its experts alone  (experiments/composition.py)
+best-curve   each generation's best genome on fresh seeds     (experiments/jobs.py)
 genome   an elite's genes from an evolution log, for `life --genome`
 """
 
@@ -66,6 +68,7 @@ def add_parsers(sub) -> None:
         _study_parser,
         _trace_parser,
         _composition_parser,
+        _best_curve_parser,
         _genome_parser,
     ):
         add(sub)
@@ -270,7 +273,7 @@ def _learn_parser(sub) -> None:
 
 
 def _run_from_evolution(args, stage: str, job) -> int:
-    """A job of one condition and run that reads the run's evolution log (learn, composition)."""
+    """A job of one condition and run that reads the run's evolution log (learn, composition, best-curve)."""
     cfg = model_config(args.config, stage)
     outputs([("--out", args.out), ("--out", checkpoint_path(args.out))], [args.config, args.evolution])
     run_job(
@@ -387,24 +390,49 @@ def cmd_trace(args) -> int:
     return 0
 
 
-def _composition_parser(sub) -> None:
-    p = sub.add_parser(
-        "composition",
-        help="one run's final elite: the hierarchy against each expert alone, logged to MCAP",
-        description="Live the final elite of an evolution log on its re-evaluation seeds: one childhood per seed, "
-        "then the adult phase as evolved and once with each expert alone (forced to act every step, no selector "
-        "learning). Write the log PATH.mcap, with the oracle's single-follower table. Resumable like learn. With "
-        "--threads N the lives run N at once.",
-    )
+def _elite_job_parser(sub, name: str, help: str, description: str, func) -> None:
+    """A job of one evolved condition and run from the run's evolution log (composition, best-curve)."""
+    p = sub.add_parser(name, help=help, description=description)
     add_job(p, EVOLVED, "what the genome holds")
     p.add_argument(
         "--evolution", required=True, type=existing_file("--evolution"), metavar="LOG", help="the run's evolution log"
     )
-    p.set_defaults(func=cmd_composition)
+    p.set_defaults(func=func)
+
+
+def _composition_parser(sub) -> None:
+    _elite_job_parser(
+        sub,
+        "composition",
+        "one run's final elite: the hierarchy against each expert alone, logged to MCAP",
+        "Live the final elite of an evolution log on its re-evaluation seeds: one childhood per seed, "
+        "then the adult phase as evolved and once with each expert alone (forced to act every step, no selector "
+        "learning). Write the log PATH.mcap, with the oracle's single-follower table. Resumable like learn. With "
+        "--threads N the lives run N at once.",
+        cmd_composition,
+    )
 
 
 def cmd_composition(args) -> int:
     return _run_from_evolution(args, "compose", jobs.compose)
+
+
+def _best_curve_parser(sub) -> None:
+    _elite_job_parser(
+        sub,
+        "best-curve",
+        "one run's best genome of each generation, lived again on fresh seeds, logged to MCAP",
+        "Live the best genome of each generation of an evolution log again, best_curve.lives times "
+        "on fresh seeds of its own, for every best_curve.every-th generation and the last. A generation's "
+        "logged best is the best of evolution.population noisy fitnesses, so it sits above what the genome "
+        "scores again (the winner's curse); these lives do not. Write the log PATH.mcap. Resumable like learn. "
+        "With --threads N the lives run N at once.",
+        cmd_best_curve,
+    )
+
+
+def cmd_best_curve(args) -> int:
+    return _run_from_evolution(args, "reevaluate", jobs.reevaluate)
 
 
 # ---- genome

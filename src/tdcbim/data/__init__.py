@@ -11,6 +11,7 @@ importing only those below it (an import-linter contract in pyproject.toml):
     substance   do a log's numbers agree with each other (fitness and performance, best, curves)
     studies     the channels and table rows of the studies beyond the paper
     composition the channels and table rows of the composition read-outs (beside studies)
+    best_curve  the channel and table rows of the best curve's re-evaluations (beside studies)
     rows        the rows of the paper's tables, from log messages
     logs        MCAP logs: channels and schemas, write, read, verify
     files       atomic output, a file's sha256

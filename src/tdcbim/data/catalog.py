@@ -10,6 +10,7 @@ names them.
     traces            trace   condition, segment, t                           rows.traces
     composition       compose condition, run, rep, actor                      composition.composition
     followers         compose task, colour, hand                              composition.followers
+    best_curve        reevaluate condition, run, generation, rep              best_curve.best_curve
     beyond_arms       learn   arm, expert                                     studies.arms
     beyond_childhood  learn   condition, run, test, window, colour, expert    studies.childhood
 
@@ -25,13 +26,13 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from tdcbim.data import composition, rows, studies
+from tdcbim.data import best_curve, composition, rows, studies
 
 
 @dataclass(frozen=True)
 class Table:
     name: str
-    kind: str  # the kind of log it is built from: evolve, learn, trace or compose
+    kind: str  # the kind of log it is built from: evolve, learn, trace, compose or reevaluate
     columns: list[str]  # the columns it begins with (a saved table must have them)
     key: list[str]  # no two rows share these; the table is sorted by them
     builder: Callable  # the logs read -> (columns, rows): see rows.py
@@ -78,6 +79,13 @@ CATALOG: dict[str, Table] = {
             composition.FOLLOWER_COLUMNS[:3],
             composition.followers,
             nullable=("colour", "hand", "sequence"),  # words
+        ),
+        Table(
+            "best_curve",
+            "reevaluate",
+            best_curve.BEST_CURVE_COLUMNS,
+            best_curve.BEST_CURVE_COLUMNS[:4],
+            best_curve.best_curve,
         ),
         Table(
             "beyond_arms",

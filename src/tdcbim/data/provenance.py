@@ -1,9 +1,9 @@
 """Provenance, checked at every read: which config and job a log comes from, and which
 logs a table comes from.
 
-A log's `run` metadata holds its job (`kind`: evolve, learn, trace or compose; `condition`;
-`run`) and `fingerprint`, the sha256 of the canonical JSON of the config sections its
-stage reads (Config.fingerprint; experiment.runs left out, as it changes no run's
+A log's `run` metadata holds its job (`kind`: evolve, learn, trace, compose or
+reevaluate; `condition`; `run`) and `fingerprint`, the sha256 of the canonical JSON of
+the config sections its stage reads (Config.fingerprint; experiment.runs left out, as it changes no run's
 numbers). A log without a fingerprint is refused, and so is a log with no job in its
 metadata; but for the published logs written before fingerprints (BEFORE_FINGERPRINTS,
 by sha256: the studies' first logs, docs/results/beyond_view/), which have the job in
@@ -24,15 +24,16 @@ on stderr when they were made by different code
 (git revision, package versions); `audit_provenance` gives `tdcbim audit` read_log's
 refusal as a problem.
 
-A learning-test log of an evolved learner, a trace of the evolved reinforcers and a
-composition log also name the evolution log they come from in their metadata: `evolution_log` (its file name)
-and `evolution_sha256`. Given the evolution logs at hand (`evolution_index`; `tdcbim
-audit` takes every log it audits), `read_log` refuses such a log when an evolution log of
-its condition and run is among them and is another file, naming both; without the keys it
-is refused (data/contents.py), but for the published ones made before they were recorded
-(contents.BEFORE_EVOLUTION_SHA256). Any learn or trace log, with or without
-`evolution_sha256`, is refused when such an evolution log was made with another config than the
-sections of its own that the evolution reads, naming the first key that differs.
+A learning-test log of an evolved learner, a trace of the evolved reinforcers, a
+composition log and a best-curve log also name the evolution log they come from in their
+metadata: `evolution_log` (its file name) and `evolution_sha256`. Given the evolution
+logs at hand (`evolution_index`; `tdcbim audit` takes every log it audits), `read_log`
+refuses such a log when an evolution log of its condition and run is among them and is
+another file, naming both; without the keys it is refused (data/contents.py), but for
+the published ones made before they were recorded (contents.BEFORE_EVOLUTION_SHA256).
+Any such log, with or without `evolution_sha256`, is refused when that evolution log was
+made with another config than the sections of its own that the evolution reads, naming
+the first key that differs.
 
 A table is written with a provenance record beside it, `<table>.csv.provenance.json`:
 the table's name, the sha256 of the CSV, the logs' kind, fingerprint and config, and
@@ -61,7 +62,13 @@ from tdcbim.data.files import sha256_file
 from tdcbim.data.logs import LogError, Message, file_version, read_messages, read_metadata
 from tdcbim.data.substance import check_numbers
 
-KINDS = {"evolve": "an evolution", "learn": "a learning-test", "trace": "a trace", "compose": "a composition"}
+KINDS = {
+    "evolve": "an evolution",
+    "learn": "a learning-test",
+    "trace": "a trace",
+    "compose": "a composition",
+    "reevaluate": "a best-curve",
+}
 ALL_RUNS = "all"  # the `run` of a log that holds every run (an arm of a study beyond the paper)
 CODE = ("tdcbim", "git_revision", "python", "numpy", "numba", "mcap")  # the metadata that names the code
 

@@ -8,7 +8,8 @@ the message, `<topic> message <k> (log time <ns>)`, k counted in that topic's me
 log-time order, and the field; at most one line per check and topic, with how many more.
 
     schemas       every message is valid against the project's own schema of its topic
-                  (logs.SCHEMAS and TOPICS, composition.SCHEMAS, studies.SCHEMAS), not only
+                  (logs.SCHEMAS and TOPICS, composition.SCHEMAS, studies.SCHEMAS,
+                  best_curve.SCHEMAS), not only
                   against the schema the log brings: a log that brings `{}` switches no
                   check off. A topic the project has no schema for is refused.
     generation    per individual: fitness is the mean of its performance (np.mean, as
@@ -30,6 +31,9 @@ log-time order, and the field; at most one line per check and topic, with how ma
                   of its own, the same bits (model.life's float(perf.mean())); each map names
                   experts the life has
     trace         each /robot/pose is at its /trace/step's position (x, y), bit for bit
+    best curve    per re-evaluated generation: as many seeds, fitnesses and performances;
+                  each life's fitness is the mean of its six performances (one life each:
+                  the same bits); the generations rise
 
 What needs the model, short of living a life (each generation's genomes from the seeds and
 the logged fitnesses; the oracle's rates themselves), is checked by `tdcbim audit`
@@ -47,7 +51,7 @@ from typing import Any
 
 import numpy as np
 
-from tdcbim.data import composition, studies
+from tdcbim.data import best_curve, composition, studies
 from tdcbim.data.logs import SCHEMAS, TOPICS
 
 N_TASKS = 6
@@ -58,7 +62,7 @@ CURVE_ULPS = 16  # one rate per sub-task: the implied rates' spread allowed, in 
 def project_schemas() -> dict[str, dict[str, Any]]:
     """topic -> the project's own JSON Schema of its messages, for every channel a job writes."""
     own = {topic: SCHEMAS[title] for topic, title in TOPICS.items()}
-    return own | composition.SCHEMAS | studies.SCHEMAS
+    return own | composition.SCHEMAS | studies.SCHEMAS | best_curve.SCHEMAS
 
 
 def schema_bytes(schema: dict[str, Any]) -> bytes:
@@ -139,6 +143,7 @@ def check_numbers(messages) -> list[str]:
     _check_curves(by_topic.get("/learning/curve", []), problems)
     _check_composition(by_topic.get("/composition/life", []), problems)
     _check_trace(by_topic, problems)
+    _check_best_curve(by_topic.get(best_curve.TOPIC, []), problems)
     return problems.lines()
 
 
@@ -381,3 +386,21 @@ def _check_trace(by_topic, problems: _Problems) -> None:
                 t,
                 f"pose.position is ({at['x']!r}, {at['y']!r}), its /trace/step's x, y ({step['x']!r}, {step['y']!r})",
             )
+
+
+def _check_best_curve(lives, problems: _Problems) -> None:
+    topic, before = best_curve.TOPIC, None
+    for k, (t, r) in enumerate(lives):
+        fitness, perf, seeds = r["fitness"], r["performance"], r["seeds"]
+        if before is not None and r["generation"] <= before:
+            problems.add("order", topic, k, t, f"generation {r['generation']} comes after generation {before}")
+        before = r["generation"]
+        if not len(fitness) == len(perf) == len(seeds):
+            said = f"{len(fitness)} fitnesses, {len(perf)} performances, {len(seeds)} seeds"
+            problems.add("sizes", topic, k, t, said)
+            continue
+        for i, (f, p) in enumerate(zip(fitness, perf)):
+            if not same_bits(f, mean(p)):
+                problems.add(
+                    "fitness", topic, k, t, f"fitness[{i}] is {f!r}, the mean of its performance[{i}] {mean(p)!r}"
+                )

@@ -3,6 +3,8 @@
     elite        the final elite's genome of one log, its mean re-evaluated fitness and the
                  log's metadata
     best_elite   the elite that re-evaluated best among a condition's logs (the traces')
+    bests        each generation's best genome of one log, as /evolution/best logs it (the
+                 best curve's)
     source       what a log made from an evolution log says of it in its metadata
 
 Each log is read by provenance.read_log: audited, of the job asked for, made with the
@@ -22,6 +24,11 @@ from tdcbim.data.provenance import read_log
 from tdcbim.experiments.expected import SOURCE, expected
 
 
+def _read(log, cfg: Config | None, condition: str | None, run: int | None, config_name: str, topics: list[str]):
+    """(run metadata, messages of `topics`) of an evolution log, read by provenance.read_log."""
+    return read_log(log, "evolve", cfg, config_name, condition=condition, run=run, topics=topics, expect=expected)
+
+
 def elite(
     log: str | Path,
     cfg: Config | None = None,
@@ -32,16 +39,7 @@ def elite(
     """The final elite's genome of an evolution log, its mean re-evaluated fitness and the
     log's metadata; the log read by provenance.read_log (of `condition` and `run`, made
     with `cfg`, where given)."""
-    meta, messages = read_log(
-        log,
-        "evolve",
-        cfg,
-        config_name,
-        condition=condition,
-        run=run,
-        topics=["/evolution/reevaluation"],
-        expect=expected,
-    )
+    meta, messages = _read(log, cfg, condition, run, config_name, ["/evolution/reevaluation"])
     for m in messages:
         return np.array(m.payload["genome"], dtype=np.float64), float(np.mean(m.payload["fitness"])), meta
     raise LogError(f"{log}: incomplete evolution log (no /evolution/reevaluation message)")
@@ -68,6 +66,22 @@ def best_elite(
     runs = [r for _, r in keys]
     best = int(np.argmax([f for _, f, _ in elites]))
     return logs[best], elites[best][0], elites[best][1], runs[best]
+
+
+def bests(
+    log: str | Path,
+    cfg: Config | None = None,
+    condition: str | None = None,
+    run: int | None = None,
+    config_name: str = "the config given",
+) -> dict[int, dict]:
+    """generation -> its /evolution/best payload (generation, individual, fitness, genome)
+    of a complete evolution log, read by provenance.read_log (of `condition` and `run`,
+    made with `cfg`, where given)."""
+    _, messages = _read(log, cfg, condition, run, config_name, ["/evolution/best", "/evolution/reevaluation"])
+    if not any(m.topic == "/evolution/reevaluation" for m in messages):
+        raise LogError(f"{log}: incomplete evolution log (no /evolution/reevaluation message)")
+    return {m.payload["generation"]: m.payload for m in messages if m.topic == "/evolution/best"}
 
 
 def source(log: str | Path) -> dict[str, str]:

@@ -9,7 +9,9 @@ population / parents offspring; every gene of an offspring is mutated with proba
 parents are unmutated copies instead. With `mutated_genes` set the probability is
 mutated_genes / genome size, so that offspring of every condition carry as many
 mutations on average (111, 222 and 888 genes: 11, 22 and 89 at 0.1). No crossover. After the last generation the best
-individual of that generation is re-evaluated on `reevaluations` fresh seeds.
+individual of that generation is re-evaluated on `reevaluations` fresh seeds; the best
+curve's job re-evaluates each generation's best on fresh seeds of its own
+(`best_curve_seeds`, jobs.reevaluate).
 
 Seeds: every random number of a run comes from experiment.seed through the spawn keys
 of experiments/seeds.py, so any one life can be re-run by hand from its logged seed
@@ -108,3 +110,11 @@ def generation_seeds(cfg: Config, condition: str, run: int, generation: int) -> 
 def reevaluation_seeds(cfg: Config, condition: str, run: int) -> list[int]:
     g = cfg.evolution.generations
     return [life_seed(cfg, condition, run, g, REEVALUATION, rep) for rep in range(cfg.evolution.reevaluations)]
+
+
+def best_curve_seeds(cfg: Config, condition: str, run: int, generation: int) -> list[int]:
+    """The seeds of the best_curve.lives lives re-evaluating generation `generation`'s best
+    genome (generation < G: the final elite's re-evaluation has G, seeds.py)."""
+    if not 0 <= generation < cfg.evolution.generations:
+        raise ValueError(f"generation {generation}: a run has generations 0..{cfg.evolution.generations - 1}")
+    return [life_seed(cfg, condition, run, generation, REEVALUATION, rep) for rep in range(cfg.best_curve.lives)]

@@ -21,11 +21,15 @@
                         re-evaluation seed rep (composition_seeds): rep, seed, 6
                         performances, E experts' fitnesses and E x 6 performances,
                         6 best colour maps' performances and the 6 maps (4 experts each)
+    reevaluate C run R  per re-evaluated generation g (plan.best_curve_generations): its
+                        number, best_curve.lives seeds (evolution.best_curve_seeds), as many
+                        fitnesses and lists of 6 performances
 
 G, P, R: evolution.generations, population, reevaluations; E: life.n_experts (an arm's own).
 A log of a job no command runs (an unknown condition) has no Contents (None). A log made
 from an evolution log (an evolved learner's tests, the evolved reinforcers' trace, a
-composition) names it in its metadata (SOURCE: evolution_log, evolution_sha256).
+composition, a best curve) names it in its metadata (SOURCE: evolution_log,
+evolution_sha256).
 """
 
 from __future__ import annotations
@@ -34,13 +38,14 @@ import functools
 
 from tdcbim.config import Config
 from tdcbim.constants import BASELINES, N_COLOURS, N_TASKS, TASK_IDS, TRACK_RGB
+from tdcbim.data import best_curve
 from tdcbim.data.contents import Contents, Shape
 from tdcbim.data.provenance import ALL_RUNS
 from tdcbim.experiments.arms import ARMS, arm_about, arm_metadata
 from tdcbim.experiments.composition import HANDS, composition_seeds
-from tdcbim.experiments.evolution import generation_seeds, reevaluation_seeds
+from tdcbim.experiments.evolution import best_curve_seeds, generation_seeds, reevaluation_seeds
 from tdcbim.experiments.learning_tests import learner_seed
-from tdcbim.experiments.plan import EVOLVED, EVOLVED_LEARNERS, LEARNERS, LIVES_AS, TRACED
+from tdcbim.experiments.plan import EVOLVED, EVOLVED_LEARNERS, LEARNERS, LIVES_AS, TRACED, best_curve_generations
 from tdcbim.experiments.traces import SEGMENTS
 from tdcbim.model.life import genes as genome_genes
 from tdcbim.model.life import n_windows
@@ -66,6 +71,8 @@ def _expected(cfg: Config, kind: str, condition: str, run: str) -> Contents | No
         return _learning(cfg, condition, int(run))
     if kind == "compose" and condition in EVOLVED:
         return _composition(cfg, condition, int(run))
+    if kind == "reevaluate" and condition in EVOLVED:
+        return _best_curve(cfg, condition, int(run))
     if kind == "trace" and condition in TRACED and (condition != "handmade" or run == "0"):  # jobs.trace: run 0
         return _trace(cfg, condition, int(run))
     return None
@@ -191,3 +198,19 @@ def _composition(cfg: Config, condition: str, run: int) -> Contents:
         for rep, seed in enumerate(composition_seeds(cfg, condition, run))
     ]
     return Contents({"/composition/followers": [followers], "/composition/life": lives}, sources=SOURCE)
+
+
+def _best_curve(cfg: Config, condition: str, run: int) -> Contents:
+    L = cfg.best_curve.lives
+    generations = [
+        {
+            "condition": condition,
+            "run": run,
+            "generation": g,
+            "seeds": best_curve_seeds(cfg, condition, run, g),
+            "fitness": Shape((L,)),
+            "performance": Shape((L, N_TASKS)),
+        }
+        for g in best_curve_generations(cfg)
+    ]
+    return Contents({best_curve.TOPIC: generations}, sources=SOURCE)

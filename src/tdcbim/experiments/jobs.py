@@ -6,6 +6,8 @@
              run again, it writes the same log)
     compose  the composition read-outs of one run's final elite (checkpoint after every
              life; composition.py)
+    reevaluate  the best curve of one run: each generation's best genome lived again on
+             fresh seeds (checkpoint after every generation re-evaluated)
 
 Started again with the same arguments after an interruption, at any moment, a job goes
 on from its last checkpoint and writes exactly the log an uninterrupted run writes
@@ -15,7 +17,7 @@ seeds.py). The log appears under its final name only when complete.
 With `threads` N > 1 a job runs N of its lives at once (a generation's, or its learning
 tests; workers.py), and writes the same log and checkpoints as on one thread.
 
-`learn`, `trace` and `compose` read an evolution log only if it passes the audit and is
+`learn`, `trace`, `compose` and `reevaluate` read an evolution log only if it passes the audit and is
 of the job asked for (an evolution log of that condition and run, made with this
 config; elites.py); else LogError naming the file and the key that differs. Their logs
 name that evolution log in their metadata (`evolution_log`, its file name;
@@ -34,19 +36,21 @@ import numpy as np
 
 from tdcbim.config import Config
 from tdcbim.constants import N_TASKS
+from tdcbim.data import best_curve as best_curve_log
 from tdcbim.data import composition as composition_log
 from tdcbim.data.logs import SECOND
 from tdcbim.experiments import composition as comp
 from tdcbim.experiments import evolution as ga
 from tdcbim.experiments import learning_tests as learning
 from tdcbim.experiments import traces
-from tdcbim.experiments.elites import best_elite, elite, source
+from tdcbim.experiments.elites import best_elite, bests, elite, source
 from tdcbim.experiments.handmade import handmade_genome
 from tdcbim.experiments.plan import (
     EVOLVED,
     EVOLVED_LEARNERS,
     LEARNERS,
     TRACED,
+    best_curve_generations,
     composition_steps,
     learning_test_steps,
     life_steps,
@@ -262,3 +266,56 @@ def compose(
             job.record([message], f"hierarchy {payload['fitness']:.3f}  best expert alone {best:.3f}", steps)
         schemas = composition_log.SCHEMAS
         return job.finish(cfg, None, schemas, kind="compose", condition=condition, run=str(run), **sources)
+
+
+def reevaluate(
+    cfg: Config,
+    condition: str,
+    run: int,
+    out: str | Path,
+    evolution_log: str | Path,
+    progress: TextIO | None = sys.stderr,
+    config_name: str = "the config given",
+    threads: int = 1,
+) -> Path:
+    """The best curve without the winner's curse: for each generation g of
+    plan.best_curve_generations, g's best genome of `evolution_log` (its /evolution/best)
+    lived again on best_curve.lives fresh seeds (evolution.best_curve_seeds), one
+    /best_curve/reevaluation message each. Checkpointed after every generation; the lives,
+    of every generation left, run on `threads` threads."""
+    if condition not in EVOLVED:
+        raise ValueError(f"unknown condition {condition!r} (allowed: {', '.join(EVOLVED)})")
+    best = bests(evolution_log, cfg, condition, run, config_name)
+    sources = source(evolution_log)
+    generations = best_curve_generations(cfg)
+    key = fingerprint(cfg, kind="reevaluate", condition=condition, run=run, evolution=sources["evolution_sha256"])
+    steps = cfg.best_curve.lives * life_steps(cfg, condition)
+    label = f"best curve {condition} run {run}"
+    with Resumable(out, key, label, len(generations), "generation", progress) as job:
+        todo = [generations[u] for u in job.todo()]
+        seeds = {g: ga.best_curve_seeds(cfg, condition, run, g) for g in todo}
+        lives = [(g, s) for g in todo for s in seeds[g]]
+        lived = in_order(partial(_best_life, cfg, condition, best), lives, threads)
+        for g in todo:
+            evals = [next(lived) for _ in seeds[g]]
+            payload = {
+                "condition": condition,
+                "run": run,
+                "generation": g,
+                "individual": best[g]["individual"],
+                "seeds": seeds[g],
+                "fitness": [e.fitness for e in evals],
+                "performance": [e.performance.tolist() for e in evals],
+            }
+            message = {"topic": best_curve_log.TOPIC, "log_time": g * SECOND, "payload": payload}
+            again = np.mean(payload["fitness"])
+            job.record([message], f"generation {g}: logged best {best[g]['fitness']:.3f}, again {again:.3f}", steps)
+        schemas = best_curve_log.SCHEMAS
+        return job.finish(cfg, None, schemas, kind="reevaluate", condition=condition, run=str(run), **sources)
+
+
+def _best_life(cfg: Config, condition: str, best: dict[int, dict], life: tuple[int, int]) -> ga.Evaluation:
+    """One life of generation g's best genome on `seed` (life: (g, seed)), as the final
+    elite's re-evaluation lives its own (evolution.evaluate, one seed)."""
+    g, seed = life
+    return ga.evaluate(cfg, condition, np.array(best[g]["genome"], dtype=np.float64), [seed])

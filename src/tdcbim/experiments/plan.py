@@ -5,8 +5,10 @@ LEARNERS             the learning tests' learners, one job per run   (learning_t
 EVOLVED_LEARNERS     those that learn their run's elite
 LIVES_AS             the condition of model/life.py each learner lives as
 TRACED               the learners a trace job traces                 (traces.py)
+best_curve_generations
+                     the generations whose best genome the best curve re-evaluates
 life_steps, lives_per_individual, run_steps, learning_test_steps, map_steps,
-colour_maps, composition_steps
+colour_maps, composition_steps, best_curve_steps
                      agent steps of a life and of a job, for progress reports and the
                      workflow's wall-time requests
 
@@ -74,3 +76,15 @@ def composition_steps(cfg: Config, condition: str) -> int:
     """Agent steps of one composition life: the life, E more adult phases, the maps."""
     E, L = cfg.life.n_experts, cfg.life
     return life_steps(cfg, condition) + E * N_TASKS * L.adult_steps + len(colour_maps(E)) * N_TASKS * map_steps(cfg)
+
+
+def best_curve_generations(cfg: Config) -> list[int]:
+    """The generations whose best genome a best-curve job re-evaluates: 0, k, 2k, ... (k:
+    best_curve.every) and the last, G - 1, always."""
+    G = cfg.evolution.generations
+    return sorted({*range(0, G, cfg.best_curve.every), G - 1})
+
+
+def best_curve_steps(cfg: Config, condition: str) -> int:
+    """Agent steps of one best-curve job: best_curve.lives lives per generation re-evaluated."""
+    return len(best_curve_generations(cfg)) * cfg.best_curve.lives * life_steps(cfg, condition)

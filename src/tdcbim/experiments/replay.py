@@ -17,16 +17,21 @@ What one item of a replay lives again, and the numbers it compares:
                   the colour map logged as its best (`all`: every map, experiments/
                   composition.life_payload, so that the best is the best)
     followers     compose: the oracle's single-follower table, whole
+    best          reevaluate: one life of a generation's best genome on its best-curve
+                  seed (evolution.evaluate): fitness[r], performance[r] of its
+                  /best_curve/reevaluation message, and its individual (the evolution
+                  log's best of that generation)
     segment       trace: the traced life again, one segment through the reference (`all`:
                   every segment): each of its /trace/step messages whole
 
 The genome of a learn, compose or trace log is the final elite of the evolution log it
-names (evolution_sha256), found among the logs audited; the hand-made reinforcers' and the
-flat learners' need none. Not replayed, and said so: a log whose evolution log is not
-among them; PPO's logs (PyTorch's numbers differ by CPU); a log made before the
-simulation was portable (derived.portable: every log under docs/results/), whose lives
-drew NumPy's normals and called the C library's functions, so that a life lived today
-need not be theirs (at the paper scale the experts' still match, the reinforcers' do not).
+names (evolution_sha256), found among the logs audited (a best-curve log's: that log's
+/evolution/best genomes); the hand-made reinforcers' and the flat learners' need none.
+Not replayed, and said so: a log whose evolution log is not among them; PPO's logs
+(PyTorch's numbers differ by CPU); a log made before the simulation was portable
+(derived.portable: every log under docs/results/), whose lives drew NumPy's normals and
+called the C library's functions, so that a life lived today need not be theirs (at the
+paper scale the experts' still match, the reinforcers' do not).
 
 The sample (`sample`, the default) is seeded from each log's experiment.seed and its job,
 so it is the same at every audit of the same logs. It replays one item of each kind of
@@ -64,6 +69,7 @@ import numpy as np
 from tdcbim import __version__
 from tdcbim.config import Config
 from tdcbim.constants import N_TASKS
+from tdcbim.data.best_curve import TOPIC as BEST_CURVE
 from tdcbim.data.files import sha256_file, write_all
 from tdcbim.data.logs import SECOND, Message, provenance
 from tdcbim.data.provenance import log_config
@@ -134,7 +140,7 @@ class Item:
     """One thing to live again: `replay()` gives its Parts."""
 
     log: Log
-    kind: str  # individual, reevaluation, test, life, followers, segment
+    kind: str  # individual, reevaluation, test, life, followers, segment, best
     what: str  # in words: "generation 2, individual 4"
     steps: int  # its cost, in agent steps
     replay: Callable[[], list[Part]] = field(repr=False)
@@ -247,7 +253,7 @@ def compare(log: Log, parts: list[Part]) -> tuple[list[tuple[str, int, int, list
 
 
 def _evolution_elite(log: Log, logs: dict[Path, Log]) -> tuple[Log | None, str]:
-    """The evolution log that a learn, compose or trace log comes from, among `logs`."""
+    """The evolution log that a learn, compose, trace or best-curve log comes from, among `logs`."""
     sha = log.meta.get("evolution_sha256")
     for other in logs.values():
         if other.meta["kind"] == "evolve" and other.sha256 == sha:
@@ -284,6 +290,8 @@ def items(log: Log, logs: dict[Path, Log], mode: str, older: bool = False) -> tu
         return _compose_items(log, logs, mode)
     if kind == "trace":
         return _trace_items(log, logs, mode)
+    if kind == "reevaluate":
+        return _best_curve_items(log, logs)
     return [], f"no replay for a {kind} log"
 
 
@@ -450,6 +458,39 @@ def _compose_items(log: Log, logs: dict[Path, Log], mode: str) -> tuple[list[Ite
 _FOLLOWERS: dict[Config, dict] = {}  # config -> its followers table, made once in a process
 
 
+def _best_curve_items(log: Log, logs: dict[Path, Log]) -> tuple[list[Item], str]:
+    from tdcbim.experiments import evolution as ga
+
+    cfg, condition, run = log.cfg, log.meta["condition"], int(log.meta["run"])
+    evo, why = _evolution_elite(log, logs)
+    if evo is None:
+        return [], why
+    bests = {p["generation"]: p for _, p in evo.topics.get("/evolution/best", [])}
+    life = life_steps(cfg, condition)
+
+    def again(g: int, r: int, t: int) -> list[Part]:
+        best = bests[g]
+        seed = ga.best_curve_seeds(cfg, condition, run, g)[r]
+        ev = ga.evaluate(cfg, condition, np.asarray(best["genome"], dtype=np.float64), [seed])
+        values = [
+            (("individual",), best["individual"]),
+            (("seeds", r), seed),
+            (("fitness", r), ev.fitness),
+            (("performance", r), ev.performance.tolist()),
+        ]
+        return [(BEST_CURVE, t, values)]
+
+    out = []
+    for t, payload in log.topics.get(BEST_CURVE, []):
+        g = payload["generation"]
+        if g not in bests:
+            return [], f"its evolution log holds no best genome of generation {g}"
+        for r in range(len(payload["seeds"])):
+            what = f"generation {g}'s best, life {r}"
+            out.append(Item(log, "best", what, life, lambda g=g, r=r, t=t: again(g, r, t)))
+    return out, ""
+
+
 def _followers(cfg: Config) -> dict:
     if cfg not in _FOLLOWERS:
         _FOLLOWERS[cfg] = comp.followers_table(cfg)
@@ -545,6 +586,9 @@ def log_steps(log: Log) -> int:
     if kind == "trace":
         traced = len(log.topics.get("/trace/step", []))
         return cfg.life.childhood_steps + N_TASKS * cfg.learning_test.steps + REFERENCE_STEPS * traced
+    if kind == "reevaluate":
+        lives = sum(len(p["seeds"]) for _, p in log.topics.get(BEST_CURVE, []))
+        return lives * life_steps(cfg, condition)
     return 0
 
 

@@ -12,6 +12,10 @@ a job resumed after an interruption draws exactly what an uninterrupted one draw
     (condition, run, generation, LIFE, individual, rep)  the seed of a GA life
     (condition, run, G, REEVALUATION, rep)               the seed of an elite's re-evaluation
                                                          (and of its composition life rep)
+    (condition, run, g, REEVALUATION, rep)               the seed of life rep re-evaluating
+                                                         generation g's best genome (the best
+                                                         curve, g < G: apart from the final
+                                                         elite's and from every GA life's)
     (condition, run, G, LEARNING_TEST, test)             the seed of a learning test, condition
                                                          the one the learner lives as (both
                                                          flat learners: flat; the hand-made
