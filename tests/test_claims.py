@@ -328,6 +328,67 @@ def test_c1_reads_the_median_and_asks_for_comparable_levels():
     assert not c1.comparable(res) and c1.verdict(res) == "partly"
 
 
+def _best_curve(rise: dict, plateau: dict, runs=6, generations=40, every=4):
+    """Each generation's best re-evaluated: its two lives 0.1 + (plateau[c] - 0.1) min(1,
+    g / rise[c]), plus and minus 0.01, for generations 0, every, 2 every, ... and the last."""
+    rows = []
+    for c, top in rise.items():
+        for r in range(runs):
+            for g in sorted({*range(0, generations, every), generations - 1}):
+                mean = 0.1 + (plateau[c] - 0.1) * min(1.0, g / top)
+                rows += [[c, r, g, rep, 0, 0, mean + (0.01 if rep else -0.01)] for rep in range(2)]
+    return pd.DataFrame(rows, columns=["condition", "run", "generation", "rep", "individual", "seed", "fitness"])
+
+
+def test_c1_reads_the_re_evaluated_best_curve_beside_and_moves_nothing_else():
+    """On the re-evaluated curve (every 4th generation and the last): the reinforcers'
+    plateau 0.6, the others' 0.7, so the common level is 0.54 and the levels are not
+    comparable. By hand: g90 (own 90%: 0.54, 0.63, 0.63) is reached at generations 4, 16
+    (0.1 + 0.6 g / 15 >= 0.63: g >= 13.25) and 28 (g >= 26.5); the common level at 4, 12
+    (g >= 11) and 24 (g >= 22). Every number of C1 without the table stays as it was, and
+    so does the verdict."""
+    rise = {"reinforcers": 4, "experts": 15, "experts_selector": 30}
+    tables = _tables(rise)
+    plain = c1.compute(tables)
+    curve = _best_curve(rise, {"reinforcers": 0.6, "experts": 0.7, "experts_selector": 0.7})
+    res = c1.compute({**tables, "best_curve": curve})
+    reeval = res["reeval"]
+    assert reeval["common"] == pytest.approx(0.54) and reeval["generations"]["experts"] == 11
+    for c, g90, gcom, final in (
+        ("reinforcers", 4, 4, 0.6),
+        ("experts", 16, 12, 0.7),
+        ("experts_selector", 28, 24, 0.7),
+    ):
+        p = reeval["per"][c]
+        assert (p["g90_reeval"].value, p["g_common_reeval"].value) == (g90, gcom), c
+        assert p["final_reeval"].value == pytest.approx(final) and p["g90_reeval"].n == 6
+        assert p["g90_reeval"].lo <= g90 <= p["g90_reeval"].hi
+    assert not c1.comparable_reeval(res) and c1.comparable(res)
+    assert c1.reeval_order(res) == "in the paper's order on both"
+    assert c1.verdict(res) == c1.verdict(plain) == "yes"  # the verdict does not read it
+    for c in res["conditions"]:
+        for key, est in plain["per"][c].items():
+            assert res["per"][c][key] == est, (c, key)
+    (row,), (before,) = c1.rows(res), c1.rows(plain)
+    assert row["ours"].startswith(before["ours"] + ". Best genomes re-evaluated: generation of 90% of own final: R ")
+    assert "(in the paper's order on both); final (not comparable): R 0.60 (" in row["ours"]
+    details = c1.details(res)
+    assert "| experts | 11 | 0.700 (95% CI 0.700-0.700, N=6) | 16 (95% CI 16-16, N=6) | 12 (" in details
+    assert "Re-evaluated levels not comparable" in details and c1.details(plain) in details.replace(
+        details[details.index("\n\nEach generation's best genome") : details.index("\n\nGenerations are counted")], ""
+    )
+    ms, old = c1.metrics(res), c1.metrics(plain)
+    added = [m for m in ms if m not in old]
+    assert [m for m in ms if m in old] == old
+    kinds = ("g90_reeval", "gcommon_reeval", "final_reeval")
+    assert {m["metric"] for m in added} == {f"{k}_{c}" for k in kinds for c in res["conditions"]}
+    assert next(m for m in added if m["metric"] == "gcommon_reeval_experts_selector")["value"] == 24
+    slow = curve.copy()
+    late = curve.condition == "experts_selector"
+    slow.loc[slow.condition == "reinforcers", "fitness"] = curve.loc[late, "fitness"].to_numpy()
+    assert c1.reeval_order(c1.compute({**tables, "best_curve": slow})) == "in the paper's order on neither"
+
+
 @pytest.mark.parametrize("condition", ["reinforcers", "handmade"])
 def test_c3_c4_metrics_are_the_numbers_of_their_rows(condition):
     """C3's and C4's metrics, printed as the rows print them, are the rows' text; each

@@ -156,7 +156,8 @@ def _summarize_parser(sub) -> None:
         help="write the claims table from the saved tables",
         description="Write the claims table from whichever tables are given: C1 needs evolution and elites, "
         "C2 learning, C3-C4 childhood and traces, C5 learning and traces. Composition and followers, where "
-        "given, add the composition read-outs to C1's and C5's details (no verdict reads them). Each table "
+        "given, add the composition read-outs to C1's and C5's details, and best_curve the best curve "
+        "re-evaluated on fresh seeds to C1's row and details (no verdict reads them). Each table "
         "must carry its provenance record (tdcbim aggregate), be unchanged since it was built and come from "
         "logs of this config. Evolution and elites come from the same logs, as learning and childhood do, and "
         "composition and followers. The files are written all or none.",

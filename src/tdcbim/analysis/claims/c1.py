@@ -31,6 +31,17 @@ elites, which are measured on fresh seeds:
                 condition's: "a performance comparable to" theirs (the paper's words)
 The best-curve numbers above stay in the details, as the read-out of Figure 3a.
 
+Where the best_curve table is given (the best curve without the winner's curse: each
+generation's best genome lived again on fresh seeds, jobs.reevaluate), its curve is the
+mean of each re-evaluated generation's lives, averaged over runs, and the details and the
+row give beside the rest (a view: the verdict below does not read it):
+    g90_reeval, g_common_reeval   as g90_own and g_common, on that curve, in generations
+                (those re-evaluated: every best_curve.every-th and the last); its common
+                level is 90% of the lowest final value of the three re-evaluated curves
+    final_reeval  its final value (the mean of the last tenth of its points)
+    comparable_reeval  the reinforcers' final_reeval is at least 90% of each other's
+Their CIs are drawn after every other, so the numbers above stay as they were.
+
 Verdict (the rule of issue 34, written before the runs under it were read; docs/model.md,
 "Claims and how each verdict is decided"): the paper orders the conditions reinforcers <
 experts < experts_selector in generations to high fitness, at comparable levels.
@@ -119,7 +130,7 @@ def compute(tables: Mapping[str, pd.DataFrame], seed: int = 0) -> dict:
         for b in conds[i + 1 :]:
             tests[(a, b)]["g90_median"] = mann_whitney(per[a]["run_g90_median"], per[b]["run_g90_median"])
     comp = composition.estimates(tables["composition"], seed) if "composition" in tables else {}  # a view only
-    return {
+    out = {
         "conditions": conds,
         "common_level": common,
         "common_median": common_median,
@@ -127,6 +138,36 @@ def compute(tables: Mapping[str, pd.DataFrame], seed: int = 0) -> dict:
         "tests": tests,
         "composition": comp,
     }
+    if "best_curve" in tables:  # after every draw above, so those numbers stay as they were
+        out["reeval"] = _reevaluated(tables["best_curve"], conds, rng)
+    return out
+
+
+def _reevaluated(table: pd.DataFrame, conds: list[str], rng: np.random.Generator) -> dict:
+    """The re-evaluated best curve's numbers (module docstring) of the conditions the
+    best_curve table holds: common (its common level), per (condition -> g90_reeval,
+    g_common_reeval, final_reeval), generations (condition -> the re-evaluated ones)."""
+    held = [c for c in conds if c in set(table.condition)]
+    curves = {c: best_curves(table, c, how="mean") for c in held}  # (runs, generations): each one's mean life
+    gens = {c: np.sort(table[table.condition == c].generation.unique()) for c in held}
+    common = 0.9 * min(_final(curves[c]) for c in held) if held else float("nan")
+    per = {}
+    for c in held:
+        runs, at = curves[c], gens[c]
+        g90 = lambda r, at=at: _generation(at, r.mean(axis=0), 0.9 * _final(r))  # noqa: E731
+        gcom = lambda r, at=at: _generation(at, r.mean(axis=0), common)  # noqa: E731
+        per[c] = {
+            "g90_reeval": Estimate(g90(runs), *bootstrap_ci(runs, g90, rng), len(runs)),
+            "g_common_reeval": Estimate(gcom(runs), *bootstrap_ci(runs, gcom, rng), len(runs)),
+            "final_reeval": Estimate(_final(runs), *bootstrap_ci(runs, _final, rng), len(runs)),
+        }
+    return {"conditions": held, "common": common, "per": per, "generations": {c: len(gens[c]) for c in held}}
+
+
+def _generation(generations: np.ndarray, curve: np.ndarray, level: float) -> float:
+    """The first of `generations` (the curve's, in order) where `curve` reaches `level`; NaN if none."""
+    i = first_reaching(curve, level)
+    return float(generations[int(i)]) if np.isfinite(i) else float("nan")
 
 
 def _final(runs: np.ndarray) -> float:
@@ -147,6 +188,30 @@ def comparable(result: dict) -> bool:
         return False
     r = per["reinforcers"]["elite"].value
     return all(r >= COMPARABLE * per[c]["elite"].value for c in result["conditions"] if c != "reinforcers")
+
+
+def comparable_reeval(result: dict) -> bool:
+    """Whether the reinforcers' final re-evaluated level is at least COMPARABLE x each other's."""
+    reeval = result["reeval"]
+    if "reinforcers" not in reeval["per"]:
+        return False
+    r = reeval["per"]["reinforcers"]["final_reeval"].value
+    return all(r >= COMPARABLE * p["final_reeval"].value for c, p in reeval["per"].items() if c != "reinforcers")
+
+
+def reeval_order(result: dict) -> str:
+    """Whether the re-evaluated curve's generations are in the paper's order, in words."""
+    reeval = result["reeval"]
+    if tuple(reeval["conditions"]) != ORDER:
+        return "not all three conditions re-evaluated"
+    per = reeval["per"]
+    own = _in_order([per[c]["g90_reeval"].value for c in ORDER])
+    com = _in_order([per[c]["g_common_reeval"].value for c in ORDER])
+    if own and com:
+        return "in the paper's order on both"
+    if own or com:
+        return f"in the paper's order on {'g90' if own else 'the common level'} only"
+    return "in the paper's order on neither"
 
 
 def verdict(result: dict) -> str:
@@ -172,14 +237,26 @@ def rows(result: dict) -> list[dict]:
     elite = "; ".join(f"{SHORT[c]} {per[c]['elite'].text(2)}" for c in conds)
     n = ", ".join(f"{SHORT[c]} {per[c]['g90_own'].n}" for c in conds)
     level = "comparable" if comparable(result) else "not comparable"
+    ours = (
+        f"population median, generation of 90% of own final: {own}; of a common level "
+        f"({result['common_median']:.2f}): {com}. Re-evaluated elites ({level}): {elite}"
+    )
+    if "reeval" in result:
+        reeval, held = result["reeval"], result["reeval"]["conditions"]
+        rev = "; ".join(f"{SHORT[c]} {reeval['per'][c]['g90_reeval'].text(0)}" for c in held)
+        fin = "; ".join(f"{SHORT[c]} {reeval['per'][c]['final_reeval'].text(2)}" for c in held)
+        again = "comparable" if comparable_reeval(result) else "not comparable"
+        ours += (
+            f". Best genomes re-evaluated: generation of 90% of own final: {rev} ({reeval_order(result)}); "
+            f"final ({again}): {fin}"
+        )
     return [
         {
             "id": "C1",
             "claim": "evolved reinforcers reach high fitness in fewer generations than evolved experts, "
             "which need fewer than experts + selector",
             "paper": paper_text(),
-            "ours": f"population median, generation of 90% of own final: {own}; of a common level "
-            f"({result['common_median']:.2f}): {com}. Re-evaluated elites ({level}): {elite}",
+            "ours": ours,
             "N": n,
             "reproduced": verdict(result),
             "command": command("tdcbim evolve (one job per condition and run)", "tdcbim aggregate", "tdcbim summarize"),
@@ -209,6 +286,13 @@ def metrics(result: dict) -> list[dict]:
         ("final_median", "final_median"),
     ):
         out += [estimate_metric("C1", f"{name}_{c}", per[c][key], v) for c in result["conditions"]]
+    reeval = result.get("reeval", {"conditions": [], "per": {}})
+    for name, key in (
+        ("g90_reeval", "g90_reeval"),
+        ("gcommon_reeval", "g_common_reeval"),
+        ("final_reeval", "final_reeval"),
+    ):
+        out += [estimate_metric("C1", f"{name}_{c}", reeval["per"][c][key], v) for c in reeval["conditions"]]
     comp = result.get("composition", {})
     out += [estimate_metric("C1", f"gain_{c}", comp[c]["gain"], v) for c in result["conditions"] if c in comp]
     out += [
@@ -276,6 +360,8 @@ def details(result: dict) -> str:
             "|---|---|---|",
         ]
         lines += [f"| {c} | {per[c]['final_upper'].text(3)} | {per[c]['elite_upper'].text(3)} |" for c in conds]
+    if "reeval" in result:
+        lines += _reeval_details(result)
     lines += [
         "",
         "Generations are counted from 0. The paper's numbers are read off its Figure 3a "
@@ -284,6 +370,32 @@ def details(result: dict) -> str:
     ]
     lines += composition.details(result.get("composition", {}), conds)
     return "\n".join(lines)
+
+
+def _reeval_details(result: dict) -> list[str]:
+    reeval = result["reeval"]
+    lines = [
+        "",
+        "Each generation's best genome lived again on fresh seeds (the best_curve table: no winner's curse; "
+        f"a view, the verdict does not read it). Common level: {reeval['common']:.3f} (90% of the lowest final "
+        f"value); the generations, {reeval_order(result)}:",
+        "",
+        "| condition | generations re-evaluated | final value | g90 (own) | g to common level |",
+        "|---|---|---|---|---|",
+    ]
+    for c in reeval["conditions"]:
+        p = reeval["per"][c]
+        lines.append(
+            f"| {c} | {reeval['generations'][c]} | {p['final_reeval'].text(3)} | {p['g90_reeval'].text(0)} | "
+            f"{p['g_common_reeval'].text(0)} |"
+        )
+    ok = comparable_reeval(result)
+    lines += [
+        "",
+        f"Re-evaluated levels {'' if ok else 'not '}comparable: the reinforcers' final re-evaluated value is "
+        + (f"at least {COMPARABLE:.0%} of each other condition's." if ok else f"below {COMPARABLE:.0%} of another's."),
+    ]
+    return lines
 
 
 def _p(p: float) -> str:
