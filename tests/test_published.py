@@ -40,7 +40,7 @@ PUBLISHED = {
 }
 
 
-def _rebuild(folder, args, simulations=("evolve", "learn", "trace", "compose")):
+def _rebuild(folder, args, simulations=("evolve", "learn", "trace", "compose", "best_curve")):
     """Snakemake in `folder` with `args`, its plan read as it prints it: the job stats
     before the first job. A plan with one of the `simulations` rules is stopped at once
     (nothing is simulated again) and fails the test; the run must end well."""

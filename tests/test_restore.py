@@ -3,6 +3,7 @@ is restored into a new folder (tools/publish.py --restore SRC --directory NEW), 
 folder that has run one is refused with one line, nothing written."""
 
 import importlib.util
+import json
 import re
 import subprocess
 import sys
@@ -25,7 +26,9 @@ def _tree(folder):
 
 def test_the_paper_rebuild_plans_no_simulation_after_a_default_run_in_the_same_checkout(tmp_path):
     """After the default config has run here (its Snakemake records exist), restoring the
-    paper scale into a new folder plans only the ~12 jobs that read logs."""
+    paper scale into a new folder plans only the ~12 jobs that read logs: its best curves,
+    which it was published without, are left out (results/restored.json) and are planned
+    once the marker is gone."""
     folder = copy_workflow(tmp_path)
     assert _snakemake(folder, "results/config/evolve.yaml").returncode == 0  # a run: .snakemake/ records
     assert (folder / ".snakemake").is_dir()
@@ -35,12 +38,20 @@ def test_the_paper_rebuild_plans_no_simulation_after_a_default_run_in_the_same_c
     plan = _snakemake(folder, "-n", "--configfile", "config/paper.yaml", *levers, "--directory", "rebuild/paper")
     assert plan.returncode == 0, plan.stderr[-2000:]
     planned = set(re.findall(r"^rule (\w+):", plan.stdout, flags=re.M))
-    for rule in ("evolve", "learn", "trace", "compose"):
+    for rule in ("evolve", "learn", "trace", "compose", "best_curve"):  # the paper run holds no best curve
         assert rule not in planned, f"the rebuild would run {rule}"
     reading = {"settings", "audit", "summary", "all"} | {r for r in planned if r.startswith(("aggregate", "fig"))}
     reading |= {"specialisation", "claims_figure", "composition_figure"}
     assert planned <= reading, planned - reading  # only the jobs that read logs and tables
     assert len(planned) >= 10, planned
+    marker = json.loads((folder / "rebuild/paper/results/restored.json").read_text())
+    assert marker["logs"] == ["composition", "evolution", "learning", "traces"]
+    (folder / "rebuild/paper/results/restored.json").unlink()  # not a restored run: its best curves are made
+    plan = _snakemake(folder, "-n", "--configfile", "config/paper.yaml", *levers, "--directory", "rebuild/paper")
+    again = set(re.findall(r"^rule (\w+):", plan.stdout, flags=re.M))
+    made = {"settings", "best_curve", "aggregate_best_curve"}  # the config of the best curve's stage, its jobs
+    assert plan.returncode == 0 and again - planned == made, again - planned
+    assert plan.stdout.count("rule best_curve:") == 30
 
 
 def test_restoring_into_a_folder_that_has_run_is_refused_with_one_line(tmp_path, capsys):

@@ -78,13 +78,14 @@ def test_the_reinforcers_ga_runs_have_the_highest_priority_of_the_paper_scale(pa
     the reinforcers GA runs start first, then the other GA runs, then the learning tests;
     the resolved configs, which take a second and gate them, before all."""
     jobs = schedule.dry_run_jobs(paper_dry_run)
-    assert len(jobs) == 132  # 96 jobs, the 30 composition read-outs and 6 figures (with `all`)
+    assert len(jobs) == 164  # 96 jobs, the 30 composition read-outs, 6 figures, the 30 best curves (with `all`)
     rank = {}
     for job in jobs:
         kind = job["wildcards"].get("condition", "") if job["rule"] == "evolve" else job["rule"]
         rank.setdefault(kind, set()).add(job["priority"])
     assert rank["reinforcers"] == {1283} and rank["experts"] == rank["experts_selector"] == {241}
     assert rank["learn"] == {60, 62} and rank["audit"] == {0} and rank["settings"] == {1284}
+    assert rank["best_curve"] == {128, 48}  # 100 generations x 4 lives of 320k and 120k steps
     reinforcers = [job for job in jobs if job["rule"] == "evolve" and job["wildcards"]["condition"] == "reinforcers"]
     assert len(reinforcers) == 10 and all(job["threads"] == 4 for job in reinforcers)
 
@@ -92,5 +93,7 @@ def test_the_reinforcers_ga_runs_have_the_highest_priority_of_the_paper_scale(pa
 @pytest.mark.slow
 def test_the_scaling_table_of_the_performance_page_is_what_the_simulation_gives(paper_dry_run):
     jobs = schedule.paper_jobs(paper_dry_run, schedule.measured_times((ROOT / "docs/performance.md").read_text()))
-    assert len(jobs) == 131 and sum(job.duration(1) for job in jobs) == pytest.approx(148.8 * 60)
+    # the job time measured, 30 best curves (400 lives each at their GA life's time, 970 s in
+    # all) and their table and config (8 s each, as the other short jobs)
+    assert len(jobs) == 163 and sum(job.duration(1) for job in jobs) == pytest.approx(148.8 * 60 + 970.217 + 16)
     assert schedule.table(jobs) in (ROOT / "docs/performance.md").read_text()

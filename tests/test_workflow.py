@@ -235,7 +235,7 @@ def test_tiny_config_end_to_end(tiny_run):
             assert (workdir / "figures" / (fig + ext)).stat().st_size > 0, fig + ext
     audit = (workdir / "results/audit.txt").read_text().splitlines()
     runs = Config.from_file(workdir / "config/tiny.yaml").experiment.runs
-    n_logs = (2 * len(EVOLVED) + len(LEARNERS)) * runs + len(TRACED)  # evolve and compose per (condition, run)
+    n_logs = (3 * len(EVOLVED) + len(LEARNERS)) * runs + len(TRACED)  # evolve, compose, best_curve per (condition, run)
     assert len(audit) == n_logs + len(TABLES) and all(line.startswith("OK") for line in audit)
     evo = read_csv(workdir / "results/tables/evolution.csv")
     assert set(evo.condition) == {"reinforcers", "experts", "experts_selector"}
@@ -355,7 +355,7 @@ def test_one_core_killed_twice_and_resumed_gives_the_same_bytes_as_two_cores_who
     shutil.copytree(tiny_run[0], folder, symlinks=True)
     evo, learn = (folder / f"results/{kind}/reinforcers/run1.mcap" for kind in ("evolution", "learning"))
     tables = sorted(str(p.relative_to(folder)) for p in folder.glob("results/tables/*.csv"))
-    assert len(tables) == 7, tables
+    assert len(tables) == 8, tables
     for path in (
         evo,
         learn,
@@ -387,9 +387,9 @@ def test_one_core_killed_twice_and_resumed_gives_the_same_bytes_as_two_cores_who
 
 @pytest.mark.slow
 def test_the_audit_rule_writes_what_the_three_audits_print(tiny_run, tmp_path):
-    """One `tdcbim audit` with a --logs group each for the learning tests, the trace and
-    the composition logs, and --out, writes the very text that one audit per group
-    printed; a BAD table: exit 1, the report still written, the BAD line on stderr."""
+    """One `tdcbim audit` with a --logs group each for the learning tests, the trace, the
+    composition and the best-curve logs, and --out, writes the very text that one audit
+    per group printed; a BAD table: exit 1, the report still written, the BAD line on stderr."""
     folder, runs = tiny_run[0], range(2)
     evolution = [f"results/evolution/{c}/run{r}.mcap" for c in EVOLVED for r in runs]
     learning = [f"results/learning/{c}/run{r}.mcap" for c in LEARNERS for r in runs]
@@ -402,6 +402,7 @@ def test_the_audit_rule_writes_what_the_three_audits_print(tiny_run, tmp_path):
             *(f"results/composition/{c}/run{r}.mcap" for c in EVOLVED for r in runs),
             *("--table", tables["composition"], "--table", tables["followers"]),
         ],
+        [*(f"results/best_curve/{c}/run{r}.mcap" for c in EVOLVED for r in runs), "--table", tables["best_curve"]],
     ]
     printed = ""
     for group in groups:
@@ -465,6 +466,7 @@ def _planned(out) -> dict[str, int]:
         ("learning_test={repeats: 2}", "learn", "evolve"),
         ("trace={adult_steps: 100}", "trace", "learn"),
         ("evolution={mutation_sd: 0.3}", "evolve", None),
+        ("best_curve={lives: 2}", "best_curve", "compose"),
     ],
 )
 def test_a_change_re_runs_only_the_stages_that_read_it(tiny_run, tmp_path, change, reruns, keeps):
@@ -647,8 +649,8 @@ def test_the_tiny_config_through_a_cluster_executor_is_the_local_run_byte_for_by
     (the learning tests in groups) to a submit script that runs it apart, on the shared
     folder. The tiny run less one GA run's log (reinforcers run 0) and one learning test's
     log (the flat learner's run 0): one job of each submitted rule runs again (evolve,
-    trace, compose, and the two learning tests as one group job), and every local job
-    after them. Its logs, tables, summary and figures are those of the local run."""
+    trace, compose, best_curve, and the two learning tests as one group job), and every
+    local job after them. Its logs, tables, summary and figures are those of the local run."""
     folder = copy_workflow(tmp_path)
     for name in ("results", "figures"):
         shutil.copytree(tiny_run[0] / name, folder / name)  # copy2: the times stay, nothing is newer
@@ -662,12 +664,12 @@ def test_the_tiny_config_through_a_cluster_executor_is_the_local_run_byte_for_by
     assert out.returncode == 0, out.stderr[-3000:]
     said = out.stdout + out.stderr
     submitted = re.findall(r"^Submitted (job|group job) ", said, flags=re.M)
-    assert sorted(submitted) == ["group job", "job", "job", "job"], said[-3000:]
+    assert sorted(submitted) == ["group job", "job", "job", "job", "job"], said[-3000:]
     ran = set(re.findall(r"^(?:local)?rule (\w+):", said, flags=re.M))  # a group's rules are not named
-    assert {"evolve", "trace", "compose", "aggregate_learning", "audit", "summary", "fig3b"} <= ran, ran
+    assert {"evolve", "trace", "compose", "best_curve", "aggregate_learning", "audit", "summary", "fig3b"} <= ran, ran
     assert all(log.is_file() for log in remade)
     differences, logs, files = compare_runs.compare(tiny_run[0], folder)
-    assert differences == [] and (logs, files) == (24, 11), differences  # 6 composition logs; 8 figures
+    assert differences == [] and (logs, files) == (30, 11), differences  # 6 composition, 6 best-curve logs; 8 figures
     # the audit's parameter is the one it ran with, the remade logs' sha256s: nothing to do
     again = snakemake(folder, "-n", *TINY_RUN)
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr, again.stderr[-2000:]

@@ -22,7 +22,8 @@ from pathlib import Path
 
 from mcap.reader import make_reader
 
-LOGS = ("evolution", "learning", "traces", "composition")  # the folders of a run's logs (not a nested published run's)
+# the folders of a run's logs (not a nested published run's)
+LOGS = ("evolution", "learning", "traces", "composition", "best_curve")
 FILES = ("summary.md", "summary.csv", "metrics.csv")
 # keys that name the code rather than the run; an evolution log's sha256 changes with its revision
 CODE_KEYS = {"git_revision", "tdcbim", "python", "numpy", "numba", "mcap", "evolution_sha256"}

@@ -58,7 +58,7 @@ def dictionary(path: Path = ROOT / "docs/tables.md") -> dict[str, dict]:
 
 
 # the tables a rebuild makes only where the run holds their logs (the others: wherever learning/ is)
-LOG_FOLDER = {"traces": "traces", "composition": "composition", "followers": "composition"}
+LOG_FOLDER = {"traces": "traces", "composition": "composition", "followers": "composition", "best_curve": "best_curve"}
 
 
 def expand(fields, counts: dict[str, int]) -> list[dict]:

@@ -6,7 +6,7 @@
 
 Publishing copies what a reader needs to audit and rebuild a run without simulating it:
 the resolved configs (results/config/), every MCAP log (evolution, learning tests,
-traces, composition read-outs), the claims table (summary.md, summary.csv), metrics.csv,
+traces, composition read-outs, best curves), the claims table (summary.md, summary.csv), metrics.csv,
 the audit's report (and its replay certificate, replay.json and replay.md, where the run
 has one) and the figures (PNG). The tables are left out: they are rebuilt from the logs,
 byte for byte (the audit checks it). Files of an earlier publication in DEST that this
@@ -19,7 +19,9 @@ changed or not listed, in it or a nested crate, refuses it with one line. Then i
 the configs and logs back under results/ and makes each log newer than the config it
 was made from and every learning and trace log newer than the evolution logs (a copy
 keeps no order of times), so that `snakemake` with the run's config file runs only the
-aggregation, the figures, the summary and the audit. A test does this for every
+aggregation, the figures, the summary and the audit. It writes results/restored.json,
+the log folders it put back: the workflow leaves out a stage of which the run holds no
+logs (the best curve, in the runs published before it), so that nothing is simulated. A test does this for every
 published run and compares the result with the published files, byte for byte.
 DIR (default: the repository root) must not have run a workflow before: Snakemake's
 records there (.snakemake/) would make the restored run's config look changed, and it
@@ -29,6 +31,7 @@ would simulate everything again. Such a folder is refused with one line.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import shutil
 import sys
@@ -38,7 +41,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))  # the tools beside thi
 import crate  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
-LOGS = ("evolution", "learning", "traces", "composition")  # in the order their jobs run
+LOGS = ("evolution", "learning", "traces", "composition", "best_curve")  # in the order their jobs run
 FILES = ("summary.md", "summary.csv", "metrics.csv", "audit.txt")
 CERTIFICATE = ("replay.json", "replay.md")  # the audit's replay certificate, where the run has one
 
@@ -76,12 +79,15 @@ RESTORED = (
     ("learning", "learning"),
     ("traces", "traces"),
     ("composition", "composition"),
+    ("best_curve", "best_curve"),
     ("logs", "beyond/logs"),
 )
+MARKER = "restored.json"  # under results/: what a restore put back (workflow/rules/common.smk reads it)
 
 
 def restore(src: Path, results: Path = ROOT / "results") -> list[Path]:
-    """Put a published run's configs and logs under results/, newest last; returns the logs.
+    """Put a published run's configs and logs under results/, newest last, and MARKER, the
+    log folders it put back; returns the logs.
     A folder whose files are not those its crate lists (crate.check: one missing, changed
     or unlisted, in it or a nested crate) is refused with one line, and nothing is copied."""
     if not (src / "config").is_dir():
@@ -104,6 +110,9 @@ def restore(src: Path, results: Path = ROOT / "results") -> list[Path]:
             shutil.copyfile(log, out)
             os.utime(out, ns=(stamp, stamp))
             logs.append(out)
+    folders = sorted({to for _, to in RESTORED for log in logs if log.is_relative_to(results / to)})
+    marker = {"restored_from": str(src), "logs": folders}
+    (results / MARKER).write_text(json.dumps(marker, indent=1) + "\n")
     return logs
 
 

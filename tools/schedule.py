@@ -7,6 +7,8 @@ The jobs come from a Snakemake dry run of config/paper.yaml: their rules, wildca
 outputs, threads and priorities. Their one-thread times come from docs/performance.md's job
 table: each kind's total over its number. A GA run's generations and lives, and a
 learning-test job's tests, come from the published run's configs (docs/results/paper/config/).
+A best-curve job, not in that table, lives its lives at its condition's GA life's time
+(the same lives: best_curve at its default, which those configs leave out).
 
 A job on T threads pays its start-up, then runs its lives in rounds of T. Of each life a
 share `serial` holds the GIL. Two models bound the truth: "amdahl" runs those shares one
@@ -30,6 +32,7 @@ from pathlib import Path
 
 from tdcbim.config import Config
 from tdcbim.experiments.evolution import lives_per_individual
+from tdcbim.experiments.plan import best_curve_generations
 
 ROOT = Path(__file__).resolve().parents[1]
 PERFORMANCE = ROOT / "docs/performance.md"
@@ -194,12 +197,14 @@ def paper_jobs(dry_run: str, times: dict[str, float]) -> list[Job]:
         wild = j["wildcards"]
         name = j["rule"] + "".join(f" {k}={v}" for k, v in wild.items())
         job = Job(name, j["priority"], j["threads"], sorted({producer[p] for p in j["input"] if p in producer}))
-        if j["rule"] == "evolve":
+        if j["rule"] in ("evolve", "best_curve"):
             ev = evolve.evolution
             lives = ev.population * lives_per_individual(evolve, wild["condition"])
             total = times[kind_of[("evolve", wild["condition"])]] - STARTUP
             life = total / (ev.generations * lives + ev.reevaluations)
             job.startup, job.batches = STARTUP, [(lives, life)] * ev.generations + [(ev.reevaluations, life)]
+            if j["rule"] == "best_curve":  # every re-evaluated generation's lives at once
+                job.batches = [(len(best_curve_generations(evolve)) * evolve.best_curve.lives, life)]
         elif j["rule"] == "learn":
             tests = learn.learning_test.repeats
             total = times[kind_of[("learn", None)]] - STARTUP

@@ -6,6 +6,7 @@ from types import SimpleNamespace
 
 from tdcbim.constants import N_TASKS
 from tdcbim.experiments.plan import (  # no model: a Snakemake start imports no numba
+    best_curve_steps,
     composition_steps,
     learning_test_steps,
     lives_per_individual,
@@ -59,6 +60,16 @@ def compose_minutes(wildcards, threads):
     """Wall-time request of one run's composition read-outs."""
     steps = composition_steps(CFG, wildcards.condition)
     return minutes(CFG.evolution.reevaluations * steps, threads)
+
+
+def best_curve_job_steps(wildcards):
+    """Agent steps of one run's best curve."""
+    return best_curve_steps(CFG, wildcards.condition)
+
+
+def best_curve_minutes(wildcards, threads):
+    """Wall-time request of one run's best curve."""
+    return minutes(best_curve_job_steps(wildcards), threads)
 
 
 def learn_minutes(wildcards, threads):

@@ -66,7 +66,8 @@ rule aggregate_traces:
 #      figures) is built unless it passes; and results/audit.txt names each file's sha256:
 #      when one has changed or gone since, the audit runs again (freshness.smk: `certified`).
 #      It replays the default sample (lives the logs name, lived again, at most a tenth of
-#      the run's cost) and writes its certificate, results/replay.json and replay.md.
+#      the run's cost) and writes its certificate, results/replay.json and replay.md. The
+#      best curve's logs and table are in, but where a restored run leaves it out (BEST_CURVE).
 rule audit:
     input:
         config=expand(rules.settings.output.config, stage="report"),
@@ -81,11 +82,14 @@ rule audit:
         traces=rules.aggregate_traces.output.traces,
         composition_table=rules.aggregate_composition.output.composition,
         followers=rules.aggregate_composition.output.followers,
+        best_curve=BEST_CURVE_LOGS,
+        best_curve_table=BEST_CURVE_TABLE,
         provenance=[
             rules.aggregate_evolution.output.provenance,
             rules.aggregate_learning.output.provenance,
             rules.aggregate_traces.output.provenance,
             rules.aggregate_composition.output.provenance,
+            BEST_CURVE_RECORD,
         ],
     output:
         report="results/audit.txt",
@@ -100,6 +104,11 @@ rule audit:
     threads: MAX_THREADS
     params:
         certified=certified,
+        best_curve=lambda wildcards, input: (
+            f" --logs {input.best_curve} --table best_curve={input.best_curve_table}"
+            if BEST_CURVE
+            else ""
+        ),
     shell:
         "tdcbim audit {input.evolution} --table evolution={input.evolution_table}"
         " --table elites={input.elites}"
@@ -107,7 +116,7 @@ rule audit:
         " --table childhood={input.childhood}"
         " --logs {input.trace} --table traces={input.traces}"
         " --logs {input.composition} --table composition={input.composition_table}"
-        " --table followers={input.followers}"
+        " --table followers={input.followers}{params.best_curve}"
         " --config {input.config} --replay --threads {threads}"
         " --certificate {output.certificate} --out {output.report} 2> {log}"
 
@@ -124,6 +133,7 @@ rule summary:
         traces=rules.aggregate_traces.output.traces,
         composition=rules.aggregate_composition.output.composition,
         followers=rules.aggregate_composition.output.followers,
+        best_curve=BEST_CURVE_TABLE,
     output:
         md="results/summary.md",
         csv=report(
@@ -136,9 +146,13 @@ rule summary:
         "results/benchmarks/summary.tsv"
     conda:
         ENV
+    params:
+        best_curve=lambda wildcards, input: (
+            f" --best_curve {input.best_curve}" if BEST_CURVE else ""
+        ),
     shell:
         "tdcbim summarize --config {input.config} --evolution {input.evolution}"
         " --elites {input.elites} --learning {input.learning} --childhood {input.childhood}"
         " --traces {input.traces} --composition {input.composition} --followers {input.followers}"
-        " --md {output.md} --csv {output.csv}"
+        "{params.best_curve} --md {output.md} --csv {output.csv}"
         " --metrics {output.metrics} 2> {log}"
