@@ -79,7 +79,7 @@ def test_a_sound_run_replays_bit_for_bit_and_the_certificate_says_what_matched(r
     rows = {(r["log"], r["topic"]): r for r in said["summary"]}
     assert set(rows[str(run["learning"][0]), "/learning/curve"]["fields"]) >= {"rewards", "trials", "performance"}
     assert rows[str(run["evolution"][0]), "/evolution/generation"]["fields"] == ["fitness", "performance"]
-    best_curve = rows[str(run["best_curve"][0]), "/best_curve/reevaluation"]["fields"]
+    best_curve = rows[str(run["best_curve"][0]), "/evolution/best_reevaluation"]["fields"]
     assert best_curve == ["individual", "seeds", "fitness", "performance"]
     assert all(r["numbers"] > 0 and r["messages"] > 0 for r in said["summary"])
     md = replay.markdown_path(cert).read_text()
@@ -163,7 +163,7 @@ def test_a_best_curve_forged_with_consistent_numbers_fails_the_replay_by_name(ru
     evo, (best,) = run["evolution"][0], run["best_curve"]
 
     def life(topic, payload):
-        if topic == "/best_curve/reevaluation" and payload["generation"] == 2:
+        if topic == "/evolution/best_reevaluation" and payload["generation"] == 2:
             payload["fitness"][3], payload["performance"][3] = 0.5, [0.5] * 6
         return payload
 
@@ -171,18 +171,18 @@ def test_a_best_curve_forged_with_consistent_numbers_fails_the_replay_by_name(ru
     assert run_cli("audit", evo, "--logs", forged).returncode == 0
     out = run_cli("audit", evo, "--logs", forged, "--replay", "all")
     assert out.returncode == 1 and out.stdout.splitlines()[1].startswith(
-        f"BAD {forged}: replay: /best_curve/reevaluation message 2 (log time 2000000000): fitness[3] is 0.5 in the "
+        f"BAD {forged}: replay: /evolution/best_reevaluation message 2 (log time 2000000000): fitness[3] is 0.5 in the "
         "log, "
     ), out.stdout
 
     def other(topic, payload):
-        if topic == "/best_curve/reevaluation" and payload["generation"] == 1:
+        if topic == "/evolution/best_reevaluation" and payload["generation"] == 1:
             payload["individual"] = (payload["individual"] + 1) % TINY["evolution"]["population"]
         return payload
 
     forged = rewrite_log(best, tmp_path / "individual.mcap", edit=other)
     out = run_cli("audit", evo, "--logs", forged, "--replay", "all")
-    said = " replay: /best_curve/reevaluation message 1 (log time 1000000000): individual is "
+    said = " replay: /evolution/best_reevaluation message 1 (log time 1000000000): individual is "
     assert out.returncode == 1 and said in out.stdout, out.stdout
     alone = run_cli("audit", best, "--replay")
     assert alone.returncode == 0 and f"not replayed: {best}: its evolution log (" in alone.stderr

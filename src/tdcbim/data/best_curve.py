@@ -3,12 +3,12 @@ experiments/jobs.py's reevaluate).
 
 A GA generation's best genome is logged with the best of `population` noisy fitnesses,
 which sits above what the genome scores again. A best-curve log holds one channel of its
-own:
-    /best_curve/reevaluation  tdcbim.BestReevaluation: one re-evaluated generation of one
-                              run: the generation, its best individual (/evolution/best of
-                              the run's evolution log), and best_curve.lives lives of that
-                              genome on fresh seeds: their seeds, fitnesses and per-sub-task
-                              performances
+own (beside the evolution log's /evolution/best, which it re-evaluates):
+    /evolution/best_reevaluation
+        tdcbim.BestReevaluation: one re-evaluated generation of one run: the generation,
+        its best individual (/evolution/best of the run's evolution log), and
+        best_curve.lives lives of that genome on fresh seeds: their seeds, fitnesses and
+        per-sub-task performances
 
 Table (in the catalog, catalog.py; its rows are built here):
     best_curve  one row per (condition, run, generation, rep): individual, seed, fitness,
@@ -22,7 +22,7 @@ from __future__ import annotations
 from tdcbim.data.logs import INTEGERS, NUMBERS, message_schema
 from tdcbim.data.rows import PERF, payloads
 
-TOPIC = "/best_curve/reevaluation"
+TOPIC = "/evolution/best_reevaluation"
 _perf6 = {**NUMBERS, "minItems": 6, "maxItems": 6}
 
 # topic -> schema, as logs.write_log takes further channels

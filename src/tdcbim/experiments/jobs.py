@@ -281,8 +281,8 @@ def reevaluate(
     """The best curve without the winner's curse: for each generation g of
     plan.best_curve_generations, g's best genome of `evolution_log` (its /evolution/best)
     lived again on best_curve.lives fresh seeds (evolution.best_curve_seeds), one
-    /best_curve/reevaluation message each. Checkpointed after every generation; the lives,
-    of every generation left, run on `threads` threads."""
+    /evolution/best_reevaluation message each. Checkpointed after every generation; the
+    lives, of every generation left, run on `threads` threads."""
     if condition not in EVOLVED:
         raise ValueError(f"unknown condition {condition!r} (allowed: {', '.join(EVOLVED)})")
     best = bests(evolution_log, cfg, condition, run, config_name)

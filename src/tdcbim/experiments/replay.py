@@ -19,7 +19,7 @@ What one item of a replay lives again, and the numbers it compares:
     followers     compose: the oracle's single-follower table, whole
     best          reevaluate: one life of a generation's best genome on its best-curve
                   seed (evolution.evaluate): fitness[r], performance[r] of its
-                  /best_curve/reevaluation message, and its individual (the evolution
+                  /evolution/best_reevaluation message, and its individual (the evolution
                   log's best of that generation)
     segment       trace: the traced life again, one segment through the reference (`all`:
                   every segment): each of its /trace/step messages whole
