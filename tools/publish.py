@@ -82,7 +82,7 @@ RESTORED = (
     ("best_curve", "best_curve"),
     ("logs", "beyond/logs"),
 )
-MARKER = "restored.json"  # under results/: what a restore put back (workflow/rules/common.smk reads it)
+MARKER = "restored.json"  # under results/: what a restore put back (workflow/rules/restored.smk reads it)
 
 
 def restore(src: Path, results: Path = ROOT / "results") -> list[Path]:

@@ -2,28 +2,7 @@
 #      run lived again on fresh seeds (resumable; see `tdcbim best-curve --help`). A
 #      published run restored without best-curve logs is rebuilt without them (BEST_CURVE).
 
-import json
-
 from tdcbim.experiments.plan import best_curve_generations  # no model
-
-# A published run put back by tools/publish.py --restore is rebuilt from the logs it
-# holds, with no simulation: restore writes RESTORED, the log folders it put back. One
-# published before the best curve (no best_curve/ logs) is rebuilt without it; anywhere
-# else the default target makes it (delete RESTORED to have a restored run's made). ROOT:
-# a sweep point's folder (freshness.smk).
-RESTORED = f"{ROOT}results/restored.json"
-
-
-def restored_without(folder):
-    """Whether results/ holds a published run, restored, without logs in `folder`."""
-    try:
-        with open(RESTORED) as fh:
-            return folder not in json.load(fh)["logs"]
-    except (OSError, ValueError, KeyError, TypeError):
-        return False
-
-
-BEST_CURVE = not restored_without("best_curve")
 
 
 rule best_curve:

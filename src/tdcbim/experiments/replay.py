@@ -459,8 +459,6 @@ _FOLLOWERS: dict[Config, dict] = {}  # config -> its followers table, made once 
 
 
 def _best_curve_items(log: Log, logs: dict[Path, Log]) -> tuple[list[Item], str]:
-    from tdcbim.experiments import evolution as ga
-
     cfg, condition, run = log.cfg, log.meta["condition"], int(log.meta["run"])
     evo, why = _evolution_elite(log, logs)
     if evo is None:
