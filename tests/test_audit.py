@@ -331,7 +331,7 @@ def test_the_messages_the_audit_keeps_are_those_read_from_the_file(log, tmp_path
     file: the messages read through its index (in log-time order, a topic or all); handed
     out once, and not for another version of the file."""
     path = tmp_path / "log.mcap"
-    shutil.copy(ROOT / "docs/results" / log, path)
+    shutil.copy(ROOT / "docs/results/default" / log, path)
     logs.keep_decoded(path, None, None)  # nothing kept: read from the file
     fresh = list(logs.read_messages(path))
     topic = fresh[-1].topic
