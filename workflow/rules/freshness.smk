@@ -2,7 +2,8 @@
 # log and table, and each table's provenance record). When one has changed or gone since,
 # the audit runs again, and a missing log or table is made again on the way. Nothing is
 # removed or written while Snakemake reads the Snakefile (a dry run and --lint change no
-# file): Snakemake's own rules see to it.
+# file): Snakemake's own rules see to it, and the stale report is removed only once jobs
+# start (onstart, below).
 #   - A file changed after the audit is newer than its report: the audit runs again.
 #   - The audit's parameter `certified` is one sha256 of every file it reads, and a
 #     changed parameter runs a job again (Snakemake's records in .snakemake/): so a file
@@ -26,6 +27,15 @@ AUDIT = f"{ROOT}results/audit.txt"
 _stale = stale_report(AUDIT)  # reads the files it names, writes nothing
 if _stale:
     print(f"{AUDIT}: {_stale}; the audit runs again", file=sys.stderr)
+
+
+# A report that no longer holds is removed when the jobs start (Snakemake runs `onstart`
+# in a real run only, never in a dry run or --lint), so that a run that stops before the
+# audit leaves no stale OK behind.
+onstart:
+    if _stale and os.path.isfile(AUDIT):
+        os.remove(AUDIT)
+        print(f"{AUDIT}: removed (it no longer holds)", file=sys.stderr)
 
 
 def audit_reads(wildcards):
