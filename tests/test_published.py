@@ -134,7 +134,7 @@ CRATED = (
     "sweep",
     "sweep_view",
     "in_progress/paper_speed_floor_0.8",
-    "in_progress/paper_faithful",
+    "paper_faithful",
 )
 
 
