@@ -6,6 +6,7 @@
 #   snakemake --cores 2 sweep                            the RECON sweep (config/sweep.yaml)
 #   snakemake --cores 2 baselines                        PPO (stable-baselines3) beside the default target
 #   snakemake --cores 2 studies                          beyond the paper: ablation, unlearnable, experts
+#   snakemake --cores 2 adult_sweep                      beyond the paper: the adult selector's rates and mode
 #
 # Run from the repository root, Snakemake finds this file by itself (and workflow/Snakefile,
 # Snakemake's standard layout, is this file for the workflow catalog and `module` usage).
@@ -44,6 +45,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/baselines.smk"
 include: "workflow/rules/sweep.smk"
 include: "workflow/rules/studies.smk"
+include: "workflow/rules/adult_sweep.smk"
 
 
 report: "workflow/report/workflow.rst"

@@ -148,6 +148,25 @@ def kill_after_checkpoint(cmd, ckpt: Path, key: str, at_least: int) -> None:
     assert code == -signal.SIGKILL, f"the job ended (exit {code}) before it was killed"
 
 
+class Stopped(Exception):
+    """A job stopped right after one of its checkpoints, as if killed there."""
+
+
+def stop_after_checkpoint(monkeypatch, done: int, key: str = "done") -> None:
+    """From now on (in this monkeypatch or its context) a job stops, Stopped, right after
+    writing a checkpoint whose `key` is at least `done`."""
+    from tdcbim.experiments import resumable
+
+    save = resumable.save_checkpoint
+
+    def save_then_stop(ckpt, state):
+        save(ckpt, state)
+        if state[key] >= done:
+            raise Stopped
+
+    monkeypatch.setattr(resumable, "save_checkpoint", save_then_stop)
+
+
 def learning_table(speed: dict, units=5, windows=20, seed=0):
     """A learning table (data/rows.py columns) whose learner c's performance rises
     linearly to 1.0 at window speed[c], then stays (small noise, seeded)."""
@@ -204,6 +223,7 @@ def rewrite_log(src, dst, edit=None, metadata=None, config=None, schema=None):
     from mcap.reader import make_reader
     from mcap.writer import Writer
 
+    from tdcbim.data.adult_sweep import SCHEMAS as ADULT_SWEEP_SCHEMAS
     from tdcbim.data.best_curve import SCHEMAS as BEST_CURVE_SCHEMAS
     from tdcbim.data.composition import SCHEMAS as COMPOSITION_SCHEMAS
     from tdcbim.data.logs import SCHEMAS, TOPICS
@@ -214,7 +234,7 @@ def rewrite_log(src, dst, edit=None, metadata=None, config=None, schema=None):
         messages = [(c.topic, m.log_time, json.loads(m.data)) for _, c, m in reader.iter_messages()]
         records = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
         attachments = [(a.name, a.media_type, a.data) for a in reader.iter_attachments()]
-    extra = STUDY_SCHEMAS | COMPOSITION_SCHEMAS | BEST_CURVE_SCHEMAS
+    extra = STUDY_SCHEMAS | COMPOSITION_SCHEMAS | BEST_CURVE_SCHEMAS | ADULT_SWEEP_SCHEMAS
     schemas = SCHEMAS | {s["title"]: s for s in extra.values()}
     schemas = {n: schema(n, s) if schema else s for n, s in schemas.items()}
     topics = TOPICS | {t: s["title"] for t, s in extra.items()}

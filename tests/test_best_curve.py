@@ -8,14 +8,13 @@ import numpy as np
 import pytest
 import yaml
 
-from helpers import TINY, rewrite_log, run_cli
+from helpers import TINY, Stopped, rewrite_log, run_cli, stop_after_checkpoint
 from tdcbim.config import Config
 from tdcbim.data import audit
 from tdcbim.data.best_curve import BEST_CURVE_COLUMNS, TOPIC
 from tdcbim.data.files import sha256_file
 from tdcbim.data.logs import LogError, read_messages, read_metadata
 from tdcbim.data.tables import build_table
-from tdcbim.experiments import resumable
 from tdcbim.experiments.evolution import best_curve_seeds, generation_seeds, reevaluation_seeds
 from tdcbim.experiments.expected import expected
 from tdcbim.experiments.jobs import reevaluate
@@ -116,18 +115,8 @@ def test_a_stopped_job_resumes_to_the_whole_job_s_bytes(made, tmp_path, monkeypa
     whole, evo = made
     cfg = Config.from_dict(TINY)
     out = tmp_path / "resumed.mcap"
-    save = resumable.save_checkpoint
-
-    class Stopped(Exception):
-        pass
-
-    def save_then_stop(ckpt, state):
-        save(ckpt, state)
-        if state["done"] >= 1:
-            raise Stopped
-
     with monkeypatch.context() as m:
-        m.setattr(resumable, "save_checkpoint", save_then_stop)
+        stop_after_checkpoint(m, 1)
         with pytest.raises(Stopped):
             reevaluate(cfg, "experts", 0, out, evo, progress=None)
     assert not out.exists() and checkpoint_path(out).exists()

@@ -9,10 +9,10 @@ import time
 import pytest
 import yaml
 
-from helpers import TINY
+from helpers import TINY, Stopped, stop_after_checkpoint
 from tdcbim.cli import main
 from tdcbim.config import Config
-from tdcbim.experiments import bench, jobs, resumable, studies
+from tdcbim.experiments import bench, jobs, studies
 from tdcbim.experiments.resumable import checkpoint_path
 from tdcbim.experiments.workers import in_order
 from tdcbim.model import kernel
@@ -21,22 +21,6 @@ from tdcbim.model.world import World
 # two childhoods per reinforcers individual: a generation's lives are grouped back by individual
 RAW = dict(TINY, evolution=dict(TINY["evolution"], childhood_seeds=2))
 CFG = Config.from_dict(RAW)
-
-
-class Killed(Exception):
-    """The job stopped right after a checkpoint, as if killed there."""
-
-
-def _killed_after(monkeypatch, key: str, at: int) -> None:
-    """Every job stops (Killed) once its checkpoint's `key` reaches `at`."""
-    save = resumable.save_checkpoint
-
-    def save_then_stop(ckpt, state):
-        save(ckpt, state)
-        if state[key] >= at:
-            raise Killed
-
-    monkeypatch.setattr(resumable, "save_checkpoint", save_then_stop)
 
 
 def _job(job: str, evolution_log):
@@ -109,8 +93,8 @@ def test_a_job_resumed_at_another_thread_count_writes_the_same_bytes(
     whole = run(tmp_path / "whole.mcap", 1)
     out = tmp_path / "resumed.mcap"
     with monkeypatch.context() as m:
-        _killed_after(m, key, at)
-        with pytest.raises(Killed):
+        stop_after_checkpoint(m, at, key)
+        with pytest.raises(Stopped):
             run(out, 3)
     assert not out.exists() and checkpoint_path(out).exists()
     said = io.StringIO()

@@ -673,3 +673,26 @@ def test_the_tiny_config_through_a_cluster_executor_is_the_local_run_byte_for_by
     # the audit's parameter is the one it ran with, the remade logs' sha256s: nothing to do
     again = snakemake(folder, "-n", *TINY_RUN)
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr, again.stderr[-2000:]
+
+
+@pytest.mark.slow
+def test_the_adult_sweep_target_reads_the_run_s_evolution_logs_and_leaves_the_run_alone(tiny_run, tmp_path):
+    """`snakemake adult_sweep` over a finished run: one adult-sweep job per run of the two
+    conditions whose selector learns as an adult, its table, its audit (a replayed
+    sample, OK) and its read-out; no GA run again, and no file of the default target
+    changed."""
+    folder = tmp_path / "copy"
+    shutil.copytree(tiny_run[0], folder, symlinks=True)
+    before = outputs(folder)
+    out = snakemake(folder, "adult_sweep", "--cores", "2", *TINY_RUN)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert "rule evolve:" not in out.stderr and "rule adult_sweep_life:" in out.stderr
+    runs = yaml.safe_load((folder / "config/tiny.yaml").read_text())["experiment"]["runs"]
+    logs = sorted(folder.glob("results/adult_sweep/*/run*.mcap"))
+    assert [p.relative_to(folder / "results/adult_sweep").as_posix() for p in logs] == sorted(
+        f"{c}/run{r}.mcap" for c in ("reinforcers", "experts") for r in range(runs)
+    )
+    audit = (folder / "results/adult_sweep/audit.txt").read_text().splitlines()
+    assert len(audit) == 2 * runs * 2 + 1 and all(line.startswith("OK") for line in audit), audit
+    assert "## reinforcers" in (folder / "results/adult_sweep/summary.md").read_text()
+    assert {k: v for k, v in outputs(folder).items() if k in before} == before

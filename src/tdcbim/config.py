@@ -380,6 +380,7 @@ STAGES = {
     "trace": (*_MODEL, "evolution", "learning_test", "trace", "experiment"),
     "compose": (*_MODEL, "evolution", "experiment"),
     "reevaluate": (*_MODEL, "evolution", "best_curve", "experiment"),
+    "adult": (*_MODEL, "evolution", "experiment"),  # the adult sweep (beyond the paper): its cells are plan.py's
     "report": (*_MODEL, "evolution", "learning_test", "trace", "best_curve", "experiment"),
 }
 

@@ -1,7 +1,7 @@
 # What runs in the Snakemake process itself. On a cluster, the jobs of seconds (settings,
 # tables, figures, the claims table, the audit, the sweep's and the studies' summaries),
 # not as one cluster job each; the simulations (evolve, learn, trace, compose,
-# best_curve, the baseline, the study arms and bench) go to the cluster. targets.smk declares these
+# best_curve, the adult sweep's lives, the baseline, the study arms and bench) go to the cluster. targets.smk declares these
 # LOCAL_RULES, once every rule is defined, and sweep.smk each sweep point's namesakes.
 # At the end of a run, where its claims table is (print_claims).
 
@@ -48,6 +48,10 @@ LOCAL_RULES = [
     "ablation",
     "unlearnable",
     "experts",
+    "aggregate_adult_sweep",
+    "audit_adult_sweep",
+    "adult_sweep_summary",
+    "adult_sweep",
     "studies",
     "beyond",
 ]

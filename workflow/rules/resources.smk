@@ -6,6 +6,7 @@ from types import SimpleNamespace
 
 from tdcbim.constants import N_TASKS
 from tdcbim.experiments.plan import (  # no model: a Snakemake start imports no numba
+    adult_sweep_steps,
     best_curve_steps,
     composition_steps,
     learning_test_steps,
@@ -70,6 +71,16 @@ def best_curve_job_steps(wildcards):
 def best_curve_minutes(wildcards, threads):
     """Wall-time request of one run's best curve."""
     return minutes(best_curve_job_steps(wildcards), threads)
+
+
+def adult_sweep_job_steps(wildcards):
+    """Agent steps of one run's adult sweep."""
+    return adult_sweep_steps(CFG, wildcards.condition)
+
+
+def adult_sweep_minutes(wildcards, threads):
+    """Wall-time request of one run's adult sweep."""
+    return minutes(adult_sweep_job_steps(wildcards), threads)
 
 
 def learn_minutes(wildcards, threads):

@@ -11,6 +11,7 @@
     tdcbim trace --config FILE --out PATH.mcap EVOLUTION_LOG...    (or --learner handmade, no logs)
     tdcbim composition --config FILE --condition C --run R --evolution LOG --out PATH.mcap [--threads N]
     tdcbim best-curve --config FILE --condition C --run R --evolution LOG --out PATH.mcap [--threads N]
+    tdcbim adult-sweep --config FILE --condition C --run R --evolution LOG --out PATH.mcap [--threads N]
     tdcbim genome EVOLUTION_LOG... [--run-best] [--generation G] [--out GENES.json]
     tdcbim aggregate LOG.mcap... --out NAME=CSV [--out NAME=CSV ...] [--config FILE]
     tdcbim audit LOG.mcap... [--table NAME=CSV ...] [--logs LOG.mcap... [--table NAME=CSV ...]]... [--json]
@@ -22,6 +23,7 @@
                      --md FILE --csv FILE [--metrics CSV]
     tdcbim study-summary --arms CSV --learning CSV --childhood CSV --study S... --md FILE --csv FILE --metrics CSV
     tdcbim study-figure STUDY --arms CSV --learning CSV --childhood CSV --out STEM
+    tdcbim adult-summary --adult_sweep CSV --config FILE --md FILE --csv FILE --figure STEM
     tdcbim sweep-summary --point NAME=CSV [--point NAME=CSV ...] --table OUT.csv --figure STEM
                          [--baseline NAME]   (each CSV: a point's summarize --metrics)
     tdcbim config [--config FILE] [--json TEXT] [--stage S] --out FILE
@@ -86,6 +88,7 @@ MODULES = {
         "genome",
         "composition",
         "best-curve",
+        "adult-sweep",
         "baseline",
     ),
     "data": ("aggregate", "audit"),
@@ -96,6 +99,7 @@ MODULES = {
         "study-figure",
         "beyond-summary",
         "beyond-figure",
+        "adult-summary",
         "sweep-summary",
     ),
     "config": ("config", "oracle", "schema"),

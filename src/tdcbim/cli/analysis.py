@@ -13,7 +13,7 @@ import sys
 
 import pandas as pd
 
-from tdcbim.analysis import claims, claims_figure, figures, specialisation, studies, sweep
+from tdcbim.analysis import adult_sweep, claims, claims_figure, figures, specialisation, studies, sweep
 from tdcbim.analysis.studies.figures import FIGURES
 from tdcbim.cli.arguments import (
     UsageError,
@@ -33,7 +33,14 @@ from tdcbim.model.arena import Floor
 
 def add_parsers(sub) -> None:
     """The commands of this module, in the order `tdcbim --help` lists them."""
-    for add in (_figure_parser, _summarize_parser, _study_summary_parser, _study_figure_parser, _sweep_parser):
+    for add in (
+        _figure_parser,
+        _summarize_parser,
+        _study_summary_parser,
+        _study_figure_parser,
+        _adult_summary_parser,
+        _sweep_parser,
+    ):
         add(sub)
 
 
@@ -279,6 +286,39 @@ def cmd_study_figure(args) -> int:
 
 
 # ---- sweep-summary
+
+
+def _adult_summary_parser(sub) -> None:
+    p = sub.add_parser(
+        "adult-summary",
+        help="the adult sweep's composition gain per cell, from its table (beyond the paper)",
+        description="Read the adult_sweep table (tdcbim aggregate of adult-sweep logs) and write, per condition "
+        "and cell (the adult selector's mode, actor rate and critic rate), the composition gain: the hierarchy's "
+        "mean fitness over the best expert alone's, per run, then its mean over runs with a 95%% bootstrap CI "
+        "drawn from experiment.seed. Markdown, CSV and a figure, all or none.",
+    )
+    p.add_argument("--adult_sweep", required=True, type=existing_file("--adult_sweep"), metavar="CSV")
+    p.add_argument("--md", required=True, type=out_path, metavar="FILE", help="the Markdown read-out to write")
+    p.add_argument("--csv", required=True, type=out_path, metavar="FILE", help="its CSV twin")
+    p.add_argument("--figure", required=True, type=out_path, metavar="STEM", help="output stem: STEM.png and STEM.pdf")
+    add_config(p, help="the table's logs must be of this config (its adult stage); it gives the seed and the scale")
+    p.set_defaults(func=cmd_adult_summary)
+
+
+def cmd_adult_summary(args) -> int:
+    figure = [("--figure", args.figure.with_suffix(".png")), ("--figure", args.figure.with_suffix(".pdf"))]
+    outputs([("--md", args.md), ("--csv", args.csv), *figure], [args.adult_sweep, args.config])
+    cfg = load_config(args.config)
+    df, _ = read_table(args.adult_sweep, "adult_sweep", cfg, config_name(args.config))
+    L = cfg.learning
+    own = {"selector": "step", "actor_lr": L.selector_actor_lr_adult, "critic_lr": L.selector_critic_lr_adult}
+    own["selector"] = getattr(L, "adult_selector", "step")
+    summary = adult_sweep.estimates(df, cfg.experiment.seed)
+    scale = claims.scale_text(cfg, short=True)
+    also = {args.md: adult_sweep.markdown(summary, own, scale).encode(), args.csv: to_csv(summary).encode()}
+    adult_sweep.figure(summary, args.figure, own, scale, also=also)
+    print(f"{len(summary)} cells -> {args.md}, {args.csv}; figure {args.figure}.png, .pdf", file=sys.stderr)
+    return 0
 
 
 def _sweep_parser(sub) -> None:

@@ -50,7 +50,7 @@ from tdcbim.data.files import write_text  # noqa: E402
 from tdcbim.data.logs import read_messages, read_metadata  # noqa: E402
 from tdcbim.experiments import bench, jobs  # noqa: E402
 from tdcbim.experiments.elites import best_elite  # noqa: E402
-from tdcbim.experiments.plan import EVOLVED, LEARNERS  # noqa: E402
+from tdcbim.experiments.plan import ADULT_CELLS, ADULT_CONDITIONS, EVOLVED, LEARNERS  # noqa: E402
 from tdcbim.experiments.resumable import checkpoint_path  # noqa: E402
 from tdcbim.experiments.seeds import genes_of_life  # noqa: E402
 from tdcbim.experiments.studies import ARMS, run_arm  # noqa: E402
@@ -69,6 +69,7 @@ def add_parsers(sub) -> None:
         _trace_parser,
         _composition_parser,
         _best_curve_parser,
+        _adult_sweep_parser,
         _genome_parser,
     ):
         add(sub)
@@ -390,10 +391,11 @@ def cmd_trace(args) -> int:
     return 0
 
 
-def _elite_job_parser(sub, name: str, help: str, description: str, func) -> None:
-    """A job of one evolved condition and run from the run's evolution log (composition, best-curve)."""
-    p = sub.add_parser(name, help=help, description=description)
-    add_job(p, EVOLVED, "what the genome holds")
+def _elite_job_parser(sub, name: str, help: str, description: str, func, conditions=EVOLVED, epilog=None) -> None:
+    """A job of one evolved condition and run from the run's evolution log (composition,
+    best-curve, adult-sweep)."""
+    p = sub.add_parser(name, help=help, description=description, epilog=epilog)
+    add_job(p, conditions, "what the genome holds")
     p.add_argument(
         "--evolution", required=True, type=existing_file("--evolution"), metavar="LOG", help="the run's evolution log"
     )
@@ -433,6 +435,26 @@ def _best_curve_parser(sub) -> None:
 
 def cmd_best_curve(args) -> int:
     return _run_from_evolution(args, "reevaluate", jobs.reevaluate)
+
+
+def _adult_sweep_parser(sub) -> None:
+    cells = ", ".join(f"{c['selector']} {c['actor_lr']:g}/{c['critic_lr']:g}" for c in ADULT_CELLS)
+    _elite_job_parser(
+        sub,
+        "adult-sweep",
+        "one run's final elite under each adult selector's rates and mode, logged to MCAP (beyond the paper)",
+        "A study beyond the paper. Live the final elite of an evolution log on its re-evaluation seeds, as "
+        "`composition` does: one childhood per seed, then the adult phase under each cell of the sweep (the "
+        "adult selector's mode, actor rate and critic rate; every other key the config's), and once with each "
+        "expert alone. Write the log PATH.mcap. Resumable like learn. With --threads N the lives run N at once.",
+        cmd_adult_sweep,
+        conditions=ADULT_CONDITIONS,
+        epilog=f"The cells (mode actor/critic rate): {cells}.",
+    )
+
+
+def cmd_adult_sweep(args) -> int:
+    return _run_from_evolution(args, "adult", jobs.adult_sweep)
 
 
 # ---- genome

@@ -13,6 +13,7 @@ names them.
     best_curve        reevaluate condition, run, generation, rep              best_curve.best_curve
     beyond_arms       learn   arm, expert                                     studies.arms
     beyond_childhood  learn   condition, run, test, window, colour, expert    studies.childhood
+    adult_sweep       adult   condition, run, rep, cell, actor                adult_sweep.adult_sweep
 
 A table with performance on the oracle's scale also gets it against the upper bound of
 any policy (`upper`, rows.with_upper and rows.learning_upper): its last columns.
@@ -26,13 +27,13 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from tdcbim.data import best_curve, composition, rows, studies
+from tdcbim.data import adult_sweep, best_curve, composition, rows, studies
 
 
 @dataclass(frozen=True)
 class Table:
     name: str
-    kind: str  # the kind of log it is built from: evolve, learn, trace, compose or reevaluate
+    kind: str  # the kind of log it is built from: evolve, learn, trace, compose, reevaluate or adult
     columns: list[str]  # the columns it begins with (a saved table must have them)
     key: list[str]  # no two rows share these; the table is sorted by them
     builder: Callable  # the logs read -> (columns, rows): see rows.py
@@ -102,6 +103,15 @@ CATALOG: dict[str, Table] = {
             studies.CHILDHOOD_COLUMNS,
             studies.CHILDHOOD_COLUMNS[:6],
             studies.childhood,
+            study="studies",
+        ),
+        Table(
+            "adult_sweep",
+            "adult",
+            adult_sweep.ADULT_SWEEP_COLUMNS,
+            adult_sweep.ADULT_SWEEP_COLUMNS[:5],
+            adult_sweep.adult_sweep,
+            nullable=("actor", "selector", "actor_lr", "critic_lr"),  # words; an expert alone has no rates
             study="studies",
         ),
     )

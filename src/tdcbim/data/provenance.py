@@ -68,6 +68,7 @@ KINDS = {
     "trace": "a trace",
     "compose": "a composition",
     "reevaluate": "a best-curve",
+    "adult": "an adult-sweep",
 }
 ALL_RUNS = "all"  # the `run` of a log that holds every run (an arm of a study beyond the paper)
 CODE = ("tdcbim", "git_revision", "python", "numpy", "numba", "mcap")  # the metadata that names the code

@@ -9,7 +9,7 @@ log-time order, and the field; at most one line per check and topic, with how ma
 
     schemas       every message is valid against the project's own schema of its topic
                   (logs.SCHEMAS and TOPICS, composition.SCHEMAS, studies.SCHEMAS,
-                  best_curve.SCHEMAS), not only
+                  best_curve.SCHEMAS, adult_sweep.SCHEMAS), not only
                   against the schema the log brings: a log that brings `{}` switches no
                   check off. A topic the project has no schema for is refused.
     generation    per individual: fitness is the mean of its performance (np.mean, as
@@ -34,6 +34,8 @@ log-time order, and the field; at most one line per check and topic, with how ma
     best curve    per re-evaluated generation: as many seeds, fitnesses and performances;
                   each life's fitness is the mean of its six performances (one life each:
                   the same bits); the generations rise
+    adult sweep   per life: as many cells, fitnesses and performances; each cell's fitness
+                  and each expert alone's is the mean of its performance, the same bits
 
 What needs the model, short of living a life (each generation's genomes from the seeds and
 the logged fitnesses; the oracle's rates themselves), is checked by `tdcbim audit`
@@ -51,7 +53,7 @@ from typing import Any
 
 import numpy as np
 
-from tdcbim.data import best_curve, composition, studies
+from tdcbim.data import adult_sweep, best_curve, composition, studies
 from tdcbim.data.logs import SCHEMAS, TOPICS
 
 N_TASKS = 6
@@ -62,7 +64,7 @@ CURVE_ULPS = 16  # one rate per sub-task: the implied rates' spread allowed, in 
 def project_schemas() -> dict[str, dict[str, Any]]:
     """topic -> the project's own JSON Schema of its messages, for every channel a job writes."""
     own = {topic: SCHEMAS[title] for topic, title in TOPICS.items()}
-    return own | composition.SCHEMAS | studies.SCHEMAS | best_curve.SCHEMAS
+    return own | composition.SCHEMAS | studies.SCHEMAS | best_curve.SCHEMAS | adult_sweep.SCHEMAS
 
 
 def schema_bytes(schema: dict[str, Any]) -> bytes:
@@ -144,6 +146,7 @@ def check_numbers(messages) -> list[str]:
     _check_composition(by_topic.get("/composition/life", []), problems)
     _check_trace(by_topic, problems)
     _check_best_curve(by_topic.get(best_curve.TOPIC, []), problems)
+    _check_adult_sweep(by_topic.get(adult_sweep.TOPIC, []), problems)
     return problems.lines()
 
 
@@ -404,3 +407,20 @@ def _check_best_curve(lives, problems: _Problems) -> None:
                 problems.add(
                     "fitness", topic, k, t, f"fitness[{i}] is {f!r}, the mean of its performance[{i}] {mean(p)!r}"
                 )
+
+
+def _check_adult_sweep(lives, problems: _Problems) -> None:
+    """Each cell's fitness and each expert's alone are the means of their performances."""
+    topic = adult_sweep.TOPIC
+    for k, (t, life) in enumerate(lives):
+        cells, fitness, perf = life["cells"], life["fitness"], life["performance"]
+        alone, alone_perf = life["alone_fitness"], life["alone_performance"]
+        if not (len(cells) == len(fitness) == len(perf) and len(alone) == len(alone_perf)):
+            said = f"{len(cells)} cells, {len(fitness)} fitnesses, {len(perf)} performances, "
+            problems.add("sizes", topic, k, t, said + f"{len(alone)} alone_fitness for {len(alone_perf)}")
+            continue
+        for what, values, perfs in (("fitness", fitness, perf), ("alone_fitness", alone, alone_perf)):
+            for i, (f, p) in enumerate(zip(values, perfs)):
+                if not same_bits(f, mean(p)):
+                    said = f"{what}[{i}] is {f!r}, the mean of its performance {mean(p)!r}"
+                    problems.add("fitness", topic, k, t, said)

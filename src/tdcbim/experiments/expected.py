@@ -24,11 +24,14 @@
     reevaluate C run R  per re-evaluated generation g (plan.best_curve_generations): its
                         number, best_curve.lives seeds (evolution.best_curve_seeds), as many
                         fitnesses and lists of 6 performances
+    adult C run R       per re-evaluation seed rep (composition_seeds): rep, seed, the cells
+                        of plan.ADULT_CELLS, one fitness and 6 performances per cell, E
+                        experts' fitnesses and E x 6 performances
 
 G, P, R: evolution.generations, population, reevaluations; E: life.n_experts (an arm's own).
 A log of a job no command runs (an unknown condition) has no Contents (None). A log made
 from an evolution log (an evolved learner's tests, the evolved reinforcers' trace, a
-composition, a best curve) names it in its metadata (SOURCE: evolution_log,
+composition, a best curve, an adult sweep) names it in its metadata (SOURCE: evolution_log,
 evolution_sha256).
 """
 
@@ -38,14 +41,23 @@ import functools
 
 from tdcbim.config import Config
 from tdcbim.constants import BASELINES, N_COLOURS, N_TASKS, TASK_IDS, TRACK_RGB
-from tdcbim.data import best_curve
+from tdcbim.data import adult_sweep, best_curve
 from tdcbim.data.contents import Contents, Shape
 from tdcbim.data.provenance import ALL_RUNS
 from tdcbim.experiments.arms import ARMS, arm_about, arm_metadata
 from tdcbim.experiments.composition import HANDS, composition_seeds
 from tdcbim.experiments.evolution import best_curve_seeds, generation_seeds, reevaluation_seeds
 from tdcbim.experiments.learning_tests import learner_seed
-from tdcbim.experiments.plan import EVOLVED, EVOLVED_LEARNERS, LEARNERS, LIVES_AS, TRACED, best_curve_generations
+from tdcbim.experiments.plan import (
+    ADULT_CELLS,
+    ADULT_CONDITIONS,
+    EVOLVED,
+    EVOLVED_LEARNERS,
+    LEARNERS,
+    LIVES_AS,
+    TRACED,
+    best_curve_generations,
+)
 from tdcbim.experiments.traces import SEGMENTS
 from tdcbim.model.life import genes as genome_genes
 from tdcbim.model.life import n_windows
@@ -73,6 +85,8 @@ def _expected(cfg: Config, kind: str, condition: str, run: str) -> Contents | No
         return _composition(cfg, condition, int(run))
     if kind == "reevaluate" and condition in EVOLVED:
         return _best_curve(cfg, condition, int(run))
+    if kind == "adult" and condition in ADULT_CONDITIONS:
+        return _adult_sweep(cfg, condition, int(run))
     if kind == "trace" and condition in TRACED and (condition != "handmade" or run == "0"):  # jobs.trace: run 0
         return _trace(cfg, condition, int(run))
     return None
@@ -214,3 +228,22 @@ def _best_curve(cfg: Config, condition: str, run: int) -> Contents:
         for g in best_curve_generations(cfg)
     ]
     return Contents({best_curve.TOPIC: generations}, sources=SOURCE)
+
+
+def _adult_sweep(cfg: Config, condition: str, run: int) -> Contents:
+    E, C = cfg.life.n_experts, len(ADULT_CELLS)
+    lives = [
+        {
+            "condition": condition,
+            "run": run,
+            "rep": rep,
+            "seed": seed,
+            "cells": [dict(cell) for cell in ADULT_CELLS],
+            "fitness": Shape((C,)),
+            "performance": Shape((C, N_TASKS)),
+            "alone_fitness": Shape((E,)),
+            "alone_performance": Shape((E, N_TASKS)),
+        }
+        for rep, seed in enumerate(composition_seeds(cfg, condition, run))
+    ]
+    return Contents({adult_sweep.TOPIC: lives}, sources=SOURCE)

@@ -8,6 +8,8 @@
              life; composition.py)
     reevaluate  the best curve of one run: each generation's best genome lived again on
              fresh seeds (checkpoint after every generation re-evaluated)
+    adult_sweep  the adult sweep of one run's final elite (a study beyond the paper;
+             checkpoint after every life; adult_sweep.py)
 
 Started again with the same arguments after an interruption, at any moment, a job goes
 on from its last checkpoint and writes exactly the log an uninterrupted run writes
@@ -17,7 +19,7 @@ seeds.py). The log appears under its final name only when complete.
 With `threads` N > 1 a job runs N of its lives at once (a generation's, or its learning
 tests; workers.py), and writes the same log and checkpoints as on one thread.
 
-`learn`, `trace`, `compose` and `reevaluate` read an evolution log only if it passes the audit and is
+`learn`, `trace`, `compose`, `reevaluate` and `adult_sweep` read an evolution log only if it passes the audit and is
 of the job asked for (an evolution log of that condition and run, made with this
 config; elites.py); else LogError naming the file and the key that differs. Their logs
 name that evolution log in their metadata (`evolution_log`, its file name;
@@ -36,9 +38,11 @@ import numpy as np
 
 from tdcbim.config import Config
 from tdcbim.constants import N_TASKS
+from tdcbim.data import adult_sweep as adult_sweep_log
 from tdcbim.data import best_curve as best_curve_log
 from tdcbim.data import composition as composition_log
 from tdcbim.data.logs import SECOND
+from tdcbim.experiments import adult_sweep as adults
 from tdcbim.experiments import composition as comp
 from tdcbim.experiments import evolution as ga
 from tdcbim.experiments import learning_tests as learning
@@ -46,10 +50,12 @@ from tdcbim.experiments import traces
 from tdcbim.experiments.elites import best_elite, bests, elite, source
 from tdcbim.experiments.handmade import handmade_genome
 from tdcbim.experiments.plan import (
+    ADULT_CONDITIONS,
     EVOLVED,
     EVOLVED_LEARNERS,
     LEARNERS,
     TRACED,
+    adult_sweep_steps,
     best_curve_generations,
     composition_steps,
     learning_test_steps,
@@ -247,12 +253,7 @@ def compose(
     """Composition read-outs (composition.py) of the final elite of `evolution_log`: one
     /composition/life message per re-evaluation seed, and the oracle's single-follower
     table. Checkpointed after every life; lives run on `threads` threads."""
-    if condition not in EVOLVED:
-        raise ValueError(f"unknown condition {condition!r} (allowed: {', '.join(EVOLVED)})")
-    genome = elite(evolution_log, cfg, condition, run, config_name)[0]
-    sources = source(evolution_log)
-    reps = len(comp.composition_seeds(cfg, condition, run))
-    key = fingerprint(cfg, kind="compose", condition=condition, run=run, genome=genome.tolist())
+    genome, sources, reps, key = _final_elite(cfg, "compose", condition, run, evolution_log, config_name, EVOLVED)
     steps = composition_steps(cfg, condition)
     with Resumable(out, key, f"compose {condition} run {run}", reps, "life", progress) as job:
         if not job.messages:
@@ -266,6 +267,17 @@ def compose(
             job.record([message], f"hierarchy {payload['fitness']:.3f}  best expert alone {best:.3f}", steps)
         schemas = composition_log.SCHEMAS
         return job.finish(cfg, None, schemas, kind="compose", condition=condition, run=str(run), **sources)
+
+
+def _final_elite(cfg: Config, kind: str, condition: str, run: int, evolution_log, config_name: str, allowed):
+    """What a job on a run's final elite (compose, adult_sweep) starts from: the elite's
+    genome, the metadata naming its evolution log, its lives (one per re-evaluation seed)
+    and the job's fingerprint; ValueError for a condition not `allowed`."""
+    if condition not in allowed:
+        raise ValueError(f"unknown condition {condition!r} (allowed: {', '.join(allowed)})")
+    genome = elite(evolution_log, cfg, condition, run, config_name)[0]
+    key = fingerprint(cfg, kind=kind, condition=condition, run=run, genome=genome.tolist())
+    return genome, source(evolution_log), len(comp.composition_seeds(cfg, condition, run)), key
 
 
 def reevaluate(
@@ -312,6 +324,36 @@ def reevaluate(
             job.record([message], f"generation {g}: logged best {best[g]['fitness']:.3f}, again {again:.3f}", steps)
         schemas = best_curve_log.SCHEMAS
         return job.finish(cfg, None, schemas, kind="reevaluate", condition=condition, run=str(run), **sources)
+
+
+def adult_sweep(
+    cfg: Config,
+    condition: str,
+    run: int,
+    out: str | Path,
+    evolution_log: str | Path,
+    progress: TextIO | None = sys.stderr,
+    config_name: str = "the config given",
+    threads: int = 1,
+) -> Path:
+    """The adult sweep (adult_sweep.py) of the final elite of `evolution_log`: one
+    /composition/adult_sweep message per re-evaluation seed. Checkpointed after every
+    life; lives run on `threads` threads."""
+    allowed = ADULT_CONDITIONS
+    genome, sources, reps, key = _final_elite(cfg, "adult", condition, run, evolution_log, config_name, allowed)
+    steps = adult_sweep_steps(cfg, condition) // reps
+    with Resumable(out, key, f"adult sweep {condition} run {run}", reps, "life", progress) as job:
+        worlds = adults.cell_worlds(cfg)
+        todo = job.todo()
+        lives = in_order(partial(adults.life_payload, cfg, condition, genome, run, worlds), todo, threads)
+        for rep, payload in zip(todo, lives, strict=True):
+            best = max(payload["alone_fitness"])
+            gains = [f / best for f in payload["fitness"]] if best > 0 else []
+            said = f"best expert alone {best:.3f}, gain {min(gains):.2f}..{max(gains):.2f}" if gains else "no gain"
+            message = {"topic": adult_sweep_log.TOPIC, "log_time": rep * SECOND, "payload": payload}
+            job.record([message], said, steps)
+        schemas = adult_sweep_log.SCHEMAS
+        return job.finish(cfg, None, schemas, kind="adult", condition=condition, run=str(run), **sources)
 
 
 def _best_life(cfg: Config, condition: str, best: dict[int, dict], life: tuple[int, int]) -> ga.Evaluation:

@@ -23,8 +23,10 @@ What one item of a replay lives again, and the numbers it compares:
                   log's best of that generation)
     segment       trace: the traced life again, one segment through the reference (`all`:
                   every segment): each of its /trace/step messages whole
+    cells         adult: one life of an adult sweep (adult_sweep.life_payload): its
+                  /composition/adult_sweep message whole, every cell and expert alone
 
-The genome of a learn, compose or trace log is the final elite of the evolution log it
+The genome of a learn, compose, trace or adult log is the final elite of the evolution log it
 names (evolution_sha256), found among the logs audited (a best-curve log's: that log's
 /evolution/best genomes); the hand-made reinforcers' and the flat learners' need none.
 Not replayed, and said so: a log whose evolution log is not among them; PPO's logs
@@ -69,11 +71,13 @@ import numpy as np
 from tdcbim import __version__
 from tdcbim.config import Config
 from tdcbim.constants import N_TASKS
+from tdcbim.data.adult_sweep import TOPIC as ADULT_SWEEP
 from tdcbim.data.best_curve import TOPIC as BEST_CURVE
 from tdcbim.data.files import sha256_file, write_all
 from tdcbim.data.logs import SECOND, Message, provenance
 from tdcbim.data.provenance import log_config
 from tdcbim.data.substance import bits
+from tdcbim.experiments import adult_sweep as adults
 from tdcbim.experiments import composition as comp
 from tdcbim.experiments import derived, traces
 from tdcbim.experiments import evolution as ga
@@ -83,6 +87,7 @@ from tdcbim.experiments.learning_tests import learning_config
 from tdcbim.experiments.plan import (
     EVOLVED_LEARNERS,
     LEARNERS,
+    adult_sweep_steps,
     colour_maps,
     composition_steps,
     learning_test_steps,
@@ -140,7 +145,7 @@ class Item:
     """One thing to live again: `replay()` gives its Parts."""
 
     log: Log
-    kind: str  # individual, reevaluation, test, life, followers, segment, best
+    kind: str  # individual, reevaluation, test, life, followers, segment, best, cells
     what: str  # in words: "generation 2, individual 4"
     steps: int  # its cost, in agent steps
     replay: Callable[[], list[Part]] = field(repr=False)
@@ -292,6 +297,8 @@ def items(log: Log, logs: dict[Path, Log], mode: str, older: bool = False) -> tu
         return _trace_items(log, logs, mode)
     if kind == "reevaluate":
         return _best_curve_items(log, logs)
+    if kind == "adult":
+        return _adult_items(log, logs)
     return [], f"no replay for a {kind} log"
 
 
@@ -489,6 +496,22 @@ def _best_curve_items(log: Log, logs: dict[Path, Log]) -> tuple[list[Item], str]
     return out, ""
 
 
+def _adult_items(log: Log, logs: dict[Path, Log]) -> tuple[list[Item], str]:
+    cfg, condition, run = log.cfg, log.meta["condition"], int(log.meta["run"])
+    evo, why = _evolution_elite(log, logs)
+    if evo is None:
+        return [], why
+    genome = _elite_genome(evo)
+    steps = adult_sweep_steps(cfg, condition) // cfg.evolution.reevaluations
+
+    def life(rep: int, t: int) -> list[Part]:
+        payload = adults.life_payload(cfg, condition, genome, run, adults.cell_worlds(cfg), rep)
+        return [_whole({"topic": ADULT_SWEEP, "log_time": t, "payload": payload})]
+
+    lives = enumerate(log.topics.get(ADULT_SWEEP, []))
+    return [Item(log, "cells", f"adult-sweep life {r}", steps, lambda r=r, t=t: life(r, t)) for r, (t, _) in lives], ""
+
+
 def _followers(cfg: Config) -> dict:
     if cfg not in _FOLLOWERS:
         _FOLLOWERS[cfg] = comp.followers_table(cfg)
@@ -587,6 +610,8 @@ def log_steps(log: Log) -> int:
     if kind == "reevaluate":
         lives = sum(len(p["seeds"]) for _, p in log.topics.get(BEST_CURVE, []))
         return lives * life_steps(cfg, condition)
+    if kind == "adult":
+        return adult_sweep_steps(cfg, condition)
     return 0
 
 

@@ -25,6 +25,7 @@ so every other random number of the life is the one it would be without it.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -300,6 +301,20 @@ def live_readout(
     whole = _adulthood(young, keep=learned)
     out = np.array([[_fixed(young, k, W, steps, greedy) for k, W in enumerate(learned)] for greedy in (False, True)])
     return whole, out
+
+
+def live_cells(
+    condition: str, genome: np.ndarray, seed: int, cfg: Config, cells: list[World]
+) -> tuple[list[LifeResult], list[LifeResult]]:
+    """After the childhood of `live`, the adult phase in each world of `cells` (built once
+    by the caller from cfg with only the adult selector's keys changed), then each expert
+    alone (forced to act every step, as live_alone): (one life per cell, one life per
+    expert)."""
+    if condition not in ("reinforcers", "experts"):
+        raise ValueError(f"{condition}: only a selector that learns in adulthood has cells (reinforcers, experts)")
+    young = _grow(condition, genome, seed, cfg)
+    lives = [_adulthood(dataclasses.replace(young, world=world)) for world in cells]
+    return lives, [_adulthood(young, j) for j in range(cfg.life.n_experts)]
 
 
 def _fixed(young: _Young, k: int, selector: np.ndarray, steps: int, greedy: bool = False) -> float:
