@@ -19,6 +19,7 @@ from tdcbim.config import STAGES, Config, ConfigError, fingerprint_of, recon_tab
         ({"learning": {"gamma": "high"}}, "learning.gamma: expected a number in [0.0, 0.999]"),
         ({"learning": {"gamma": 1.5}}, "learning.gamma: 1.5 is outside"),
         ({"life": {"childhood_signal": "fun"}}, "life.childhood_signal: expected one of td, abs_td"),
+        ({"learning": {"adult_selector": "held"}}, "learning.adult_selector: expected one of step, option, got 'held'"),
         ({"life": 3}, "life: expected a mapping"),
     ],
 )
@@ -106,13 +107,15 @@ def test_stages_list_the_sections_they_read_in_the_config_order():
 
 
 def test_added_options_leave_the_default_config_and_its_fingerprints_as_they_were():
-    """arena.layout, evolution.mutated_genes and life.reinforcer_credit, added after the
-    published runs, are left out of the mapping while at their default, so those runs' logs
-    and fingerprints stay valid; set, they are written and change the fingerprint. So is
-    the best_curve section, whole: only the best curve's stage and the report read it."""
+    """arena.layout, evolution.mutated_genes, life.reinforcer_credit and
+    learning.adult_selector, added after the published runs, are left out of the mapping
+    while at their default, so those runs' logs and fingerprints stay valid; set, they are
+    written and change the fingerprint. So is the best_curve section, whole: only the best
+    curve's stage and the report read it."""
     cfg = Config()
     before = dataclasses.asdict(cfg)  # every field: the mapping before the options were added
     del before["arena"]["layout"], before["evolution"]["mutated_genes"], before["life"]["reinforcer_credit"]
+    del before["learning"]["adult_selector"]
     del before["best_curve"]  # a section added whole: left out while all of it is at its default
     assert cfg.to_dict() == before
     assert Config.from_dict(cfg.to_dict()) == cfg
@@ -120,6 +123,7 @@ def test_added_options_leave_the_default_config_and_its_fingerprints_as_they_wer
         ("arena__layout", "junctions"),
         ("evolution__mutated_genes", 11.0),
         ("life__reinforcer_credit", "distance"),
+        ("learning__adult_selector", "option"),
     ):
         other = cfg.replace(**{key: value})
         section, name = key.split("__")

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 from helpers import TINY, assert_same_bits
 from tdcbim.config import Config
-from tdcbim.constants import CREDITS, N_INPUTS, N_TASKS, SIGNALS
+from tdcbim.constants import ADULT_SELECTORS, CREDITS, N_INPUTS, N_TASKS, SIGNALS
 from tdcbim.model import kernel, reference
 from tdcbim.model.life import adult_params, child_params, live, random_genome
 from tdcbim.model.normal import standard_normal
@@ -117,18 +117,24 @@ def test_childhood_kernel_in_any_blocks_equals_the_reference(world, seed, pose, 
     forced=st.integers(-1, E - 1),
     greedy=st.integers(0, 1),
     learns=st.booleans(),
+    mode=st.sampled_from(ADULT_SELECTORS),
 )
 def test_adulthood_kernel_in_any_blocks_equals_the_reference(
-    world, seed, pose, k, n, fracs, rule, forced, greedy, learns
+    world, seed, pose, k, n, fracs, rule, forced, greedy, learns, mode
 ):
     """Any seed, first pose, sub-task, blocks, selector rule, forced expert, greedy or
-    roulette pick, learning or frozen selector: the same bits."""
+    roulette pick, learning or frozen selector, a pick every step or held as an option
+    (its decision's memory and running discount carried across the blocks): the same bits."""
     rng = np.random.default_rng(seed)
     brain = _brain(rng)
     u, z = rng.random(n), standard_normal(rng, (n, 2))
     lr_c, lr_a = (0.05, 1.0) if learns else (0.0, 0.0)
     p = adult_params(world, k, lr_c, lr_a, 0.3)._replace(
-        window=WINDOW, rule=SELECTOR_RULES.index(rule), forced=forced, greedy=greedy
+        window=WINDOW,
+        rule=SELECTOR_RULES.index(rule),
+        forced=forced,
+        greedy=greedy,
+        selector_mode=ADULT_SELECTORS.index(mode),
     )
     start = np.array(world.tasks[k].start)
 
@@ -182,13 +188,16 @@ def _span(steps, at, length):
     at=st.floats(0.0, 1.0),
     length=st.integers(0, 150),
     tasks=st.lists(st.tuples(st.floats(0.0, 1.0), st.integers(0, 60)), min_size=N_TASKS, max_size=N_TASKS),
+    mode=st.sampled_from(ADULT_SELECTORS),
 )
-def test_a_life_cut_and_resumed_at_random_steps_equals_the_whole_life(condition, seed, at, length, tasks):
+def test_a_life_cut_and_resumed_at_random_steps_equals_the_whole_life(condition, seed, at, length, tasks, mode):
     """A life whose childhood and each adult sub-task stop at a random step and resume
     from the state they leave, a random span of each run by the reference (the traced
-    steps), is the whole life: fitness, records and weights, bit for bit."""
-    genome = random_genome(condition, LIFE, np.random.default_rng(seed))
-    whole = live(condition, genome, seed, LIFE)
+    steps), is the whole life: fitness, records and weights, bit for bit, with either
+    adult selector (learning.adult_selector)."""
+    cfg = LIFE.replace(learning__adult_selector=mode)
+    genome = random_genome(condition, cfg, np.random.default_rng(seed))
+    whole = live(condition, genome, seed, cfg)
     seen = []
 
     def callback(t, *_):
@@ -196,7 +205,7 @@ def test_a_life_cut_and_resumed_at_random_steps_equals_the_whole_life(condition,
 
     child = (_span(LIFE.life.childhood_steps, at, length), callback)
     spans = [_span(LIFE.life.adult_steps, f, m) for f, m in tasks]
-    cut = live(condition, genome, seed, LIFE, trace_child=child, trace_task=lambda k: (spans[k], callback))
+    cut = live(condition, genome, seed, cfg, trace_child=child, trace_task=lambda k: (spans[k], callback))
     _assert_same_life(whole, cut)
     childhood = sum(b - a for a, b in child[0]) if condition == "reinforcers" else 0  # the others have none
     traced = childhood + sum(b - a for span in spans for a, b in span)

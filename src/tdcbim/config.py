@@ -29,7 +29,7 @@ from typing import Any, get_type_hints
 
 import yaml
 
-from tdcbim.constants import CREDITS, SIGNALS
+from tdcbim.constants import ADULT_SELECTORS, CREDITS, SIGNALS
 
 
 class ConfigError(ValueError):
@@ -140,6 +140,14 @@ class LearningConfig:
         "rule) or picked (only the picked unit learns), in childhood and adulthood",
         "RECON",
         choices=("picked", "onehot"),
+    )
+    adult_selector: str = _f(
+        "step",
+        "adult selector: step (picks and learns every step, the paper's) or option (keeps its pick until the "
+        "colour in view changes or the trial ends, and learns from the return since its decision; beyond the paper)",
+        "RECON",
+        choices=ADULT_SELECTORS,
+        added=True,
     )
     init_weight: float = _f(0.1, "learners start with weights drawn from U[-w, w]", "RECON", 0.0, 1.0)
     flat_actor_lr: float = _f(0.02, "flat learner actor learning rate (0.02 = matched to experts)", "RECON", 0.0, 10.0)

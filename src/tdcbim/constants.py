@@ -1,6 +1,6 @@
 """Facts of the setup that every layer shares, each stated once: the camera's sizes, the
 floor's colour codes, the number of adult sub-tasks, the colours the track is drawn in, the
-flat baselines' names and the selector's childhood signals.
+flat baselines' names, the selector's childhood signals and its adult modes.
 
 The lowest layer: it imports nothing from tdcbim, and everything may import it.
 """
@@ -36,3 +36,9 @@ SIGNALS = ("td", "abs_td", "reward", "random")
 # reinforcer's output for the view, or that output times the step's speed share; the
 # index is the code the kernel reads
 CREDITS = ("view", "distance", "evolved")
+
+# ---------------------------------------------------------------- the adult selector
+# how the adult selector picks and learns (learning.adult_selector): every step (eq. 2,
+# the paper's), or an option held until the colour in view changes or the trial ends
+# (RECON, beyond the paper); the index is the code the kernel reads
+ADULT_SELECTORS = ("step", "option")

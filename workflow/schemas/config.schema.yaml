@@ -175,6 +175,15 @@ properties:
         enum:
         - picked
         - onehot
+      adult_selector:
+        type: string
+        description: 'adult selector: step (picks and learns every step, the paper''s) or option (keeps
+          its pick until the colour in view changes or the trial ends, and learns from the return since
+          its decision; beyond the paper) (RECON)'
+        default: step
+        enum:
+        - step
+        - option
       init_weight:
         type: number
         description: learners start with weights drawn from U[-w, w] (RECON)

@@ -19,7 +19,7 @@ hypot, compiled by elementary_jit.py), inlined, and every sum runs in one order 
 inputs, as the reference's do: the same bits on any CPU (docs/checks.md, Same numbers
 everywhere).
 
-The module-level integers the loops read (sizes, Carry.ints slots, signal and rule codes)
+The module-level integers the loops read (sizes, Carry.ints slots, signal, rule, mode codes)
 are frozen into the compiled code, and numba's cache is keyed on this file and the
 argument types only. A new state field changes the types, so it recompiles. But after
 changing one of those integers where it is defined (constants.py, state.py, selector.py),
@@ -40,7 +40,7 @@ import math
 import numpy as np
 from numba import njit
 
-from tdcbim.constants import CREDITS, N_INPUTS, N_PIXELS, SIGNALS
+from tdcbim.constants import ADULT_SELECTORS, CREDITS, N_INPUTS, N_PIXELS, SIGNALS
 from tdcbim.model import elementary_jit as el
 from tdcbim.model.selector import SELECTOR_RULES
 from tdcbim.model.state import (
@@ -72,6 +72,9 @@ CREDIT_EVOLVED = CREDITS.index("evolved")
 # selector.SELECTOR_RULES
 RULE_PICKED = SELECTOR_RULES.index("picked")
 RULE_ONEHOT = SELECTOR_RULES.index("onehot")
+# AdultParams.selector_mode, how the adult selector picks and learns: an index into
+# constants.ADULT_SELECTORS
+MODE_OPTION = ADULT_SELECTORS.index("option")
 
 # error_model="numpy": no zero-division checks in the step loops (none of their divisors,
 # 1 + exp(-v), a sum of sigmoids, 2 pi, per_cell, the window, can vanish). nogil: a loop
@@ -438,35 +441,55 @@ def adulthood(
 
 @_loop
 def _adulthood(geo, mo, brain, carry, rec, p, start, u, z, t0):
-    """The adult sub-task loop (adulthood), on the world's geometry and motion."""
+    """The adult sub-task loop (adulthood), on the world's geometry and motion. `option`
+    (reference.adulthood): a decision where the colour in view changes or a trial starts,
+    and one SMDP update when an option ends; the step rule's path is the same without it."""
     gamma, lr_c, lr_a, sd, window, rule = p.gamma, p.lr_c, p.lr_a, p.sd, p.window, p.rule
     tx, ty, radius, timeout, forced, greedy = p.tx, p.ty, p.radius, p.timeout, p.forced, p.greedy
+    option = p.selector_mode == MODE_OPTION and forced < 0  # forced: the step rule's path
     Wa, Ws, Vs = brain.Wa, brain.Ws, brain.Vs  # locals: see the note above
     x, nz, y, a, s, idx, nz_prev, n_prev = _scratch(geo, carry)
     ct, st = _heading(carry.pose)
     for i in range(u.shape[0]):
         w = (t0 + i) // window
         dom, n = _see(geo, carry.pose, ct, st, x, nz, idx)
+        decide = True  # the step rule decides at every step
         if carry.ints[HAS_PREV]:
             e = carry.ints[PREV_EXPERT]
             reached = el.hypot(carry.pose[0] - tx, carry.pose[1] - ty) < radius
             rho = 1.0 if reached else 0.0  # eq. 2
-            v_now = 0.0 if reached else _dot(Vs, x, nz, n)
-            td = (rho + gamma * v_now) - _dot(Vs, carry.x_prev, nz_prev, n_prev)  # eq. 2
-            _critic_update(Vs, carry.x_prev, nz_prev, n_prev, td, lr_c)
-            _selector_update(Ws, carry.x_prev, nz_prev, n_prev, carry.s_prev, e, td, lr_a, rule)
-            if reached or carry.ints[TRIAL_STEPS] >= timeout:
+            ends = reached or carry.ints[TRIAL_STEPS] >= timeout
+            if option:
+                decide = ends or dom != carry.ints[PREV_COLOUR]  # the option ends
+            if decide:
+                v_now = 0.0 if reached else _dot(Vs, x, nz, n)
+                r, g = rho, gamma
+                if option:  # over the option's tau steps: carry.discount is gamma^(tau - 1)
+                    r, g = carry.discount[0] * rho, carry.discount[0] * gamma
+                td = (r + g * v_now) - _dot(Vs, carry.x_prev, nz_prev, n_prev)  # eq. 2
+                _critic_update(Vs, carry.x_prev, nz_prev, n_prev, td, lr_c)
+                _selector_update(Ws, carry.x_prev, nz_prev, n_prev, carry.s_prev, e, td, lr_a, rule)
+            if ends:
                 ct, st, dom, n = _end_trial(geo, carry, rec, w, rho, start, x, nz, idx)
-        _selector_outputs(Ws, x, nz, n, s)
-        k = forced if forced >= 0 else (np.argmax(s) if greedy else _pick(s, 0.0, u[i]))
+        if decide:
+            _selector_outputs(Ws, x, nz, n, s)
+            k = forced if forced >= 0 else (np.argmax(s) if greedy else _pick(s, 0.0, u[i]))
+        else:  # the option goes on: its pick acts
+            k = carry.ints[PREV_EXPERT]
         rec.picks[w, dom, k] += 1.0
         _act(Wa[k], x, nz, n, sd, z[i, 0], z[i, 1], y, a)
         ct, st = move(mo, carry.pose, a[0], a[1])
-        n_prev = _remember(x, nz, n, y, a, carry, nz_prev)
-        for k2 in range(s.shape[0]):
-            carry.s_prev[k2] = s[k2]
-        carry.ints[PREV_EXPERT] = k
-        carry.ints[HAS_PREV] = 1
+        if decide:
+            n_prev = _remember(x, nz, n, y, a, carry, nz_prev)
+            for k2 in range(s.shape[0]):
+                carry.s_prev[k2] = s[k2]
+            carry.ints[PREV_EXPERT] = k
+            carry.ints[HAS_PREV] = 1
+            if option:
+                carry.ints[PREV_COLOUR] = dom
+                carry.discount[0] = 1.0
+        else:
+            carry.discount[0] *= gamma  # the next step's gamma^(tau - 1): one multiplication a step
         carry.ints[TRIAL_STEPS] += 1
 
 

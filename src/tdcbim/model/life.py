@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from tdcbim.config import Config
-from tdcbim.constants import CREDITS, N_INPUTS, N_TASKS, SIGNALS
+from tdcbim.constants import ADULT_SELECTORS, CREDITS, N_INPUTS, N_TASKS, SIGNALS
 from tdcbim.model import kernel, reference
 from tdcbim.model.normal import standard_normal
 from tdcbim.model.selector import SELECTOR_RULES
@@ -199,7 +199,9 @@ def run_subtask(
     and the exploration noise are drawn as without it, so only the pick differs.
     `greedy`: the selector's largest output acts instead of a roulette pick (a read-out,
     not the paper's pick). `keep`: an (E, N_INPUTS) array that gets the selector's weights
-    as they are at the end. `trace`: as for run_childhood."""
+    as they are at the end. `trace`: as for run_childhood. learning.adult_selector sets
+    how the selector picks and learns (every step, or `option`: reference.adulthood),
+    whether it learns or not; a forced expert acts every step either way."""
     cfg = world.cfg
     L = cfg.learning
     E = brain.n_experts
@@ -209,6 +211,7 @@ def run_subtask(
     learns = learn and forced is None
     lr_c, lr_a = (L.selector_critic_lr_adult, L.selector_actor_lr_adult) if learns else (0.0, 0.0)
     p = adult_params(world, k, lr_c, lr_a, L.expert_noise_adult)
+    p = p._replace(selector_mode=ADULT_SELECTORS.index(L.adult_selector))  # the hierarchy's only
     if forced is not None:
         p = p._replace(forced=forced)
     if greedy:

@@ -22,11 +22,11 @@ import math
 import numpy as np
 
 from tdcbim import elementary as el
-from tdcbim.constants import CREDITS, SIGNALS
+from tdcbim.constants import ADULT_SELECTORS, CREDITS, SIGNALS
 from tdcbim.model import actor_critic as ac
 from tdcbim.model import selector as sel
 from tdcbim.model.body import dominant_colour
-from tdcbim.model.ordered import dot
+from tdcbim.model.ordered import dot, total
 from tdcbim.model.state import (
     HAS_PREV,
     PREV_COLOUR,
@@ -138,33 +138,65 @@ def adulthood(
     of a tie), as in a read-out of what it has learned; u is drawn but unused.
     `trace`: as for childhood, with td_e NaN (experts do not learn) and rho the extrinsic
     reward received at this step.
+
+    p.selector_mode `option` (learning.adult_selector; RECON, beyond the paper; no expert
+    forced): the selector decides only at a trial's first step and where the colour in
+    view is not the one of its decision. It picks then, and the expert it picked acts until
+    the next decision; between them it neither picks (u unused) nor learns (td NaN in the
+    trace, and prob the held pick's probabilities). The option ends at the next decision or
+    at the trial's end. Then the selector learns once from the decision's inputs, outputs
+    and pick, by the SMDP TD error over the option's tau steps:
+        TD = (gamma^(tau-1) rho + gamma^tau V(x_t)) - V(x_decision)
+    (rho is 1 only at the step that reaches the target, which ends the trial and V(x_t) is 0
+    there, as in eq. 2). gamma^(tau-1) is carry.discount, a running product. With tau = 1
+    it is 1 and the update is eq. 2's, bit for bit.
     """
     body, floor = world.body, world.geo.floor
     per_cell = body.camera.samples**2
     rule = sel.SELECTOR_RULES[p.rule]
+    option = ADULT_SELECTORS[p.selector_mode] == "option" and p.forced < 0  # forced: the step rule's path
     for i in range(len(u)):
         w = (t0 + i) // p.window
         x = body.see(carry.pose, floor)
+        dom = dominant_colour(x, per_cell)
         td = rho = math.nan
+        decide = True  # the step rule decides at every step
         if carry.ints[HAS_PREV]:
             e = int(carry.ints[PREV_EXPERT])
             reached = el.hypot(carry.pose[0] - p.tx, carry.pose[1] - p.ty) < p.radius
             rho = 1.0 if reached else 0.0  # eq. 2: extrinsic reward of the sub-task
-            v_now = 0.0 if reached else dot(brain.Vs, x)  # a reached target ends the trial
-            td = ac.td_error(rho, v_now, dot(brain.Vs, carry.x_prev), p.gamma)  # eq. 2
-            ac.critic_update(brain.Vs, carry.x_prev, td, p.lr_c)
-            sel.actor_update(brain.Ws, carry.x_prev, carry.s_prev, e, td, p.lr_a, rule)
-            if reached or carry.ints[TRIAL_STEPS] >= p.timeout:
+            ends = reached or carry.ints[TRIAL_STEPS] >= p.timeout
+            if option:
+                decide = ends or dom != carry.ints[PREV_COLOUR]  # the option ends
+            if decide:
+                v_now = 0.0 if reached else dot(brain.Vs, x)  # a reached target ends the trial
+                r, gamma = rho, p.gamma
+                if option:  # over the option's tau steps: carry.discount is gamma^(tau - 1)
+                    g = float(carry.discount[0])
+                    r, gamma = g * rho, g * p.gamma
+                td = ac.td_error(r, v_now, dot(brain.Vs, carry.x_prev), gamma)  # eq. 2
+                ac.critic_update(brain.Vs, carry.x_prev, td, p.lr_c)
+                sel.actor_update(brain.Ws, carry.x_prev, carry.s_prev, e, td, p.lr_a, rule)
+            if ends:
                 x = _end_trial(world, carry, rec, w, rho, start)
-        s, prob = sel.probabilities(brain.Ws, x, 0.0)
-        k = p.forced if p.forced >= 0 else (int(np.argmax(s)) if p.greedy else sel.pick(prob, u[i]))
-        rec.picks[w, dominant_colour(x, per_cell), k] += 1
+                dom = dominant_colour(x, per_cell)
+        if decide:
+            s, prob = sel.probabilities(brain.Ws, x, 0.0)
+            k = p.forced if p.forced >= 0 else (int(np.argmax(s)) if p.greedy else sel.pick(prob, u[i]))
+        else:  # the option goes on: its pick acts
+            k, prob = int(carry.ints[PREV_EXPERT]), carry.s_prev / total(carry.s_prev)
+        rec.picks[w, dom, k] += 1
         if trace is not None:
             trace(t0 + i, carry.pose, k, prob, x, math.nan, td, rho)
         y, a = ac.act(brain.Wa[k], x, p.sd, z[i])
         carry.pose[:] = body.move(carry.pose, a[0], a[1])
-        carry.x_prev[:], carry.y_prev[:], carry.a_prev[:], carry.s_prev[:] = x, y, a, s
-        carry.ints[PREV_EXPERT], carry.ints[HAS_PREV] = k, 1
+        if decide:
+            carry.x_prev[:], carry.y_prev[:], carry.a_prev[:], carry.s_prev[:] = x, y, a, s
+            carry.ints[PREV_EXPERT], carry.ints[HAS_PREV] = k, 1
+            if option:
+                carry.ints[PREV_COLOUR], carry.discount[0] = dom, 1.0
+        else:
+            carry.discount[0] *= p.gamma  # the next step's gamma^(tau - 1): one multiplication a step
         carry.ints[TRIAL_STEPS] += 1
 
 

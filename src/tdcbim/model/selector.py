@@ -4,7 +4,7 @@ actor     s = sigmoid(W_s x)               one sigmoid unit per expert
           p = s / sum(s)                   normalised into probabilities (FACT)
           p <- (1 - m) p + m / E           childhood only: a share m of uniform pick
                                            (RECON, m = 0.1; stops early lock-in)
-          k ~ p                            a new pick every step
+          k ~ p                            a new pick every step (but below)
 critic    V = w_s . x
 reward    childhood, TD-CB-IM:   rho_t = TD^e_t, the signed TD error of the expert
                                  it picked at t-1                         (eq. 3)
@@ -22,6 +22,11 @@ actor     a delta rule on the pick k of t-1, by learning.selector_rule (RECON):
                              every unit moves towards the one-hot pick: the picked one
                              as above, the others lowered when TD_t > 0, raised when < 0
           The rule applies wherever the selector learns: childhood (eq. 3), adulthood (eq. 2).
+options   learning.adult_selector option (RECON, beyond the paper; adulthood only): the
+          pick k made at step d is held until the colour in view changes or the trial
+          ends, tau steps later; the selector learns then, once, from x_d, s_d and k:
+          TD = (gamma^(tau-1) rho_t + gamma^tau V(x_t)) - V(x_d)    (SMDP; tau = 1: eq. 2)
+          (reference.adulthood)
 """
 
 from __future__ import annotations

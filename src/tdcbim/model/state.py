@@ -48,12 +48,18 @@ class Brain(NamedTuple):
 PREV_EXPERT = 0  # the expert picked at t - 1
 HAS_PREV = 1  # 1 if there is a t - 1 to learn from (0 at a life's or a trial's first step)
 TRIAL_STEPS = 2  # steps in the current trial (adulthood)
-PREV_COLOUR = 3  # the colour that dominated the view at t - 1 (childhood; 0 at a life's start)
+PREV_COLOUR = 3  # the colour that dominated the view at t - 1 (childhood, adult options; 0 at a life's start)
 N_INTS = 4
 
 
 class Carry(NamedTuple):
-    """The one-step memory: what was seen, picked and done at t - 1."""
+    """The one-step memory: what was seen, picked and done at t - 1.
+
+    The option-style adult selector (learning.adult_selector option, AdultParams.selector_mode)
+    keeps a pick until the colour in view changes. There "t - 1" is the step of the option's
+    decision: x_prev, y_prev, a_prev, s_prev, PREV_EXPERT and PREV_COLOUR are that step's,
+    HAS_PREV is 1 while an option is held, and `discount` is its running discount. The
+    experts do not learn in adulthood, so nothing reads the last step's y and a there."""
 
     pose: np.ndarray  # (3,) x, y (m), heading (rad)
     x_prev: np.ndarray  # (37,) inputs at t - 1
@@ -61,6 +67,7 @@ class Carry(NamedTuple):
     a_prev: np.ndarray  # (2,) executed command at t - 1
     s_prev: np.ndarray  # (E,) selector sigmoid outputs at t - 1
     ints: np.ndarray  # (N_INTS,) int64: PREV_EXPERT, HAS_PREV (0/1), TRIAL_STEPS, PREV_COLOUR
+    discount: np.ndarray  # (1,) the held option's gamma^(tau - 1), tau its steps from the decision to the next step
 
     @classmethod
     def start(cls, pose, n_experts: int) -> Carry:
@@ -71,6 +78,7 @@ class Carry(NamedTuple):
             a_prev=np.zeros(2),
             s_prev=np.zeros(n_experts),
             ints=np.zeros(N_INTS, dtype=np.int64),
+            discount=np.ones(1),
         )
 
     def copy(self) -> Carry:
@@ -175,3 +183,4 @@ class AdultParams(NamedTuple):
     rule: int  # selector actor rule: index into selector.SELECTOR_RULES (the flat learner ignores it)
     forced: int = -1  # the expert that acts every step, whatever the selector says (life.py), -1: the selector picks
     greedy: int = 0  # 1: the selector's largest output acts (ties: the first), its u unused; 0: a roulette pick
+    selector_mode: int = 0  # learning.adult_selector: an index into constants.ADULT_SELECTORS (flat: unread)
