@@ -215,8 +215,8 @@ def test_single_followers_see_the_same_through_the_kernel_camera():
 def test_adult_selector_tool_keeps_the_childhood_and_varies_only_the_adult_phase(tiny_log, tmp_path):
     """tools/adult_selector.py on a run folder: the variant that sets the adult keys to their
     own values gives the published lives number for number (same childhood); another critic
-    rate gives another fitness; gain is over the best expert alone; a key outside the adult
-    phase is refused."""
+    rate, or the option-style selector, gives another fitness over the same best expert
+    alone; gain is over the best expert alone; a key outside the adult phase is refused."""
     import importlib.util
     import shutil
 
@@ -232,10 +232,13 @@ def test_adult_selector_tool_keeps_the_childhood_and_varies_only_the_adult_phase
     (tmp_path / "evolution/experts").mkdir(parents=True)
     shutil.copy(tiny_log("experts", 0), tmp_path / "evolution/experts/run0.mcap")
     same = tool.parse_variant("life.adult_steps=600; learning.selector_critic_lr_adult=0.02")
-    rows = tool.explore(
-        tmp_path, [same, tool.parse_variant("learning.selector_critic_lr_adult=0.2")], ("experts",), None
-    )
-    published, again, other = rows
+    variants = [
+        same,
+        *map(tool.parse_variant, ("learning.selector_critic_lr_adult=0.2", "learning.adult_selector=option")),
+    ]
+    rows = tool.explore(tmp_path, variants, ("experts",), None)
+    published, again, other, option = rows
+    assert option["best_single"] == published["best_single"] and option["fitness"] != published["fitness"]
     assert published["variant"] == "" and again["fitness"] == published["fitness"] != other["fitness"]
     assert published["gain"] == published["fitness"] / published["best_single"]
     assert published["greedy_gain"] == published["greedy"] / published["best_single"]

@@ -3,6 +3,7 @@
     python tools/adult_selector.py docs/results/paper
     python tools/adult_selector.py docs/results/paper --variant learning.selector_critic_lr_adult=0.1 \
         --variant "life.adult_steps=100000;learning.selector_actor_lr_adult=3"
+    python tools/adult_selector.py docs/results/paper --variant learning.adult_selector=option
 
 For each final elite of the reinforcers and the experts (their evolution logs under
 FOLDER/evolution/, the compose stage's config under FOLDER/config/), on its first
@@ -46,6 +47,7 @@ from tdcbim.model.world import World
 
 CONDITIONS = ("reinforcers", "experts")
 ADULT_KEYS = (
+    "learning.adult_selector",
     "learning.selector_actor_lr_adult",
     "learning.selector_critic_lr_adult",
     "learning.expert_noise_adult",
