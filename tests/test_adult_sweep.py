@@ -170,7 +170,8 @@ def test_the_config_s_cell_has_the_composition_read_out_s_gain_and_the_summary_s
     comp = comp_read_out.per_run(build_table("composition", [comp_log], tiny_cfg, expect=expected))
     runs = read_out.per_run(build_table("adult_sweep", [out], tiny_cfg, expect=expected))
     L = tiny_cfg.learning
-    own = runs[(runs.actor_lr == L.selector_actor_lr_adult) & (runs.critic_lr == L.selector_critic_lr_adult)]
+    rates = (runs.actor_lr == L.selector_actor_lr_adult) & (runs.critic_lr == L.selector_critic_lr_adult)
+    own = runs[rates & (runs.selector == L.adult_selector)]
     assert len(own) == 1 and float(own.gain.iloc[0]) == float(comp.gain.iloc[0])
     assert float(own.best_single.iloc[0]) == float(comp.best_single.iloc[0])
 
@@ -181,7 +182,8 @@ def test_the_config_s_cell_has_the_composition_read_out_s_gain_and_the_summary_s
     said = run_cli(*args, "--csv", tmp_path / "s.csv", "--figure", tmp_path / "fig")
     assert said.returncode == 0, said.stderr
     md = (tmp_path / "s.md").read_text()
-    assert md.count("(the config's)") == 1 and "## reinforcers" in md and "## experts" not in md
+    assert md.count("(the config's)") == 1 and "| option | 3 | 0.5 |" in md
+    assert "## reinforcers" in md and "## experts" not in md
     assert (tmp_path / "fig.png").exists() and (tmp_path / "fig.pdf").exists()
     summary = pd.read_csv(tmp_path / "s.csv")
     assert len(summary) == len(ADULT_CELLS) and list(summary.columns) == read_out.SUMMARY_COLUMNS

@@ -311,8 +311,7 @@ def cmd_adult_summary(args) -> int:
     cfg = load_config(args.config)
     df, _ = read_table(args.adult_sweep, "adult_sweep", cfg, config_name(args.config))
     L = cfg.learning
-    own = {"selector": "step", "actor_lr": L.selector_actor_lr_adult, "critic_lr": L.selector_critic_lr_adult}
-    own["selector"] = getattr(L, "adult_selector", "step")
+    own = {"selector": L.adult_selector, "actor_lr": L.selector_actor_lr_adult, "critic_lr": L.selector_critic_lr_adult}
     summary = adult_sweep.estimates(df, cfg.experiment.seed)
     scale = claims.scale_text(cfg, short=True)
     also = {args.md: adult_sweep.markdown(summary, own, scale).encode(), args.csv: to_csv(summary).encode()}

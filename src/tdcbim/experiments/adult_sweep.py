@@ -22,9 +22,7 @@ def cell_config(cfg: Config, cell: dict) -> Config:
         "learning__selector_actor_lr_adult": cell["actor_lr"],
         "learning__selector_critic_lr_adult": cell["critic_lr"],
     }
-    if cell["selector"] != "step":  # the paper's mode, the config's default
-        changes["learning__adult_selector"] = cell["selector"]
-    return cfg.replace(**changes)
+    return cfg.replace(**changes, learning__adult_selector=cell["selector"])
 
 
 def cell_worlds(cfg: Config, cells=ADULT_CELLS) -> list[World]:

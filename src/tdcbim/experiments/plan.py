@@ -23,7 +23,7 @@ from __future__ import annotations
 import itertools
 
 from tdcbim.config import Config
-from tdcbim.constants import N_TASKS
+from tdcbim.constants import ADULT_SELECTORS, N_TASKS
 
 EVOLVED = ("reinforcers", "experts", "experts_selector")
 LEARNERS = ("reinforcers", "experts", "flat", "flat_tuned", "handmade")
@@ -93,11 +93,11 @@ def best_curve_steps(cfg: Config, condition: str) -> int:
 
 
 # The adult sweep (a study beyond the paper): the composition gain of a run's final elite
-# under each adult selector's actor rate, critic rate and mode, after one childhood. The
-# config's own rates (1.0 and 0.02 by default) are cells of the grid.
+# under each adult selector's actor rate, critic rate and mode (constants.ADULT_SELECTORS:
+# the paper's step rule and the option-style selector), after one childhood. The config's
+# own rates (1.0 and 0.02 by default) are cells of the grid.
 ADULT_ACTOR_LRS = (0.3, 1.0, 3.0)
 ADULT_CRITIC_LRS = (0.02, 0.1, 0.5)
-ADULT_SELECTORS = ("step",)
 ADULT_CONDITIONS = EVOLVED_LEARNERS  # the conditions whose selector learns in adulthood
 ADULT_CELLS = tuple(
     {"selector": s, "actor_lr": a, "critic_lr": c}
