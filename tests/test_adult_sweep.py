@@ -5,6 +5,8 @@ table, its replay, its job resumable."""
 
 import dataclasses
 import io
+import json
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -187,3 +189,18 @@ def test_the_config_s_cell_has_the_composition_read_out_s_gain_and_the_summary_s
     assert (tmp_path / "fig.png").exists() and (tmp_path / "fig.pdf").exists()
     summary = pd.read_csv(tmp_path / "s.csv")
     assert len(summary) == len(ADULT_CELLS) and list(summary.columns) == read_out.SUMMARY_COLUMNS
+
+
+def test_a_replay_of_adult_logs_only_lends_the_evolution_logs_their_genomes(made, tmp_path):
+    """--replay-kind adult: the adult log's lives are replayed (a sample of its own cost:
+    the first life at least), the evolution log is audited but none of its lives lived
+    again, and the certificate says why; without --replay the option is refused."""
+    out, evo = made
+    cert = tmp_path / "replay.json"
+    said = run_cli("audit", evo, "--logs", out, "--replay", "--replay-kind", "adult", "--certificate", cert)
+    assert said.returncode == 0 and said.stdout.count("OK  ") == 2, said.stdout + said.stderr
+    logs = {Path(entry["log"]).name: entry for entry in json.loads(cert.read_text())["logs"]}
+    assert "only adult logs are replayed (--replay-kind)" in logs[evo.name]["not_replayed"]
+    assert logs[out.name]["replayed"] and all(r["matched"] and r["kind"] == "cells" for r in logs[out.name]["replayed"])
+    refused = run_cli("audit", evo, "--replay-kind", "adult")
+    assert refused.returncode == 2 and "--replay-kind: needs --replay" in refused.stderr

@@ -22,8 +22,9 @@ mean over runs of:
                the sub-task again for the colour maps' steps (two trial timeouts), with the
                paper's roulette pick
     greedy     the same read-out with its largest output acting (not the paper's pick)
-    greedy_gain  greedy / the best single expert's, comparable to the colour maps'
-               ceiling (map_gain_<condition> in the run's metrics.csv)
+    greedy_gain  greedy / the best single expert's, comparable to the best colour map's
+               gain, a reference and not a ceiling (map_gain_<condition> in the run's
+               metrics.csv)
 The composition table's colour maps bound what a fixed colour rule could earn from the
 same skills (docs/model.md, "Composition read-outs"). --csv writes one row per life and
 variant. This is an exploration on fixed elites: a variant that evolution ran under would

@@ -6,7 +6,8 @@ Each table is a resource with its columns, their types and meanings from docs/ta
 and its key. A folder with a learning/ folder is a run of the paper's workflow: its
 package names the tables under tables/, which the workflow builds from its logs. Beside
 them come the folder's CSVs whose header is a table of docs/tables.md: summary.csv,
-metrics.csv, a sweep's claims.csv. The package's `resources` are the tables the folder
+metrics.csv, a sweep's claims.csv, an adult sweep's summary.csv (and then its adult_sweep
+table, rebuilt from its logs). The package's `resources` are the tables the folder
 holds, so that `frictionless validate` checks every one. A published run holds no
 tables/: the tables a rebuild makes from its logs are described, with the rebuild's paths,
 under REBUILT (`tdcbim:rebuilt`), which validators leave alone. A folder within that holds its own crate
@@ -129,10 +130,14 @@ def resources(folder: Path, tables: dict[str, dict] | None = None) -> list[dict]
         if rel.parts[0] == "tables" or any(csv_path.is_relative_to(i) for i in inner):
             continue
         header = _header(csv_path)
-        for name in ("summary", "metrics", "sweep"):
+        for name in ("summary", "metrics", "sweep", "adult_summary"):
             if [f["name"] for f in expand(tables[name]["fields"], counts)] == header:
                 stem = "-".join(rel.with_suffix("").parts).lower()  # summary, metrics, baseline-summary, claims
                 out.append(_resource(stem, rel.as_posix(), tables[name], counts))
+                if name == "adult_summary":  # an adult sweep's folder: its table, rebuilt from its logs
+                    path = rel.parent / "tables/adult_sweep.csv"
+                    key = CATALOG["adult_sweep"].key
+                    out.insert(0, _resource("adult_sweep", path.as_posix(), tables["adult_sweep"], counts, key))
                 break
     return out
 

@@ -55,8 +55,9 @@ rule aggregate_adult_sweep:
         "tdcbim aggregate {input.logs} --config {input.config} --out adult_sweep={output.table} 2> {log}"
 
 
-# ---- the logs audited beside their evolution logs, a seeded sample of their lives
-#      lived again, and the table checked against a rebuild
+# ---- the logs audited beside their evolution logs, a seeded sample of their own lives
+#      lived again (a tenth of their cost: the evolution logs are the run's, replayed by
+#      its own audit), and the table checked against a rebuild
 rule audit_adult_sweep:
     input:
         config=expand(rules.settings.output.config, stage="report"),
@@ -77,7 +78,7 @@ rule audit_adult_sweep:
     threads: MAX_THREADS
     shell:
         "tdcbim audit {input.evolution} --logs {input.logs} --table adult_sweep={input.table}"
-        " --config {input.config} --replay --threads {threads}"
+        " --config {input.config} --replay --replay-kind adult --threads {threads}"
         " --certificate {output.certificate} --out {output.report} 2> {log}"
 
 

@@ -11,7 +11,7 @@ from pathlib import Path
 from tdcbim.cli.arguments import UsageError, out_path, outputs, pos_int, writing
 from tdcbim.config import Config
 from tdcbim.data.logs import Message
-from tdcbim.data.provenance import log_config
+from tdcbim.data.provenance import KINDS, log_config
 from tdcbim.experiments import derived, replay
 
 
@@ -25,6 +25,15 @@ def add_options(p) -> None:
         help="live again lives that the logs name and compare every logged number bit for bit: a seeded "
         f"sample (the default) that covers every log and costs at most {replay.SHARE:.0%}% of what the logs "
         "cost to make, or all of them",
+    )
+    p.add_argument(
+        "--replay-kind",
+        action="append",
+        choices=tuple(KINDS),
+        metavar="KIND",
+        help="with --replay: replay only the logs of this job kind (repeatable; the sample is a share of their "
+        "cost); the others are audited as ever and lend their genomes (e.g. adult: an adult sweep's logs "
+        f"beside their evolution logs). KIND: {', '.join(KINDS)}",
     )
     p.add_argument(
         "--threads",
@@ -44,6 +53,8 @@ def add_options(p) -> None:
 
 def check_options(args, inputs: list[Path | None]) -> None:
     """Refuse --certificate without --replay, and a certificate that is refused as an output."""
+    if args.replay_kind and args.replay is None:
+        raise UsageError("--replay-kind: needs --replay (it says which logs to replay)")
     if args.certificate is None:
         return
     if args.replay is None:
@@ -67,7 +78,7 @@ def run_replay(args, passed: dict[Path, tuple[dict[str, str], list[Message]]]) -
     per log, the problems of its numbers re-lived (none: every one matched, or none of
     its lives was replayed, which stderr and the certificate say)."""
     logs = [replay.Log(path, meta, messages) for path, (meta, messages) in passed.items()]
-    todo = replay.plan(logs, args.replay)
+    todo = replay.plan(logs, args.replay, kinds=tuple(args.replay_kind or ()))
     outcomes = replay.run(todo, sys.stderr, args.threads)
     if args.certificate is not None:
         with writing("--certificate"):

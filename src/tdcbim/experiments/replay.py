@@ -635,17 +635,25 @@ class Plan:
         return sum(i.steps for i in self.items)
 
 
-def plan(logs: list[Log], mode: str = "sample", share: float = SHARE, older: bool = False) -> Plan:
+def plan(
+    logs: list[Log], mode: str = "sample", share: float = SHARE, older: bool = False, kinds: tuple[str, ...] = ()
+) -> Plan:
     """The items to replay (module docstring): every one (`all`), or the seeded sample
     that covers each log and each kind of item of it, within `share` of the run's cost
     (the first item of each kind, the cheapest of its kind, even where those alone cost
-    more). `older`: the logs made before the simulation was portable too (items())."""
+    more). `older`: the logs made before the simulation was portable too (items()).
+    `kinds`: only the logs of these job kinds (e.g. adult) are replayed, and the share is
+    of their cost; the others still lend their genomes (an evolution log's elite)."""
     if mode not in MODES:
         raise ValueError(f"unknown replay {mode!r} (allowed: {', '.join(MODES)})")
     by_path = {log.path: log for log in logs}
-    total = sum(log_steps(log) for log in logs)
+    asked = [log for log in logs if not kinds or log.meta["kind"] in kinds]
+    total = sum(log_steps(log) for log in asked)
     chosen, rest, skipped = [], [], {}
     for log in sorted(logs, key=lambda x: str(x.path)):
+        if kinds and log.meta["kind"] not in kinds:
+            skipped[log.path] = (log, f"not asked: only {', '.join(kinds)} logs are replayed (--replay-kind)")
+            continue
         found, why = items(log, by_path, mode, older)
         if not found:
             skipped[log.path] = (log, why)
