@@ -51,6 +51,7 @@ nav:
       - Default scale: results-default.md
       - The RECON sweep: results-sweep.md
       - Beyond the paper: results-beyond.md
+      - The adult sweep: results-adult-sweep.md
   - Use:
       - Workflow and outputs: workflow.md
       - Interruptions and checks: checks.md

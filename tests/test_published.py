@@ -11,7 +11,7 @@ import sys
 
 import pytest
 
-from helpers import ROOT, copy_workflow
+from helpers import ROOT, copy_workflow, run_cli
 
 spec = importlib.util.spec_from_file_location("publish", ROOT / "tools/publish.py")
 publish = importlib.util.module_from_spec(spec)
@@ -122,6 +122,32 @@ def test_the_published_studies_beyond_the_paper_are_rebuilt_from_their_logs(name
         assert (results / "beyond/all" / name).read_bytes() == (src / name).read_bytes(), f"{name} differs"
 
 
+# each adult sweep, and the published run whose evolution logs it read
+ADULT_SWEEPS = {"junctions": "paper_faithful", "rings": "paper"}
+
+
+@pytest.mark.parametrize("name", ADULT_SWEEPS)
+def test_a_published_adult_sweep_is_its_logs_read_out_and_its_logs_name_their_run(name, tmp_path):
+    """The adult sweep's logs, aggregated and read out by the commands its rules run, give
+    its summary, CSV and figure byte for byte; the audit passes them beside the evolution
+    logs of the run its README names (each log names its own by sha256)."""
+    folder = ROOT / "docs/results/adult_sweep" / name
+    logs = sorted(folder.glob("*/run*.mcap"))
+    assert len(logs) == 20, logs
+    config = folder / "config/adult.yaml"
+    table = tmp_path / "adult_sweep.csv"
+    assert run_cli("aggregate", *logs, "--config", config, "--out", f"adult_sweep={table}").returncode == 0
+    out = ["--md", tmp_path / "summary.md", "--csv", tmp_path / "summary.csv", "--figure", tmp_path / "adult_sweep"]
+    said = run_cli("adult-summary", "--adult_sweep", table, "--config", config, *out)
+    assert said.returncode == 0, said.stderr
+    for published in ("summary.md", "summary.csv", "adult_sweep.png"):
+        assert (tmp_path / published).read_bytes() == (folder / published).read_bytes(), f"{published} differs"
+    run = ROOT / "docs/results" / ADULT_SWEEPS[name]
+    evolution = [p for c in ("reinforcers", "experts") for p in sorted((run / "evolution" / c).glob("*.mcap"))]
+    said = run_cli("audit", *evolution, "--logs", *logs, "--config", folder / "config/report.yaml")
+    assert said.returncode == 0 and said.stdout.count("OK  ") == 40, said.stdout[-2000:]
+
+
 CRATED = (
     "default",
     "baselines",
@@ -135,6 +161,8 @@ CRATED = (
     "sweep_view",
     "in_progress/paper_speed_floor_0.8",
     "paper_faithful",
+    "adult_sweep/junctions",
+    "adult_sweep/rings",
 )
 
 

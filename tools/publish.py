@@ -3,6 +3,8 @@
     python tools/publish.py DEST              results/ and figures/ -> DEST (e.g. docs/results/default)
     python tools/publish.py --restore SRC --directory DIR
                                               SRC -> DIR/results/, for `snakemake --directory DIR`
+    python tools/publish.py --adult-sweep DEST --results DIR/results
+                                              an adult sweep (target adult_sweep) -> DEST
 
 Publishing copies what a reader needs to audit and rebuild a run without simulating it:
 the resolved configs (results/config/), every MCAP log (evolution, learning tests,
@@ -71,6 +73,32 @@ def publish(dest: Path, results: Path = ROOT / "results", figures: Path = ROOT /
     return written
 
 
+ADULT_SWEEP = ("summary.md", "summary.csv", "adult_sweep.png", "audit.txt", *CERTIFICATE)  # results/adult_sweep/'s
+ADULT_CONFIGS = ("adult.yaml", "report.yaml")  # the configs its jobs and its audit read
+
+
+def publish_adult_sweep(dest: Path, results: Path) -> list[Path]:
+    """Copy an adult sweep (results/adult_sweep/ of a run) into dest: its configs under
+    config/, its logs (<condition>/run<R>.mcap), its read-out, figure, audit and replay
+    certificate; then its data package and crate. A README.txt already in dest is kept
+    (write it first: it says which published run's evolution logs the sweep read; each log
+    names its own, evolution_log and evolution_sha256). Returns the files written."""
+    src = results / "adult_sweep"
+    missing = [src / f for f in ADULT_SWEEP if not (src / f).is_file()]
+    if missing:
+        raise SystemExit(f"publish: {missing[0]} is missing: run `snakemake adult_sweep` to the end first")
+    for old in [dest / "config", *(p.parent for p in dest.glob("*/run*.mcap"))]:
+        shutil.rmtree(old, ignore_errors=True)
+    (dest / "config").mkdir(parents=True)
+    written = [Path(shutil.copyfile(results / "config" / n, dest / "config" / n)) for n in ADULT_CONFIGS]
+    for log in sorted(src.glob("*/run*.mcap")):
+        (dest / log.parent.name).mkdir(exist_ok=True)
+        written.append(Path(shutil.copyfile(log, dest / log.relative_to(src))))
+    written += [Path(shutil.copyfile(src / n, dest / n)) for n in ADULT_SWEEP]
+    written.append(crate.write(dest))
+    return written
+
+
 # Where each folder of a published run goes under results/, in the order its jobs run. The
 # studies beyond the paper publish their arms' logs as logs/ and the reinforcers' evolution
 # logs they read flat in evolution/.
@@ -132,8 +160,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("folder", type=Path, help="where to publish to, or with --restore where to restore from")
     ap.add_argument("--restore", action="store_true", help="put the published run in FOLDER under DIR/results/")
     ap.add_argument("--directory", type=Path, default=ROOT, help="with --restore: a new workflow folder (default: .)")
+    ap.add_argument("--adult-sweep", action="store_true", help="publish the adult sweep of --results to FOLDER")
+    ap.add_argument("--results", type=Path, default=ROOT / "results", help="with --adult-sweep: the run's results/")
     args = ap.parse_args(argv)
-    if args.restore:
+    if args.adult_sweep:
+        files = publish_adult_sweep(args.folder, args.results)
+        print(f"published {len(files)} files of the adult sweep to {args.folder}", file=sys.stderr)
+    elif args.restore:
         logs = restore_into(args.folder, args.directory)
         where = args.directory / "results"
         print(f"restored {len(logs)} logs and the configs of {args.folder} under {where}/", file=sys.stderr)
