@@ -1,5 +1,5 @@
 """The adult sweep, a study beyond the paper (jobs.adult_sweep, `tdcbim adult-sweep`): a
-run's final elite under each cell of plan.ADULT_CELLS after one childhood per
+run's final elite under each cell of plan.adult_cells after one childhood per
 re-evaluation seed, its log checked against its config and its evolution log, its
 table, its replay, its job resumable."""
 
@@ -26,7 +26,7 @@ from tdcbim.experiments.composition import composition_seeds, life_payload
 from tdcbim.experiments.elites import elite
 from tdcbim.experiments.expected import expected
 from tdcbim.experiments.jobs import adult_sweep, compose
-from tdcbim.experiments.plan import ADULT_CELLS, adult_sweep_steps, life_steps
+from tdcbim.experiments.plan import adult_cells, adult_sweep_steps, life_steps
 from tdcbim.experiments.resumable import checkpoint_path
 from tdcbim.model.life import live
 
@@ -41,23 +41,30 @@ def made(tiny_log, tmp_path_factory):
 
 
 def test_the_cells_are_the_grid_and_the_config_s_own_rates_are_one(tiny_cfg):
+    grid = adult_cells(tiny_cfg)
     L = tiny_cfg.learning
     own = {"selector": "step", "actor_lr": L.selector_actor_lr_adult, "critic_lr": L.selector_critic_lr_adult}
-    assert own in ADULT_CELLS and len({tuple(c.values()) for c in ADULT_CELLS}) == len(ADULT_CELLS)
+    assert own in grid and len({tuple(c.values()) for c in grid}) == len(grid)
     assert cell_config(tiny_cfg, own) == tiny_cfg  # the config's cell is the config
-    last = ADULT_CELLS[-1]
+    last = grid[-1]
     other = cell_config(tiny_cfg, last)
     assert (other.learning.selector_actor_lr_adult, other.learning.selector_critic_lr_adult) == (
         last["actor_lr"],
         last["critic_lr"],
     )
     assert dataclasses.replace(other, learning=L) == tiny_cfg  # nothing else changed
-    E, A, C = tiny_cfg.life.n_experts, tiny_cfg.life.adult_steps, len(ADULT_CELLS)
+    E, A, C = tiny_cfg.life.n_experts, tiny_cfg.life.adult_steps, len(grid)
     child = life_steps(tiny_cfg, "reinforcers") - 6 * A
     assert adult_sweep_steps(tiny_cfg, "reinforcers") == tiny_cfg.evolution.reevaluations * (child + (C + E) * 6 * A)
+    assert len(grid) == 18  # the config's rates are in the grid
+    other = tiny_cfg.replace(learning__selector_actor_lr_adult=2.0, learning__selector_critic_lr_adult=0.02)
+    cells = adult_cells(other)
+    assert len(cells) == 2 * 4 * 3 and [c["actor_lr"] for c in cells[:12:3]] == [0.3, 1.0, 2.0, 3.0]
+    assert {"selector": "step", "actor_lr": 2.0, "critic_lr": 0.02} in cells
 
 
 def test_each_cell_is_the_life_live_gives_under_its_config_and_alone_is_the_composition_s(made, tiny_cfg):
+    grid = adult_cells(tiny_cfg)
     """A cell's fitness and performance are those `live` gives the elite on the seed under
     the cell's config (the same childhood: only adult keys change); the experts alone are
     the composition log's, bit for bit."""
@@ -68,9 +75,9 @@ def test_each_cell_is_the_life_live_gives_under_its_config_and_alone_is_the_comp
     assert [m.topic for m in read_messages(out)] == [TOPIC] * len(seeds)
     assert [p["rep"] for p in got] == list(range(len(seeds))) and [p["seed"] for p in got] == seeds
     p = got[-1]
-    assert p["cells"] == [dict(c) for c in ADULT_CELLS] and len(p["fitness"]) == len(ADULT_CELLS)
-    for i in (0, len(ADULT_CELLS) // 2, len(ADULT_CELLS) - 1):
-        life = live("reinforcers", genome, p["seed"], cell_config(tiny_cfg, ADULT_CELLS[i]))
+    assert p["cells"] == [dict(c) for c in grid] and len(p["fitness"]) == len(grid)
+    for i in (0, len(grid) // 2, len(grid) - 1):
+        life = live("reinforcers", genome, p["seed"], cell_config(tiny_cfg, grid[i]))
         assert p["fitness"][i] == life.fitness and p["performance"][i] == life.performance.tolist()
     assert len(set(p["fitness"])) > 1  # the cells differ
     comp = life_payload(tiny_cfg, "reinforcers", genome, 1, p["rep"])
@@ -82,15 +89,16 @@ def test_each_cell_is_the_life_live_gives_under_its_config_and_alone_is_the_comp
 
 
 def test_the_table_has_one_row_per_life_and_cell_and_per_expert_alone(made, tiny_cfg):
+    grid = adult_cells(tiny_cfg)
     out, _ = made
     df = build_table("adult_sweep", [out], tiny_cfg, expect=expected)
-    E, C = tiny_cfg.life.n_experts, len(ADULT_CELLS)
+    E, C = tiny_cfg.life.n_experts, len(grid)
     assert list(df.columns) == ADULT_SWEEP_COLUMNS
     assert len(df) == tiny_cfg.evolution.reevaluations * (C + E)
     for p in (m.payload for m in read_messages(out)):
         rows = df[(df.rep == p["rep"]) & (df.actor == "hierarchy")].sort_values("cell")
         assert rows.cell.tolist() == list(range(C)) and rows.fitness.tolist() == p["fitness"]
-        assert rows.actor_lr.tolist() == [c["actor_lr"] for c in ADULT_CELLS]
+        assert rows.actor_lr.tolist() == [c["actor_lr"] for c in grid]
         assert rows.perf_3.tolist() == [perf[2] for perf in p["performance"]]
         alone = df[(df.rep == p["rep"]) & (df.cell == ALONE)].sort_values("actor")
         assert alone.actor.tolist() == [f"expert_{j + 1}" for j in range(E)]
@@ -188,7 +196,7 @@ def test_the_config_s_cell_has_the_composition_read_out_s_gain_and_the_summary_s
     assert "## reinforcers" in md and "## experts" not in md
     assert (tmp_path / "fig.png").exists() and (tmp_path / "fig.pdf").exists()
     summary = pd.read_csv(tmp_path / "s.csv")
-    assert len(summary) == len(ADULT_CELLS) and list(summary.columns) == read_out.SUMMARY_COLUMNS
+    assert len(summary) == len(adult_cells(tiny_cfg)) and list(summary.columns) == read_out.SUMMARY_COLUMNS
 
 
 def test_a_replay_of_adult_logs_only_lends_the_evolution_logs_their_genomes(made, tmp_path):
@@ -204,3 +212,21 @@ def test_a_replay_of_adult_logs_only_lends_the_evolution_logs_their_genomes(made
     assert logs[out.name]["replayed"] and all(r["matched"] and r["kind"] == "cells" for r in logs[out.name]["replayed"])
     refused = run_cli("audit", evo, "--replay-kind", "adult")
     assert refused.returncode == 2 and "--replay-kind: needs --replay" in refused.stderr
+
+
+def test_a_run_whose_experts_earn_nothing_alone_has_no_gain_and_the_read_out_says_n_a():
+    """A run whose best expert alone earns 0 has no gain: it is left out of the mean and
+    its CI (N counts the runs with one); a cell no run has a gain for reads n/a."""
+    rows = []
+    for run, alone in ((0, 0.5), (1, 0.0)):
+        for cell, (selector, fitness) in enumerate((("step", 0.6), ("option", 0.3))):
+            rows.append(["reinforcers", run, 0, cell, "hierarchy", selector, 1.0, 0.02, 7, fitness, *[fitness] * 6])
+        rows.append(["reinforcers", run, 0, ALONE, "expert_1", "", np.nan, np.nan, 7, alone, *[alone] * 6])
+    df = pd.DataFrame(rows, columns=ADULT_SWEEP_COLUMNS)
+    summary = read_out.estimates(df, seed=0)
+    assert summary.runs.tolist() == [1, 1] and summary.gain.tolist() == [0.6 / 0.5, 0.3 / 0.5]
+    own = {"selector": "step", "actor_lr": 1.0, "critic_lr": 0.02}
+    md = read_out.markdown(summary, own)
+    assert "nan" not in md and "| step (the config's) | 1 | 0.02 | 1.20" in md
+    empty = read_out.estimates(df[df.run == 1], seed=0)
+    assert empty.runs.tolist() == [0, 0] and "| n/a | n/a |" in read_out.markdown(empty, own)

@@ -1,7 +1,7 @@
 # ---- beyond the paper: the adult sweep (experiments/adult_sweep.py; not part of the
 #      default target):   snakemake --cores 2 adult_sweep
 #      Each run's final elite (this workflow's evolution logs, or a restored run's) lives
-#      its adult phase again under each cell of plan.ADULT_CELLS, the adult selector's
+#      its adult phase again under each cell of plan.adult_cells, the adult selector's
 #      mode, actor rate and critic rate, after the same childhood as its composition
 #      lives. Everything goes under results/adult_sweep/: the logs, the table, its audit
 #      (with a replay of a seeded sample), the read-out and its figure.

@@ -101,8 +101,9 @@ def markdown(summary: pd.DataFrame, own: dict, scale: str = "") -> str:
             mark = " (the config's)" if all(r[k] == own[k] for k in CELL) else ""
             ci = f" ({r.gain_lo:.2f}-{r.gain_hi:.2f}, N={r.runs})" if np.isfinite(r.gain_lo) else f" (N={r.runs})"
             gain = f"{r.gain:.2f}{ci}" if np.isfinite(r.gain) else "n/a"
+            above = f"{r.above_one:.0%}" if np.isfinite(r.above_one) else "n/a"
             lines.append(
-                f"| {r.selector}{mark} | {r.actor_lr:g} | {r.critic_lr:g} | {gain} | {r.above_one:.0%} | "
+                f"| {r.selector}{mark} | {r.actor_lr:g} | {r.critic_lr:g} | {gain} | {above} | "
                 f"{r.hierarchy:.3f} | {r.best_single:.3f} |"
             )
         if best is not None:

@@ -50,7 +50,14 @@ from tdcbim.data.files import write_text  # noqa: E402
 from tdcbim.data.logs import read_messages, read_metadata  # noqa: E402
 from tdcbim.experiments import bench, jobs  # noqa: E402
 from tdcbim.experiments.elites import best_elite  # noqa: E402
-from tdcbim.experiments.plan import ADULT_CELLS, ADULT_CONDITIONS, EVOLVED, LEARNERS  # noqa: E402
+from tdcbim.experiments.plan import (  # noqa: E402
+    ADULT_ACTOR_LRS,
+    ADULT_CONDITIONS,
+    ADULT_CRITIC_LRS,
+    ADULT_SELECTORS,
+    EVOLVED,
+    LEARNERS,
+)
 from tdcbim.experiments.resumable import checkpoint_path  # noqa: E402
 from tdcbim.experiments.seeds import genes_of_life  # noqa: E402
 from tdcbim.experiments.studies import ARMS, run_arm  # noqa: E402
@@ -438,7 +445,7 @@ def cmd_best_curve(args) -> int:
 
 
 def _adult_sweep_parser(sub) -> None:
-    cells = ", ".join(f"{c['selector']} {c['actor_lr']:g}/{c['critic_lr']:g}" for c in ADULT_CELLS)
+    grid = [", ".join(f"{v:g}" for v in values) for values in (ADULT_ACTOR_LRS, ADULT_CRITIC_LRS)]
     _elite_job_parser(
         sub,
         "adult-sweep",
@@ -449,7 +456,8 @@ def _adult_sweep_parser(sub) -> None:
         "expert alone. Write the log PATH.mcap. Resumable like learn. With --threads N the lives run N at once.",
         cmd_adult_sweep,
         conditions=ADULT_CONDITIONS,
-        epilog=f"The cells (mode actor/critic rate): {cells}.",
+        epilog=f"The cells: each mode ({', '.join(ADULT_SELECTORS)}) x actor rate ({grid[0]}) x critic rate "
+        f"({grid[1]}), the config's own adult rates added where the grid lacks them.",
     )
 
 

@@ -1,7 +1,7 @@
 """The logs and table of the adult sweep (`tdcbim adult-sweep`, experiments/jobs.py's
 adult_sweep), a study beyond the paper: one run's final elite, after one childhood per
 re-evaluation seed, lives its adult phase under each cell of experiments/plan.py's
-ADULT_CELLS (the adult selector's actor rate, critic rate and mode) and once with each
+adult_cells (the adult selector's actor rate, critic rate and mode) and once with each
 expert alone. An adult-sweep log holds one channel of its own:
     /composition/adult_sweep
         tdcbim.AdultSweepLife: one re-evaluation seed of the elite: the cells, and per cell

@@ -3,7 +3,7 @@ repertoire depend on how the adult selector learns?
 
 For each re-evaluation seed of a run's final elite (as the composition read-outs take
 them, so the childhood is the composition log's, bit for bit): one childhood, then the
-adult phase under each cell of plan.ADULT_CELLS (the adult selector's actor rate, critic
+adult phase under each cell of plan.adult_cells (the adult selector's actor rate, critic
 rate and mode; every other key the config's), and once with each expert alone (forced
 to act every step). The gain of a cell is its fitness over the best expert alone's.
 """
@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from tdcbim.config import Config
 from tdcbim.experiments.evolution import reevaluation_seeds
-from tdcbim.experiments.plan import ADULT_CELLS
+from tdcbim.experiments.plan import adult_cells
 from tdcbim.model.life import World, live_cells
 
 
@@ -25,9 +25,10 @@ def cell_config(cfg: Config, cell: dict) -> Config:
     return cfg.replace(**changes, learning__adult_selector=cell["selector"])
 
 
-def cell_worlds(cfg: Config, cells=ADULT_CELLS) -> list[World]:
-    """The world of each cell, built once (a life lives its adult phase in each)."""
-    return [World.build(cell_config(cfg, cell)) for cell in cells]
+def cell_worlds(cfg: Config) -> list[World]:
+    """The world of each cell of plan.adult_cells, built once (a life lives its adult
+    phase in each)."""
+    return [World.build(cell_config(cfg, cell)) for cell in adult_cells(cfg)]
 
 
 def life_payload(cfg: Config, condition: str, genome, run: int, worlds: list[World], rep: int) -> dict:
@@ -39,7 +40,7 @@ def life_payload(cfg: Config, condition: str, genome, run: int, worlds: list[Wor
         "run": run,
         "rep": rep,
         "seed": seed,
-        "cells": [dict(cell) for cell in ADULT_CELLS],
+        "cells": adult_cells(cfg),
         "fitness": [life.fitness for life in lives],
         "performance": [life.performance.tolist() for life in lives],
         "alone_fitness": [a.fitness for a in alone],

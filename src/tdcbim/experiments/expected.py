@@ -25,7 +25,7 @@
                         number, best_curve.lives seeds (evolution.best_curve_seeds), as many
                         fitnesses and lists of 6 performances
     adult C run R       per re-evaluation seed rep (composition_seeds): rep, seed, the cells
-                        of plan.ADULT_CELLS, one fitness and 6 performances per cell, E
+                        of plan.adult_cells, one fitness and 6 performances per cell, E
                         experts' fitnesses and E x 6 performances
 
 G, P, R: evolution.generations, population, reevaluations; E: life.n_experts (an arm's own).
@@ -49,13 +49,13 @@ from tdcbim.experiments.composition import HANDS, composition_seeds
 from tdcbim.experiments.evolution import best_curve_seeds, generation_seeds, reevaluation_seeds
 from tdcbim.experiments.learning_tests import learner_seed
 from tdcbim.experiments.plan import (
-    ADULT_CELLS,
     ADULT_CONDITIONS,
     EVOLVED,
     EVOLVED_LEARNERS,
     LEARNERS,
     LIVES_AS,
     TRACED,
+    adult_cells,
     best_curve_generations,
 )
 from tdcbim.experiments.traces import SEGMENTS
@@ -231,14 +231,15 @@ def _best_curve(cfg: Config, condition: str, run: int) -> Contents:
 
 
 def _adult_sweep(cfg: Config, condition: str, run: int) -> Contents:
-    E, C = cfg.life.n_experts, len(ADULT_CELLS)
+    cells = adult_cells(cfg)
+    E, C = cfg.life.n_experts, len(cells)
     lives = [
         {
             "condition": condition,
             "run": run,
             "rep": rep,
             "seed": seed,
-            "cells": [dict(cell) for cell in ADULT_CELLS],
+            "cells": cells,
             "fitness": Shape((C,)),
             "performance": Shape((C, N_TASKS)),
             "alone_fitness": Shape((E,)),

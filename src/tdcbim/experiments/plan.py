@@ -7,7 +7,7 @@ LIVES_AS             the condition of model/life.py each learner lives as
 TRACED               the learners a trace job traces                 (traces.py)
 best_curve_generations
                      the generations whose best genome the best curve re-evaluates
-ADULT_CELLS          the adult sweep's cells: the adult selector's actor rate, critic rate
+adult_cells          the adult sweep's cells: the adult selector's actor rate, critic rate
                      and mode (a study beyond the paper)
 life_steps, lives_per_individual, run_steps, learning_test_steps, map_steps,
 colour_maps, composition_steps, best_curve_steps, adult_sweep_steps
@@ -94,22 +94,26 @@ def best_curve_steps(cfg: Config, condition: str) -> int:
 
 # The adult sweep (a study beyond the paper): the composition gain of a run's final elite
 # under each adult selector's actor rate, critic rate and mode (constants.ADULT_SELECTORS:
-# the paper's step rule and the option-style selector), after one childhood. The config's
-# own rates (1.0 and 0.02 by default) are cells of the grid.
+# the paper's step rule and the option-style selector), after one childhood. RECON grid.
 ADULT_ACTOR_LRS = (0.3, 1.0, 3.0)
 ADULT_CRITIC_LRS = (0.02, 0.1, 0.5)
 ADULT_CONDITIONS = EVOLVED_LEARNERS  # the conditions whose selector learns in adulthood
-ADULT_CELLS = tuple(
-    {"selector": s, "actor_lr": a, "critic_lr": c}
-    for s in ADULT_SELECTORS
-    for a in ADULT_ACTOR_LRS
-    for c in ADULT_CRITIC_LRS
-)
+
+
+def adult_cells(cfg: Config) -> list[dict]:
+    """The adult sweep's cells, mode by mode, then actor rate, then critic rate, each
+    rising: the grid's rates and the config's own (learning.selector_actor_lr_adult and
+    selector_critic_lr_adult, 1 and 0.02 by default: already in it), so that the config's
+    adult phase is a cell of each mode."""
+    L = cfg.learning
+    actors = sorted({*ADULT_ACTOR_LRS, L.selector_actor_lr_adult})
+    critics = sorted({*ADULT_CRITIC_LRS, L.selector_critic_lr_adult})
+    return [{"selector": s, "actor_lr": a, "critic_lr": c} for s in ADULT_SELECTORS for a in actors for c in critics]
 
 
 def adult_sweep_steps(cfg: Config, condition: str) -> int:
     """Agent steps of one adult-sweep job: per re-evaluation seed of the run's elite, one
     childhood, the adult phase once per cell and once per expert alone."""
     child = life_steps(cfg, condition) - N_TASKS * cfg.life.adult_steps
-    adult = (len(ADULT_CELLS) + cfg.life.n_experts) * N_TASKS * cfg.life.adult_steps
+    adult = (len(adult_cells(cfg)) + cfg.life.n_experts) * N_TASKS * cfg.life.adult_steps
     return cfg.evolution.reevaluations * (child + adult)
