@@ -15,10 +15,10 @@ TD error  TD_t = (rho_t + gamma V(x_t)) - V(x_{t-1})             (eqs. 2 and 3)
           a trial that reaches its target ends: TD_t = rho_t - V(x_{t-1})
 critic    w_s <- w_s + lr_c TD_t x_{t-1}
 actor     a delta rule on the pick k of t-1, by learning.selector_rule (RECON):
-          picked  (default)  W_s[k] <- W_s[k] + lr_a TD_t (1 - s_k) s_k (1 - s_k) x_{t-1}
+          picked             W_s[k] <- W_s[k] + lr_a TD_t (1 - s_k) s_k (1 - s_k) x_{t-1}
                              only the picked unit learns: raised when TD_t > 0, lowered
                              when TD_t < 0; the other rows are untouched
-          onehot             W_s <- W_s + lr_a TD_t ((onehot(k) - s) * s * (1 - s)) x_{t-1}^T
+          onehot  (default)  W_s <- W_s + lr_a TD_t ((onehot(k) - s) * s * (1 - s)) x_{t-1}^T
                              every unit moves towards the one-hot pick: the picked one
                              as above, the others lowered when TD_t > 0, raised when < 0
           The rule applies wherever the selector learns: childhood (eq. 3), adulthood (eq. 2).
