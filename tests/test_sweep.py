@@ -69,8 +69,8 @@ def test_a_bad_sweep_stops_the_workflow_before_any_job(tmp_path):
 
 @pytest.mark.slow
 def test_a_sweep_runs_each_point_in_its_own_folder_and_gathers_their_claims(tiny_run, tmp_path):
-    """Two tiny points. "onehot" (one GA run per condition, to be quicker) runs as a whole
-    run under results/sweep/onehot/, its jobs jobs of this Snakemake (rules sweep_onehot_*,
+    """Two tiny points. "picked" (one GA run per condition, to be quicker) runs as a whole
+    run under results/sweep/picked/, its jobs jobs of this Snakemake (rules sweep_picked_*,
     no nested Snakemake). "baseline" is the tiny config itself, already complete under
     results/sweep/baseline/ (the tiny run, copied there as the sweep would have made it:
     its audit report names the files under the point's folder): none of its jobs runs
@@ -78,8 +78,8 @@ def test_a_sweep_runs_each_point_in_its_own_folder_and_gathers_their_claims(tiny
     point's metrics in order."""
     copy_workflow(tmp_path)
     tiny = yaml.safe_load((ROOT / "config/tiny.yaml").read_text())
-    onehot = {"learning": {"selector_rule": "onehot"}, "experiment": {"runs": 1}}
-    sweep = {"base": tiny, "points": {"baseline": {}, "onehot": onehot}}
+    picked = {"learning": {"selector_rule": "picked"}, "experiment": {"runs": 1}}
+    sweep = {"base": tiny, "points": {"baseline": {}, "picked": picked}}
     (tmp_path / "config/sweep.yaml").write_text(yaml.safe_dump(sweep))
     done = tmp_path / "results/sweep/baseline"
     for name in ("results", "figures"):
@@ -98,22 +98,22 @@ def test_a_sweep_runs_each_point_in_its_own_folder_and_gathers_their_claims(tiny
     assert out.returncode == 0, out.stderr[-3000:]
     assert {p: p.read_bytes() for p in done.rglob("*") if p.is_file()} == before  # not run again
     ran = set(re.findall(r"^(?:local)?rule (\w+):", out.stderr, flags=re.M))
-    assert {"sweep_onehot_evolve", "sweep_onehot_learn", "sweep_onehot_summary", "sweep_summary"} <= ran
+    assert {"sweep_picked_evolve", "sweep_picked_learn", "sweep_picked_summary", "sweep_summary"} <= ran
     assert not {r for r in ran if r.startswith("sweep_baseline_")}, ran
     for point in sweep["points"]:
         assert (tmp_path / f"results/sweep/{point}/results/summary.md").is_file()
         assert (tmp_path / f"results/sweep/{point}/figures/fig4.png").is_file()
     assert sorted(p.name for p in (tmp_path / "results").iterdir()) == ["sweep"]
     claims = pd.read_csv(tmp_path / "results/sweep/claims.csv")
-    assert list(dict.fromkeys(claims.point)) == ["baseline", "onehot"]
+    assert list(dict.fromkeys(claims.point)) == ["baseline", "picked"]
     assert {"C1", "C3", "C5", "C3 control"} <= set(claims.claim)
     own = pd.read_csv(tiny_run[0] / "results/metrics.csv")
     baseline = claims[claims.point == "baseline"].drop(columns="point").reset_index(drop=True)
     pd.testing.assert_frame_equal(baseline[own.columns], own, check_dtype=False)
     assert (tmp_path / "results/sweep/claims.png").stat().st_size > 10_000
-    onehot = yaml.safe_load((tmp_path / "results/sweep/onehot/config.yaml").read_text())
-    assert onehot["learning"]["selector_rule"] == "onehot"
-    assert onehot["life"] == Config.from_dict(tiny).to_dict()["life"]
+    picked = yaml.safe_load((tmp_path / "results/sweep/picked/config.yaml").read_text())
+    assert picked["learning"]["selector_rule"] == "picked"
+    assert picked["life"] == Config.from_dict(tiny).to_dict()["life"]
 
 
 def _two_points(folder, points):
@@ -128,7 +128,7 @@ def test_each_point_s_simulations_are_jobs_of_their_own_also_through_the_slurm_p
     (sweep_<point>_<rule>, `.` in a name as `_`), its GA runs one job each. Through
     workflow/profiles/slurm the same jobs are planned, the learning tests in groups. The
     default target alone plans no point."""
-    _two_points(tmp_path, {"baseline": {}, "a.b": {"learning": {"selector_rule": "onehot"}}})
+    _two_points(tmp_path, {"baseline": {}, "a.b": {"learning": {"selector_rule": "picked"}}})
     cmd = [sys.executable, "-m", "snakemake", "-n"]
     plans = {}
     for how in (["--cores", "2"], ["--profile", "workflow/profiles/slurm"]):
