@@ -665,19 +665,29 @@ def test_a_learning_curve_whose_performance_contradicts_its_rewards_is_bad(flat_
     assert "over the oracle's " in said and said.endswith(" more curves)")
 
 
+# the published runs' folders that hold logs, one test each (so that the workers share them)
+PUBLISHED_RUNS = sorted({p.relative_to(ROOT / "docs/results").parts[0] for p in ROOT.glob("docs/results/**/*.mcap")})
+
+
 @pytest.mark.slow
-def test_the_published_logs_pass_the_checks_of_their_numbers():
-    """Every log under docs/results/ (made by older code, before the simulation was
-    portable): its numbers agree with each other (substance), and each evolution log's
-    genomes are rebuilt from its seeds with the mutations of its code (derived: NumPy's
-    normals), its curves from the oracle's rates, for the paper scale's logs."""
+@pytest.mark.parametrize("run", PUBLISHED_RUNS)
+def test_the_published_logs_pass_the_checks_of_their_numbers(run):
+    """Every log under docs/results/<run>/ (most made before the simulation was
+    portable): whole, and its numbers agree with each other (substance)."""
+    published = sorted((ROOT / "docs/results" / run).glob("**/*.mcap"))
+    assert published and all(audit.audit_log(p) == [] and numbers(p) == [] for p in published)
+
+
+@pytest.mark.slow
+def test_the_paper_scale_s_older_logs_follow_from_their_seeds_by_their_own_code():
+    """Each evolution log's genomes of the paper scale published first are rebuilt from
+    its seeds with the mutations of its code (derived: NumPy's normals), its curves from
+    the oracle's rates."""
     from tdcbim.config import Config
     from tdcbim.data.provenance import log_config, log_meta, read_log
     from tdcbim.experiments import derived
     from tdcbim.experiments.expected import expected
 
-    published = sorted(ROOT.glob("docs/results/**/*.mcap"))
-    assert all(audit.audit_log(p) == [] and numbers(p) == [] for p in published)
     for path in sorted(ROOT.glob("docs/results/paper/*/*/run0.mcap")):
         meta = log_meta(path)
         meta, messages = read_log(path, meta["kind"], expect=expected)

@@ -105,7 +105,7 @@ def test_lint_and_format_are_clean():
     fmt = subprocess.run(
         [sys.executable, "-m", "snakefmt", "--check", "workflow", "Snakefile"], cwd=ROOT, capture_output=True, text=True
     )
-    assert fmt.returncode == 0 and "24 file(s)" in fmt.stderr, fmt.stdout + fmt.stderr  # 21, the best curve's 2, the adult sweep's
+    assert fmt.returncode == 0 and "24 file(s)" in fmt.stderr, fmt.stdout + fmt.stderr  # 21, best_curve, adult_sweep
 
 
 @pytest.mark.slow
