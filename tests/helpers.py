@@ -167,6 +167,26 @@ def stop_after_checkpoint(monkeypatch, done: int, key: str = "done") -> None:
     monkeypatch.setattr(resumable, "save_checkpoint", save_then_stop)
 
 
+def assert_a_stopped_job_resumes(monkeypatch, job, out: Path, whole: Path, said: str) -> None:
+    """job(out, progress) stopped right after its first checkpoint, then run again: it
+    goes on from there (its progress says `said`) and writes `whole`'s bytes, and its
+    checkpoint is gone."""
+    from tdcbim.experiments.resumable import checkpoint_path
+
+    with monkeypatch.context() as m:
+        stop_after_checkpoint(m, 1)
+        try:
+            job(out, None)
+        except Stopped:
+            pass
+        else:
+            raise AssertionError("the job did not stop after its first checkpoint")
+    assert not out.exists() and checkpoint_path(out).exists()
+    progress = io.StringIO()
+    assert job(out, progress).read_bytes() == whole.read_bytes()
+    assert said in progress.getvalue() and not checkpoint_path(out).exists()
+
+
 def learning_table(speed: dict, units=5, windows=20, seed=0):
     """A learning table (data/rows.py columns) whose learner c's performance rises
     linearly to 1.0 at window speed[c], then stays (small noise, seeded)."""

@@ -4,7 +4,6 @@ re-evaluation seed, its log checked against its config and its evolution log, it
 table, its replay, its job resumable."""
 
 import dataclasses
-import io
 import json
 from pathlib import Path
 
@@ -12,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from helpers import TINY, Stopped, rewrite_log, run_cli, stop_after_checkpoint
+from helpers import TINY, assert_a_stopped_job_resumes, rewrite_log, run_cli
 from tdcbim.analysis import adult_sweep as read_out
 from tdcbim.analysis import composition as comp_read_out
 from tdcbim.config import Config
@@ -27,7 +26,6 @@ from tdcbim.experiments.elites import elite
 from tdcbim.experiments.expected import expected
 from tdcbim.experiments.jobs import adult_sweep, compose
 from tdcbim.experiments.plan import adult_cells, adult_sweep_steps, life_steps
-from tdcbim.experiments.resumable import checkpoint_path
 from tdcbim.model.life import live
 
 
@@ -118,15 +116,11 @@ def test_the_command_writes_the_job_s_log_and_refuses_a_condition_without_adult_
 def test_a_stopped_job_resumes_to_the_whole_job_s_bytes(made, tmp_path, monkeypatch):
     whole, evo = made
     cfg = Config.from_dict(TINY)
-    out = tmp_path / "resumed.mcap"
-    with monkeypatch.context() as m:
-        stop_after_checkpoint(m, 1)
-        with pytest.raises(Stopped):
-            adult_sweep(cfg, "reinforcers", 1, out, evo, progress=None)
-    assert not out.exists() and checkpoint_path(out).exists()
-    said = io.StringIO()
-    assert adult_sweep(cfg, "reinforcers", 1, out, evo, progress=said).read_bytes() == whole.read_bytes()
-    assert "resuming after life 1/" in said.getvalue() and not checkpoint_path(out).exists()
+
+    def job(out, progress):
+        return adult_sweep(cfg, "reinforcers", 1, out, evo, progress=progress)
+
+    assert_a_stopped_job_resumes(monkeypatch, job, tmp_path / "resumed.mcap", whole, "resuming after life 1/")
 
 
 def test_the_audit_and_its_replay_pass_the_log_and_refuse_one_forged(made, tmp_path):

@@ -2,13 +2,11 @@
 generation's best genome of an evolution log lived again on fresh seeds of its own, its
 log checked against its config and its evolution log, its table, its job resumable."""
 
-import io
-
 import numpy as np
 import pytest
 import yaml
 
-from helpers import TINY, Stopped, rewrite_log, run_cli, stop_after_checkpoint
+from helpers import TINY, assert_a_stopped_job_resumes, rewrite_log, run_cli
 from tdcbim.config import Config
 from tdcbim.data import audit
 from tdcbim.data.best_curve import BEST_CURVE_COLUMNS, TOPIC
@@ -19,7 +17,6 @@ from tdcbim.experiments.evolution import best_curve_seeds, generation_seeds, ree
 from tdcbim.experiments.expected import expected
 from tdcbim.experiments.jobs import reevaluate
 from tdcbim.experiments.plan import EVOLVED, best_curve_generations, best_curve_steps, life_steps
-from tdcbim.experiments.resumable import checkpoint_path
 from tdcbim.experiments.seeds import REEVALUATION, learning_seed, life_seed, trace_seed
 from tdcbim.model.life import live
 
@@ -114,15 +111,11 @@ def test_a_stopped_job_resumes_to_the_whole_job_s_bytes(made, tmp_path, monkeypa
     from there and writes the uninterrupted job's log, byte for byte."""
     whole, evo = made
     cfg = Config.from_dict(TINY)
-    out = tmp_path / "resumed.mcap"
-    with monkeypatch.context() as m:
-        stop_after_checkpoint(m, 1)
-        with pytest.raises(Stopped):
-            reevaluate(cfg, "experts", 0, out, evo, progress=None)
-    assert not out.exists() and checkpoint_path(out).exists()
-    said = io.StringIO()
-    assert reevaluate(cfg, "experts", 0, out, evo, progress=said).read_bytes() == whole.read_bytes()
-    assert "resuming after generation 1/3" in said.getvalue() and not checkpoint_path(out).exists()
+
+    def job(out, progress):
+        return reevaluate(cfg, "experts", 0, out, evo, progress=progress)
+
+    assert_a_stopped_job_resumes(monkeypatch, job, tmp_path / "resumed.mcap", whole, "resuming after generation 1/3")
 
 
 def test_the_audit_passes_the_log_and_refuses_one_forged(made, tmp_path):
