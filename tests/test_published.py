@@ -160,6 +160,7 @@ CRATED = (
     "sweep",
     "sweep_view",
     "in_progress/paper_speed_floor_0.8",
+    "in_progress/paper_distance",
     "paper_faithful",
     "adult_sweep/junctions",
     "adult_sweep/rings",
