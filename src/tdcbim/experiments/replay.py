@@ -503,9 +503,10 @@ def _adult_items(log: Log, logs: dict[Path, Log]) -> tuple[list[Item], str]:
         return [], why
     genome = _elite_genome(evo)
     steps = adult_sweep_steps(cfg, condition) // cfg.evolution.reevaluations
+    worlds = functools.cache(adults.cell_worlds)  # built once a log, at its first item (18 oracles)
 
     def life(rep: int, t: int) -> list[Part]:
-        payload = adults.life_payload(cfg, condition, genome, run, adults.cell_worlds(cfg), rep)
+        payload = adults.life_payload(cfg, condition, genome, run, worlds(cfg), rep)
         return [_whole({"topic": ADULT_SWEEP, "log_time": t, "payload": payload})]
 
     lives = enumerate(log.topics.get(ADULT_SWEEP, []))
